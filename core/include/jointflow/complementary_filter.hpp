@@ -1,0 +1,27 @@
+#pragma once
+// Scalar complementary Kalman filter (paper Algorithm 1): state = error between the accelerometer
+// angle and the gyroscope angle, A = B = H = 1.
+namespace jointflow {
+
+class ComplementaryFilter {
+ public:
+  ComplementaryFilter(double q = 5e-6, double r = 0.2, double p0 = 1.0) : q_(q), r_(r), p_(p0) {}
+  // One predict/correct step with measurement z = alpha_acc - alpha_gyro. Returns the estimate.
+  double update(double z) {
+    p_ += q_;                       // predict (x stays)
+    const double k = p_ / (p_ + r_);
+    x_ += k * (z - x_);
+    p_ = (1.0 - k) * p_;
+    return x_;
+  }
+  double estimate() const { return x_; }
+  double variance() const { return p_; }
+  void set_estimate(double x) { x_ = x; }
+  void shift(double dx) { x_ += dx; }
+
+ private:
+  double q_, r_, p_;
+  double x_ = 0.0;
+};
+
+}  // namespace jointflow

@@ -1,0 +1,91 @@
+#pragma once
+// AngleFusion: gyroscope angle (trapezoid rule), signed accelerometer angle in a carried-over
+// plane basis, and the complementary Kalman filter of the paper's Algorithm 1.
+//
+// push() delays by two samples (for g_dot in the accelerometer correction); adopt() installs the
+// update of the boundary that ended at the last sample output, so it takes effect from the next
+// output. This is the only way parameters change, in the offline tool and in the services alike.
+#include <cstdint>
+#include <deque>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "jointflow/complementary_filter.hpp"
+#include "jointflow/fitter.hpp"
+#include "jointflow/gyro_derivative.hpp"
+#include "jointflow/params_update.hpp"
+#include "jointflow/plane_basis.hpp"
+#include "jointflow/sample_window.hpp"
+
+namespace jointflow {
+
+struct FusionParams {
+  double ckf_q = 5e-6;   // rad^2, process noise of the angle error (paper: 5e-6)
+  double ckf_r = 0.2;    // rad^2, accelerometer-angle noise (paper: 0.2)
+  double ckf_p0 = 1.0;   // initial error variance (paper: 1)
+  ZeroReference zero;    // optional neutral pose making the output absolute
+  int history = 2048;    // samples kept for slip re-anchoring and the zero reference (>= window)
+};
+
+enum class AngleStatus : std::uint8_t {
+  Initialising = 0,  // no parameters yet: angle fields are NaN
+  Tracking = 1,      // parameters from a fitted window in use
+  Held = 2,          // the last window was held (low excitation); older parameters in use
+  SlipRecovery = 3,  // parameters from a post-slip refit in use
+  Stale = 4,         // (services) the fitter has not answered for a while; last parameters in use
+};
+const char* to_string(AngleStatus s);
+
+struct AngleOutput {
+  std::uint64_t index = 0;     // sample index in the stream
+  double t = 0.0;              // s
+  double angle = std::numeric_limits<double>::quiet_NaN();        // rad, alpha = gyro + dAlpha
+  double angle_gyro = std::numeric_limits<double>::quiet_NaN();   // rad
+  double angle_acc = std::numeric_limits<double>::quiet_NaN();    // rad, unwrapped
+  std::uint64_t params_version = 0;
+  AngleStatus status = AngleStatus::Initialising;
+  bool zero_settled = false;   // the zero reference offset is applied
+};
+
+class AngleFusion {
+ public:
+  explicit AngleFusion(const FusionParams& params);
+
+  std::optional<AngleOutput> push(const ImuPairSample& s);
+  std::vector<AngleOutput> finish();
+  // Install the update of the boundary that ended at the last sample output.
+  void adopt(const ParamsUpdate& u);
+  void mark_stale(bool stale) { stale_ = stale; }
+  std::uint64_t params_version() const { return version_; }
+
+ private:
+  AngleOutput process(const DerivedSample& d);
+  double accel_angle(const DerivedSample& d) const;  // raw signed angle in the current basis
+  void reanchor_after_slip(std::int64_t slip_sample);
+  void try_settle_zero(double t_now);
+
+  FusionParams p_;
+  DerivativeDelayLine delay_;
+  SampleWindow history_;
+  std::vector<double> out_angle_;   // ring of past output angles (rad, before zero offset)
+  bool has_params_ = false;
+  JointParams jp_;
+  PlaneBasis basis_t_, basis_s_;
+  std::uint64_t version_ = 0;
+  FitStatus fit_status_ = FitStatus::Initialising;
+  bool stale_ = false;
+  ComplementaryFilter ckf_;
+  double gyro_angle_ = 0.0;     // rad
+  double acc_angle_ = 0.0;      // rad, unwrapped, including acc_offset_
+  double acc_offset_ = 0.0;     // rad, added to the raw accelerometer angle (slip re-anchoring)
+  bool have_prev_ = false;      // a previous sample exists for the trapezoid rule
+  double prev_rate_ = 0.0;      // rad/s, g_T.j_T - g_S.j_S at the previous sample
+  double prev_t_ = 0.0;
+  bool zero_settled_ = false;
+  double zero_offset_ = 0.0;    // rad
+  std::uint64_t last_index_ = 0;
+  bool any_output_ = false;
+};
+
+}  // namespace jointflow

@@ -1,0 +1,43 @@
+#pragma once
+// The online pipeline of one joint, run in one process: ParameterFitter + AngleFusion wired
+// exactly as the services wire them (fusion adopts each boundary's update before the next
+// output). jointflow-offline is a thin CLI around this class; the lockstep services reproduce it.
+#include <functional>
+#include <vector>
+
+#include "jointflow/fitter.hpp"
+#include "jointflow/fusion.hpp"
+
+namespace jointflow {
+
+struct PipelineParams {
+  FitterParams fitter;
+  FusionParams fusion;
+};
+
+class Pipeline {
+ public:
+  using AngleSink = std::function<void(const AngleOutput&)>;
+  using ParamsSink = std::function<void(const ParamsUpdate&)>;
+
+  Pipeline(const PipelineParams& p, AngleSink on_angle, ParamsSink on_params = nullptr);
+  void push(const ImuPairSample& s);
+  void finish();  // flushes the two-sample look-ahead at the end of the stream
+
+ private:
+  void deliver(const ParamsUpdate& u);
+  ParameterFitter fitter_;
+  AngleFusion fusion_;
+  AngleSink on_angle_;
+  ParamsSink on_params_;
+  std::vector<ParamsUpdate> pending_;  // updates not yet adopted (their boundary not yet output)
+};
+
+// Convenience for tests and tools: run a whole recording.
+struct PipelineRun {
+  std::vector<AngleOutput> angles;
+  std::vector<ParamsUpdate> updates;
+};
+PipelineRun run_pipeline(const PipelineParams& p, const std::vector<ImuPairSample>& samples);
+
+}  // namespace jointflow

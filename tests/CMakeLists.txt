@@ -1,0 +1,20 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Every tests/unit/*_test.cpp is its own executable so parts can be written independently.
+file(GLOB JOINTFLOW_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
+foreach(src ${JOINTFLOW_UNIT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE jointflow_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE JOINTFLOW_DATA_DIR="${JOINTFLOW_DATA_DIR}"
+                                             JOINTFLOW_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endforeach()
+
+# Tests that start executables (CLI tests, multi-process DDS tests) live in their own folders.
+foreach(sub cli integration browser js)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
