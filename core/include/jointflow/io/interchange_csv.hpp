@@ -1,7 +1,46 @@
 #pragma once
 // The interchange CSV layout (see data/README.md): reading with validation, and writing.
 // I/O only; no estimation here. Errors are returned as Status naming file, line and field.
+//
+// Layout: a header line, then one row per paired sample. Columns are found by header name (any
+// order; names trimmed of whitespace and optional double quotes; unknown columns ignored):
+//   t,gyr_t_x,gyr_t_y,gyr_t_z,acc_t_x,acc_t_y,acc_t_z,gyr_s_x,gyr_s_y,gyr_s_z,acc_s_x,acc_s_y,acc_s_z
+// plus the optional ref_deg (reference joint angle, degrees). Lines are numbered from 1 (the
+// header); blank lines are skipped; LF or CRLF; numbers in C-locale notation.
+//
+// What read_interchange_csv() rejects (Status code in brackets; every message starts with
+// "file:line:" and names the field):
+//   - missing file [NotFound], unreadable file [IoError]
+//   - empty file / no header [ParseError], header but no data rows [DataError]
+//   - missing required columns, all listed; a column named twice [ParseError]
+//   - a line whose field count differs from the header's [ParseError]
+//   - a field that is not a number (e.g. "abc", "1.2.3") [ParseError]
+//   - t empty, NaN or Inf [DataError]; t not strictly increasing, including the same t twice
+//     [DataError]
+//   - units contradicting the declared ones (see check_units below) [DataError]
+//
+// Recovery policy (CsvReadOptions::repair, default true):
+//   - A sensor value that is empty, NaN or Inf ("nan", "inf", "-inf", any case) is missing.
+//     Runs of up to 3 consecutive missing values in one column are repaired by linear
+//     interpolation in time between the good values just before and after the run (at the
+//     first / last row of the file: the single neighbour's value is held). Each repaired value
+//     adds the warning "file:line: field 'name': 'nan' repaired by ...". A run of 4 or more, or
+//     a column with no good value, is an error [DataError].
+//   - ref_deg empty / NaN / Inf simply means "no reference at this row" (NaN), no warning.
+//   - Time gaps (a step dt > 2x the file's median dt) are kept as they are, because the
+//     estimator integrates over the real dt; each gap adds a warning "file:line: field 't':
+//     time gap of ...".
+//   - With repair = false any missing sensor value is an error [DataError]; gaps still only warn.
+//
+// Unit checks (CsvReadOptions::check_units, default true), done on the values converted to SI:
+//   - accelerometer: median |a| of each sensor over the first second (at least 25 rows) between
+//     0.49 and 1.96 m/s^2 with m/s^2 declared -> "looks like g, pass --acc-unit g"; between
+//     5 g and 20 g with g declared -> "looks like m/s^2, pass --acc-unit m/s2".
+//   - gyroscope, rad/s declared: |g| > 35 rad/s (2000 deg/s) in at least 1% (and 3) of the rows
+//     of one sensor -> "looks like deg/s, pass --gyro-unit deg/s".
+// The reader is fast: the whole file is read at once and fields parsed with std::from_chars.
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -18,8 +57,10 @@ struct CsvReadOptions {
   GyroUnit gyro_unit = GyroUnit::RadPerSec;
   AccUnit acc_unit = AccUnit::MeterPerSec2;
   // Recovery policy for isolated bad samples (NaN/Inf/empty sensor fields) and time gaps;
-  // documented in the implementation and in README. When false, any bad sample is an error.
+  // documented above. When false, any bad sample is an error.
   bool repair = true;
+  // Refuse files whose magnitudes contradict the declared units (see above).
+  bool check_units = true;
 };
 
 struct InterchangeRecording {
@@ -27,13 +68,43 @@ struct InterchangeRecording {
   std::vector<double> ref_deg;         // same length as samples; NaN where absent
   bool has_ref = false;
   std::vector<std::string> warnings;   // "file:line: ..." for every repaired sample or gap
+  std::vector<std::size_t> lines;      // physical line number of each sample in the file
+  std::size_t repaired_values = 0;     // how many sensor values the recovery policy filled in
+  std::size_t time_gaps = 0;           // how many gap warnings were issued
 };
 
 Result<InterchangeRecording> read_interchange_csv(const std::string& path,
                                                   const CsvReadOptions& opt = {});
 
 // Writes samples (SI units) and optional reference (NaN -> empty field) in the interchange layout.
+// Numbers are written as the shortest text that reads back to the identical double, so
+// write -> read is bit-exact. ref_deg must be empty (no column) or as long as samples.
 Status write_interchange_csv(const std::string& path, const std::vector<ImuPairSample>& samples,
                              const std::vector<double>& ref_deg = {});
+
+// The 13 required column names in writer order (t first).
+const std::vector<std::string>& interchange_column_names();
+
+// Unit names as the command line spells them: "rad/s", "deg/s", "m/s2", "g".
+bool parse_gyro_unit(const std::string& text, GyroUnit& out);
+bool parse_acc_unit(const std::string& text, AccUnit& out);
+
+// ---- Angle output CSV ------------------------------------------------------------------------
+// The output of jointflow-offline; the services' recordings are compared to it bit for bit, so
+// everyone formats it with these functions. One row per input sample:
+//   t,angle_deg,angle_gyro_deg,angle_acc_deg,params_version,status
+// numbers as printf("%.17g") in the C locale, "nan" for any NaN (never "-nan"), degrees computed
+// as rad_to_deg(rad) = rad * (180.0 / pi).
+inline constexpr const char* kAngleCsvHeader =
+    "t,angle_deg,angle_gyro_deg,angle_acc_deg,params_version,status";
+
+double rad_to_deg(double rad);
+// Appends v exactly as printf("%.17g") in the C locale would, but "nan" for every NaN.
+void append_double_17g(std::string& out, double v);
+// Appends the shortest text that reads back to exactly v ("nan" for every NaN).
+void append_double_shortest(std::string& out, double v);
+// Appends one angle row (without the newline); angles in radians, converted with rad_to_deg.
+void append_angle_csv_row(std::string& out, double t, double angle_rad, double angle_gyro_rad,
+                          double angle_acc_rad, std::uint64_t params_version, const char* status);
 
 }  // namespace jointflow::io

@@ -1,0 +1,215 @@
+// read_interchange_csv: file -> RawTable (parse, per-line validation) -> repair -> SI -> unit
+// checks -> samples. The policy itself is documented in jointflow/io/interchange_csv.hpp.
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <sys/stat.h>
+
+#include "csv_tokenizer.hpp"
+#include "interchange_columns.hpp"
+#include "jointflow/io/interchange_csv.hpp"
+#include "number_parse.hpp"
+#include "raw_table.hpp"
+#include "sample_repair.hpp"
+#include "time_checks.hpp"
+#include "unit_checks.hpp"
+
+namespace jointflow::io {
+
+namespace {
+
+using namespace detail;
+
+// One read of the whole file: far faster than line-by-line streams, and the tokenizer works on
+// views into this buffer.
+Result<std::string> load_file(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    return Status(errno == ENOENT ? StatusCode::NotFound : StatusCode::IoError,
+                  path + ": cannot open: " + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) return Status::io(path + ": is a directory, not a CSV file");
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr)
+    return Status(errno == ENOENT ? StatusCode::NotFound : StatusCode::IoError,
+                  path + ": cannot open: " + std::strerror(errno));
+  std::string text;
+  char buf[1 << 16];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed) return Status::io(path + ": read error");
+  return text;
+}
+
+std::string quoted(std::string_view s) {
+  constexpr std::size_t kMax = 40;  // keep messages readable for binary garbage
+  std::string q = "'" + std::string(s.substr(0, kMax)) + (s.size() > kMax ? "...'" : "'");
+  return q;
+}
+
+class Parser {
+ public:
+  Parser(const std::string& path, const CsvReadOptions& opt) : path_(path), opt_(opt) {}
+
+  Status parse(std::string_view text, RawTable& t) {
+    LineCursor cur(text);
+    std::string_view line;
+    bool have_header = false;
+    while (cur.next(line)) {
+      if (is_blank(line)) continue;
+      split_fields(line, fields_);
+      if (!have_header) {
+        if (Status s = map_header(fields_, where(path_, cur.line_number()), map_); !s) return s;
+        have_header = true;
+        t.has_ref = map_.ref != kNoColumn;
+        continue;
+      }
+      if (Status s = parse_row(cur.line_number(), t); !s) return s;
+    }
+    if (!have_header) return Status::parse(path_ + ": empty file (no header line)");
+    if (t.rows == 0)
+      return Status::data(path_ + ": no data rows after the header (line 1 is the header)");
+    return Status::ok();
+  }
+
+ private:
+  std::string at(std::size_t line, std::size_t column_field) const {
+    return where(path_, line) + ": field '" + map_.header[column_field] + "': ";
+  }
+
+  Status parse_row(std::size_t line_no, RawTable& t) {
+    if (fields_.size() != map_.field_count) {
+      std::string which;
+      if (fields_.size() < map_.field_count)
+        which = "; first missing field is '" + map_.header[fields_.size()] + "'";
+      else
+        which = "; extra field(s) after '" + map_.header.back() + "'";
+      return Status::parse(where(path_, line_no) + ": " + std::to_string(fields_.size()) +
+                           " fields but the header has " + std::to_string(map_.field_count) + which);
+    }
+    const std::size_t row = t.rows;
+    // Time: must be a finite number, strictly increasing. It cannot be repaired: every later
+    // step (dt, gap detection, interpolation weights) depends on it.
+    {
+      const std::size_t f = map_.field[0];
+      const ParsedField p = parse_field(fields_[f]);
+      if (p.kind == FieldKind::Garbage)
+        return Status::parse(at(line_no, f) + quoted(fields_[f]) + " is not a number");
+      if (p.kind == FieldKind::Missing)
+        return Status::data(at(line_no, f) + "time is " +
+                            (fields_[f].empty() ? std::string("empty") : quoted(fields_[f])) +
+                            "; the time column must be a finite number on every row");
+      if (row > 0) {
+        const double prev = t.col[0][row - 1];
+        if (p.value == prev)
+          return Status::data(at(line_no, f) + "time " + std::string(fields_[f]) + " is the same as on line " +
+                              std::to_string(t.line[row - 1]) +
+                              " (duplicate t); times must strictly increase");
+        if (p.value < prev)
+          return Status::data(at(line_no, f) + "time " + num(p.value) +
+                              " is earlier than " + num(prev) + " on line " +
+                              std::to_string(t.line[row - 1]) + "; times must strictly increase");
+      }
+      t.col[0].push_back(p.value);
+    }
+    for (std::size_t c = 1; c < kRequiredColumns; ++c) {
+      const std::size_t f = map_.field[c];
+      const ParsedField p = parse_field(fields_[f]);
+      if (p.kind == FieldKind::Garbage)
+        return Status::parse(at(line_no, f) + quoted(fields_[f]) + " is not a number");
+      if (p.kind == FieldKind::Missing) {
+        if (!opt_.repair)
+          return Status::data(at(line_no, f) + "missing value " +
+                              (fields_[f].empty() ? std::string("(empty)") : quoted(fields_[f])) +
+                              " and repair is disabled");
+        t.missing.push_back({row, c, std::string(fields_[f])});
+        t.col[c].push_back(std::numeric_limits<double>::quiet_NaN());
+      } else {
+        t.col[c].push_back(p.value);
+      }
+    }
+    if (t.has_ref) {
+      const std::size_t f = map_.ref;
+      const ParsedField p = parse_field(fields_[f]);
+      if (p.kind == FieldKind::Garbage)
+        return Status::parse(at(line_no, f) + quoted(fields_[f]) + " is not a number");
+      t.ref.push_back(p.kind == FieldKind::Number ? p.value
+                                                  : std::numeric_limits<double>::quiet_NaN());
+    }
+    t.line.push_back(line_no);
+    ++t.rows;
+    return Status::ok();
+  }
+
+  const std::string& path_;
+  const CsvReadOptions& opt_;
+  ColumnMap map_;
+  std::vector<std::string_view> fields_;
+};
+
+}  // namespace
+
+Result<InterchangeRecording> read_interchange_csv(const std::string& path,
+                                                  const CsvReadOptions& opt) {
+  Result<std::string> text = load_file(path);
+  if (!text) return text.status();
+  if (text->empty()) return Status::parse(path + ": empty file (no header line)");
+
+  RawTable t;
+  // ~100 bytes per row in practice: reserve once instead of growing 13 vectors repeatedly.
+  const std::size_t guess = text->size() / 100 + 16;
+  for (auto& c : t.col) c.reserve(guess);
+  t.line.reserve(guess);
+
+  InterchangeRecording rec;
+  Parser parser(path, opt);
+  if (Status s = parser.parse(*text, t); !s) return s;
+  if (Status s = repair_missing(t, path, rec.warnings); !s) return s;
+  rec.repaired_values = t.missing.size();
+  const std::size_t before_gaps = rec.warnings.size();
+  report_time_gaps(t, path, rec.warnings);
+  rec.time_gaps = rec.warnings.size() - before_gaps;
+  convert_to_si(t, opt);
+  if (opt.check_units)
+    if (Status s = check_units(t, path, opt); !s) return s;
+
+  rec.samples.resize(t.rows);
+  for (std::size_t r = 0; r < t.rows; ++r) {
+    ImuPairSample& s = rec.samples[r];
+    s.t = t.col[0][r];
+    s.gyr_t = Vec3(t.col[1][r], t.col[2][r], t.col[3][r]);
+    s.acc_t = Vec3(t.col[4][r], t.col[5][r], t.col[6][r]);
+    s.gyr_s = Vec3(t.col[7][r], t.col[8][r], t.col[9][r]);
+    s.acc_s = Vec3(t.col[10][r], t.col[11][r], t.col[12][r]);
+  }
+  rec.has_ref = t.has_ref;
+  rec.ref_deg = t.has_ref ? std::move(t.ref)
+                          : std::vector<double>(t.rows, std::numeric_limits<double>::quiet_NaN());
+  rec.lines = std::move(t.line);
+  return rec;
+}
+
+const std::vector<std::string>& interchange_column_names() {
+  static const std::vector<std::string> names(detail::kColumnNames.begin(),
+                                              detail::kColumnNames.end());
+  return names;
+}
+
+bool parse_gyro_unit(const std::string& text, GyroUnit& out) {
+  if (text == "rad/s") out = GyroUnit::RadPerSec;
+  else if (text == "deg/s") out = GyroUnit::DegPerSec;
+  else return false;
+  return true;
+}
+
+bool parse_acc_unit(const std::string& text, AccUnit& out) {
+  if (text == "m/s2" || text == "m/s^2") out = AccUnit::MeterPerSec2;
+  else if (text == "g") out = AccUnit::G;
+  else return false;
+  return true;
+}
+
+}  // namespace jointflow::io
