@@ -1,0 +1,166 @@
+// The simulator's signals against the kinematic identities a hinge joint must satisfy.
+// All checks use rigid, noise-free settings, so any residual is a bug in the simulator.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "jointflow/sim/knee_model.hpp"
+#include "jointflow/sim/simulate.hpp"
+
+using namespace jointflow;
+using namespace jointflow::sim;
+
+namespace {
+
+constexpr double kRad2Deg = 180.0 / M_PI;
+
+SimParams rigid_params(std::uint64_t seed = 7) {
+  SimParams p;
+  p.seed = seed;
+  p.duration_s = 40.0;
+  p.standing_s = 4.0;
+  p.wobble_deg = 0.0;
+  p.gyr_noise = 0.0;
+  p.acc_noise = 0.0;
+  return p;
+}
+
+SimResult run(const SimParams& p) {
+  auto r = simulate(p);
+  EXPECT_TRUE(r.is_ok()) << r.status().message();
+  return std::move(r).value();
+}
+
+}  // namespace
+
+// (1) Integrating g_T.j_T - g_S.j_S with the trapezoid rule reproduces the flexion change.
+// This fixes the sign convention: j points laterally and d(angle)/dt = g_T.j_T - g_S.j_S.
+TEST(SimKinematics, GyroIntegralMatchesAngleChange) {
+  const SimResult r = run(rigid_params());
+  const double rate = 100.0;
+  // Several 20 s windows with arbitrary start points (all inside the walking part).
+  for (const double t0 : {5.0, 7.37, 11.11, 16.5, 19.99}) {
+    const auto k0 = static_cast<std::size_t>(std::lround(t0 * rate));
+    const auto k1 = k0 + static_cast<std::size_t>(20.0 * rate);
+    ASSERT_LT(k1, r.samples.size());
+    double integral = 0.0;  // rad
+    auto rate_at = [&](std::size_t k) {
+      const auto& s = r.samples[k];
+      return s.gyr_t.dot(r.truth[k].j_t) - s.gyr_s.dot(r.truth[k].j_s);
+    };
+    for (std::size_t k = k0; k < k1; ++k) {
+      integral += 0.5 * (rate_at(k) + rate_at(k + 1)) * (r.samples[k + 1].t - r.samples[k].t);
+    }
+    const double change = r.angle_deg[k1] - r.angle_deg[k0];
+    EXPECT_NEAR(integral * kRad2Deg, change, 0.05) << "window from t0=" << t0;
+  }
+}
+
+// The integrand equals the analytic flexion rate at every sample, not only on average.
+TEST(SimKinematics, RelativeRateEqualsFlexionRate) {
+  const SimResult r = run(rigid_params());
+  double max_rate = 0.0;
+  for (std::size_t k = 0; k < r.samples.size(); ++k) {
+    const auto& s = r.samples[k];
+    const double w = s.gyr_t.dot(r.truth[k].j_t) - s.gyr_s.dot(r.truth[k].j_s);
+    ASSERT_NEAR(w * kRad2Deg, r.rate_dps[k], 1e-9) << "k=" << k;
+    max_rate = std::max(max_rate, std::abs(r.rate_dps[k]));
+  }
+  EXPECT_GT(max_rate, 200.0);  // deg/s: the knee really moves
+}
+
+// (2) Axis constraint: both segments share the angular velocity orthogonal to the hinge.
+TEST(SimKinematics, AxisConstraintHolds) {
+  const SimResult r = run(rigid_params());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < r.samples.size(); ++k) {
+    const auto& s = r.samples[k];
+    const double e = s.gyr_t.cross(r.truth[k].j_t).norm() - s.gyr_s.cross(r.truth[k].j_s).norm();
+    const double scale = std::max({1.0, s.gyr_t.norm(), s.gyr_s.norm()});
+    worst = std::max(worst, std::abs(e) / scale);
+  }
+  EXPECT_LT(worst, 1e-6);
+}
+
+// (3) Position constraint: both accelerometers, moved to the joint centre with the exact g_dot,
+// see the same specific-force magnitude. This validates the accelerometer model and o.
+TEST(SimKinematics, JointCentreAccelerationsAgree) {
+  const SimResult r = run(rigid_params());
+  auto gamma = [](const Vec3& g, const Vec3& gd, const Vec3& o) {
+    return Vec3(g.cross(g.cross(o)) + gd.cross(o));
+  };
+  double worst = 0.0, worst_wrong_o = 0.0;
+  for (std::size_t k = 0; k < r.samples.size(); ++k) {
+    const auto& s = r.samples[k];
+    const auto& jp = r.truth[k];
+    const double nt = (s.acc_t - gamma(s.gyr_t, r.dgyr_t[k], jp.o_t)).norm();
+    const double ns = (s.acc_s - gamma(s.gyr_s, r.dgyr_s[k], jp.o_s)).norm();
+    worst = std::max(worst, std::abs(nt - ns));
+    // Any point on the axis satisfies the constraint too ...
+    const double ls = (s.acc_s - gamma(s.gyr_s, r.dgyr_s[k], jp.o_s + 0.1 * jp.j_s)).norm();
+    const double lt = (s.acc_t - gamma(s.gyr_t, r.dgyr_t[k], jp.o_t + 0.1 * jp.j_t)).norm();
+    worst = std::max(worst, std::abs(lt - ls));
+    // ... but a point off the axis does not (so the check can fail).
+    const double off = (s.acc_s - gamma(s.gyr_s, r.dgyr_s[k], jp.o_s + Vec3(0.05, 0.0, 0.0))).norm();
+    worst_wrong_o = std::max(worst_wrong_o, std::abs(nt - off));
+  }
+  EXPECT_LT(worst, 1e-9);        // m/s^2
+  EXPECT_GT(worst_wrong_o, 0.5);  // m/s^2
+}
+
+// g_dot from the simulator matches a fine central difference of the gyro signal.
+TEST(SimKinematics, AngularAccelerationMatchesFiniteDifference) {
+  const SimParams p = rigid_params();
+  const KneeModel m(p);
+  const double h = 1e-5;
+  for (double t = 4.5; t < 30.0; t += 0.713) {
+    const KinematicState a = m.evaluate(t - h), b = m.evaluate(t + h), c = m.evaluate(t);
+    const Vec3 fd = (body_rate(b.r_sensor_s) - body_rate(a.r_sensor_s)) / (2 * h);
+    EXPECT_LT((fd - body_rate_dot(c.r_sensor_s)).norm(), 1e-4 * std::max(1.0, fd.norm())) << t;
+    const Vec3 fdt = (body_rate(b.r_sensor_t) - body_rate(a.r_sensor_t)) / (2 * h);
+    EXPECT_LT((fdt - body_rate_dot(c.r_sensor_t)).norm(), 1e-4 * std::max(1.0, fdt.norm())) << t;
+  }
+}
+
+// Every analytic derivative chain agrees with central differences of the value one level up.
+TEST(SimKinematics, JetDerivativesMatchFiniteDifferences) {
+  SimParams p = rigid_params();
+  p.wobble_deg = 3.0;  // exercise the wobble and slip code paths as well
+  p.slips.push_back({12.0, Sensor::S, 30.0, 0.3});
+  const KneeModel m(p);
+  const double h = 1e-5;
+  for (double t = 3.7; t < 35.0; t += 0.577) {
+    const KinematicState a = m.evaluate(t - h), b = m.evaluate(t + h), c = m.evaluate(t);
+    auto check_rot = [&](const JetMat& ja, const JetMat& jb, const JetMat& jc, const char* what) {
+      EXPECT_LT(((jb.v - ja.v) / (2 * h) - jc.d).norm(), 1e-5 * std::max(1.0, jc.d.norm())) << what << t;
+      EXPECT_LT(((jb.d - ja.d) / (2 * h) - jc.dd).norm(), 1e-4 * std::max(1.0, jc.dd.norm())) << what << t;
+    };
+    check_rot(a.r_sensor_t, b.r_sensor_t, c.r_sensor_t, "R_T ");
+    check_rot(a.r_sensor_s, b.r_sensor_s, c.r_sensor_s, "R_S ");
+    check_rot(a.r_pelvis, b.r_pelvis, c.r_pelvis, "R_P ");
+    using Member = JetVec KinematicState::*;
+    for (const Member which : {Member{&KinematicState::p_sensor_t}, Member{&KinematicState::p_sensor_s},
+                               Member{&KinematicState::p_knee}}) {
+      const JetVec& ja = a.*which;
+      const JetVec& jb = b.*which;
+      const JetVec& jc = c.*which;
+      EXPECT_LT(((jb.v - ja.v) / (2 * h) - jc.d).norm(), 1e-6 * std::max(1.0, jc.d.norm())) << t;
+      EXPECT_LT(((jb.d - ja.d) / (2 * h) - jc.dd).norm(), 1e-4 * std::max(1.0, jc.dd.norm())) << t;
+    }
+    EXPECT_NEAR((b.knee.v - a.knee.v) / (2 * h), c.knee.d, 1e-6);
+    EXPECT_NEAR((b.knee.d - a.knee.d) / (2 * h), c.knee.dd, 1e-4 * std::max(1.0, std::abs(c.knee.dd)));
+  }
+}
+
+// The accelerometer measures gravity (and nothing else) while standing still.
+TEST(SimKinematics, StandingStillMeasuresGravityOnly) {
+  const SimResult r = run(rigid_params());
+  for (std::size_t k = 0; k < 350; ++k) {  // standing_s = 4 s at 100 Hz
+    const auto& s = r.samples[k];
+    EXPECT_LT(s.gyr_t.norm(), 1e-12);
+    EXPECT_LT(s.gyr_s.norm(), 1e-12);
+    EXPECT_NEAR(s.acc_t.norm(), 9.81, 1e-9);
+    EXPECT_NEAR(s.acc_s.norm(), 9.81, 1e-9);
+    EXPECT_NEAR(r.angle_deg[k], SimParams{}.knee_standing_deg, 1e-9);
+  }
+}
