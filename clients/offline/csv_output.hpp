@@ -1,0 +1,47 @@
+#pragma once
+// Buffered CSV output for jointflow-offline: the angle rows and the params rows.
+//
+// A named file is written as FILE.partial and renamed when the run succeeds, so a failed or
+// interrupted run never leaves a truncated file that looks like a result.
+#include <cstdio>
+#include <string>
+
+#include "jointflow/fusion.hpp"
+#include "jointflow/params_update.hpp"
+
+namespace jointflow::offline {
+
+class CsvOutput {
+ public:
+  CsvOutput() = default;
+  CsvOutput(const CsvOutput&) = delete;
+  CsvOutput& operator=(const CsvOutput&) = delete;
+  ~CsvOutput();  // removes the partial file unless commit() succeeded
+
+  // Empty path or "-": stdout. Returns false with a message if the file cannot be created.
+  bool open(const std::string& path, std::string& error);
+  std::string& buffer() { return buf_; }  // append rows here, then call row_done()
+  void row_done();                        // ends the row; flushes when the buffer is large
+  bool commit(std::string& error);        // flush, close, rename into place
+  const std::string& path() const { return path_; }
+
+ private:
+  bool flush();
+  std::FILE* f_ = nullptr;
+  bool to_stdout_ = false;
+  bool failed_ = false;
+  std::string path_;
+  std::string partial_;
+  std::string buf_;
+};
+
+// The params CSV: one row per scheduled window (kind "window") plus each slip refit
+// (kind "slip_refit"); check boundaries that change nothing are not written.
+extern const char* const kParamsCsvHeader;
+bool params_row_wanted(const ParamsUpdate& u);
+void append_params_row(std::string& out, const ParamsUpdate& u);
+
+// One angle row as io::append_angle_csv_row formats it.
+void append_angle_row(std::string& out, const AngleOutput& a);
+
+}  // namespace jointflow::offline

@@ -1,0 +1,138 @@
+// jointflow-offline: reads an interchange CSV, runs jointflow::Pipeline sample by sample (the
+// same code path, in the same order, as the lockstep services) and writes one angle row per
+// input row. Option handling is in offline_options.cpp, output files in csv_output.cpp.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "csv_output.hpp"
+#include "jointflow/io/interchange_csv.hpp"
+#include "jointflow/pipeline.hpp"
+#include "offline_options.hpp"
+#include "progress.hpp"
+#include "run_summary.hpp"
+
+namespace {
+
+using namespace jointflow;
+using namespace jointflow::offline;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+int fail(int code, const std::string& message) {
+  std::fprintf(stderr, "jointflow-offline: error: %s\n", message.c_str());
+  return code;
+}
+
+void print_warnings(const io::InterchangeRecording& rec, const OfflineOptions& opt) {
+  if (opt.quiet) return;
+  const std::size_t n = rec.warnings.size();
+  const std::size_t shown =
+      opt.max_warnings == 0 ? n : std::min(n, static_cast<std::size_t>(opt.max_warnings));
+  for (std::size_t i = 0; i < shown; ++i)
+    std::fprintf(stderr, "jointflow-offline: warning: %s\n", rec.warnings[i].c_str());
+  if (shown < n)
+    std::fprintf(stderr,
+                 "jointflow-offline: warning: ... and %zu more warnings (%zu repaired values, "
+                 "%zu time gaps in total; --max-warnings 0 shows all)\n",
+                 n - shown, rec.repaired_values, rec.time_gaps);
+}
+
+int run(int argc, char** argv) {
+  const Clock::time_point t_start = Clock::now();
+  OfflineOptions opt;
+  if (int code = parse_command_line(argc, argv, opt); code >= 0) return code;
+
+  PipelineParams params;
+  io::CsvReadOptions read_opt;
+  std::string error;
+  if (!build_params(opt, params, read_opt, error)) return fail(kExitUsage, error);
+
+  RunSummary sum;
+  const Clock::time_point t_read = Clock::now();
+  Result<io::InterchangeRecording> rec = io::read_interchange_csv(opt.input, read_opt);
+  sum.read_s = seconds_since(t_read);
+  if (!rec) return fail(kExitUsage, rec.status().message());
+  print_warnings(*rec, opt);
+  sum.repaired = rec->repaired_values;
+  sum.gaps = rec->time_gaps;
+
+  const std::vector<ImuPairSample>& samples = rec->samples;
+  const ZeroReference& z = params.fitter.zero;
+  if (z.enabled && (z.t1 < samples.front().t || z.t0 > samples.back().t)) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "--zero-at %.6g:%.6g lies outside the recording (t = %.6g .. %.6g s)", z.t0,
+                  z.t1, samples.front().t, samples.back().t);
+    return fail(kExitUsage, buf);
+  }
+
+  CsvOutput out;
+  if (!out.open(opt.output, error)) return fail(kExitFailure, error);
+  CsvOutput params_out;
+  const bool want_params = !opt.params_out.empty();
+  if (want_params && !params_out.open(opt.params_out, error)) return fail(kExitFailure, error);
+  out.buffer() += io::kAngleCsvHeader;
+  out.row_done();
+  if (want_params) {
+    params_out.buffer() += kParamsCsvHeader;
+    params_out.row_done();
+  }
+
+  // The output must be exactly one row per input row, in order: the comparison with the
+  // services relies on it, so a mismatch is reported as an internal error, not papered over.
+  std::uint64_t expected_index = 0;
+  bool order_broken = false;
+  auto on_angle = [&](const AngleOutput& a) {
+    if (a.index != expected_index) order_broken = true;
+    ++expected_index;
+    sum.count(a);
+    append_angle_row(out.buffer(), a);
+    out.row_done();
+  };
+  auto on_params = [&](const ParamsUpdate& u) {
+    sum.count(u);
+    if (want_params && params_row_wanted(u)) {
+      append_params_row(params_out.buffer(), u);
+      params_out.row_done();
+    }
+  };
+
+  const Clock::time_point t_est = Clock::now();
+  Progress progress(samples.size(), opt.progress, opt.quiet);
+  Pipeline pipeline(params, on_angle, on_params);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    pipeline.push(samples[i]);
+    progress.update(i + 1);
+  }
+  pipeline.finish();
+  progress.done();
+  sum.estimate_s = seconds_since(t_est);
+
+  if (order_broken || sum.rows != samples.size())
+    return fail(kExitFailure, "internal error: the pipeline produced " + std::to_string(sum.rows) +
+                                  " rows (out of order: " + (order_broken ? "yes" : "no") +
+                                  ") for " + std::to_string(samples.size()) + " input rows");
+  if (!out.commit(error)) return fail(kExitFailure, error);
+  if (want_params && !params_out.commit(error)) return fail(kExitFailure, error);
+  sum.total_s = seconds_since(t_start);
+  if (!opt.quiet) std::fprintf(stderr, "%s\n", sum.line(out.path()).c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    return fail(kExitFailure, std::string("internal error: ") + e.what());
+  } catch (...) {
+    return fail(kExitFailure, "internal error (unknown exception)");
+  }
+}

@@ -1,0 +1,135 @@
+#include "offline_options.hpp"
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <iostream>
+
+#include "zero_spec.hpp"
+
+namespace jointflow::offline {
+
+int parse_command_line(int argc, char** argv, OfflineOptions& opt) {
+  CLI::App app{
+      "jointflow-offline: estimate a hinge joint angle from two IMUs (thigh T, shank S) in an\n"
+      "interchange CSV, running the online pipeline sample by sample exactly as the services do.\n"
+      "\n"
+      "Output CSV (one row per input row): t,angle_deg,angle_gyro_deg,angle_acc_deg,params_version,"
+      "status\n"
+      "Numbers as %.17g, 'nan' while initialising. Exit codes: 0 ok, 1 runtime failure, "
+      "2 usage error or bad input.",
+      "jointflow-offline"};
+  app.add_option("INPUT", opt.input, "Interchange CSV (t, gyr_t_*, acc_t_*, gyr_s_*, acc_s_*, "
+                                     "optional ref_deg)")
+      ->required();
+  app.add_option("-o,--output", opt.output, "Angle CSV to write (default: stdout)");
+  app.add_option("--params-out", opt.params_out,
+                 "Also write one row per scheduled window plus slip refits to this CSV");
+  app.add_option("--gyro-unit", opt.gyro_unit, "Gyroscope unit in INPUT")
+      ->check(CLI::IsMember({"rad/s", "deg/s"}))
+      ->capture_default_str();
+  app.add_option("--acc-unit", opt.acc_unit, "Accelerometer unit in INPUT")
+      ->check(CLI::IsMember({"m/s2", "g"}))
+      ->capture_default_str();
+  app.add_option("--window", opt.window, "Samples per fitting window s_w (>= 10)")
+      ->capture_default_str();
+  app.add_option("--order", opt.order, "EKF iterations per window (>= 1)")->capture_default_str();
+  app.add_option("--hop", opt.hop, "Samples between scheduled fits (0 = window)")
+      ->capture_default_str();
+  app.add_option("--zero-at", opt.zero_at,
+                 "T0:T1[=DEG] the joint is at DEG degrees (default 0) between T0 and T1 s; "
+                 "makes the angle absolute");
+  app.add_option("--flexion-sign", opt.flexion_sign,
+                 "Sign convention: auto (flexion positive), +1 or -1 to force it")
+      ->capture_default_str();
+  app.add_flag("--no-repair", opt.no_repair,
+               "Treat any empty/NaN/Inf sensor value as an error instead of repairing it");
+  app.add_flag("--no-unit-check", opt.no_unit_check,
+               "Skip the checks that reject magnitudes contradicting --gyro-unit/--acc-unit");
+  app.add_option("--max-warnings", opt.max_warnings,
+                 "Reader warnings to print (0 = all); the rest are counted")
+      ->capture_default_str();
+  app.add_flag("--progress", opt.progress, "Report progress on stderr every 10%");
+  app.add_flag("-q,--quiet", opt.quiet, "No warnings, progress or summary on stderr");
+  app.set_version_flag("--version", "jointflow-offline 0.1.0");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "jointflow-offline: error: " << e.what() << "\n"
+              << "Run with --help for usage.\n";
+    return kExitUsage;
+  }
+  return -1;
+}
+
+bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvReadOptions& read,
+                  std::string& error) {
+  if (!io::parse_gyro_unit(opt.gyro_unit, read.gyro_unit)) {
+    error = "--gyro-unit must be rad/s or deg/s (got '" + opt.gyro_unit + "')";
+    return false;
+  }
+  if (!io::parse_acc_unit(opt.acc_unit, read.acc_unit)) {
+    error = "--acc-unit must be m/s2 or g (got '" + opt.acc_unit + "')";
+    return false;
+  }
+  read.repair = !opt.no_repair;
+  read.check_units = !opt.no_unit_check;
+  if (opt.window < 10) {
+    error = "--window must be >= 10 samples (got " + std::to_string(opt.window) +
+            "; the paper uses 500, below 100 the fit is poor)";
+    return false;
+  }
+  if (opt.order < 1) {
+    error = "--order must be >= 1 (got " + std::to_string(opt.order) + ")";
+    return false;
+  }
+  if (opt.hop < 0) {
+    error = "--hop must be >= 0 (got " + std::to_string(opt.hop) + "; 0 means one window)";
+    return false;
+  }
+  if (opt.max_warnings < 0) {
+    error = "--max-warnings must be >= 0 (got " + std::to_string(opt.max_warnings) + ")";
+    return false;
+  }
+  FitterParams& f = pipeline.fitter;
+  f.window = opt.window;
+  f.order = opt.order;
+  f.hop = opt.hop;
+  if (opt.flexion_sign == "auto") f.flexion_sign = 0;
+  else if (opt.flexion_sign == "+1" || opt.flexion_sign == "1") f.flexion_sign = 1;
+  else if (opt.flexion_sign == "-1") f.flexion_sign = -1;
+  else {
+    error = "--flexion-sign must be auto, +1 or -1 (got '" + opt.flexion_sign + "')";
+    return false;
+  }
+  if (!opt.zero_at.empty()) {
+    ZeroReference z;
+    if (!parse_zero_spec(opt.zero_at, z, error)) return false;
+    f.zero = z;
+    pipeline.fusion.zero = z;
+  }
+  // The fusion keeps a history for slip re-anchoring and the zero reference that must cover a
+  // window; only grown when needed so default runs match the services' default configuration.
+  pipeline.fusion.history = std::max(pipeline.fusion.history, opt.window);
+  // Whatever the estimator itself refuses, with its own explanation.
+  if (Status s = validate(f); !s) {
+    error = "invalid parameters: " + s.message();
+    return false;
+  }
+  if (!opt.output.empty() && opt.output == opt.input) {
+    error = "-o/--output is the input file; refusing to overwrite the recording";
+    return false;
+  }
+  if (!opt.params_out.empty() && (opt.params_out == opt.input || opt.params_out == opt.output)) {
+    error = "--params-out must differ from INPUT and --output";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace jointflow::offline

@@ -1,0 +1,45 @@
+#pragma once
+// Command-line options of jointflow-offline and their translation into the estimator's
+// parameter structs. All checks that can be made before reading the input are made here, so a
+// mistyped option fails in milliseconds rather than after a long run.
+#include <string>
+
+#include "jointflow/io/interchange_csv.hpp"
+#include "jointflow/pipeline.hpp"
+
+namespace jointflow::offline {
+
+// Exit codes: 0 success, 1 runtime failure (cannot write output, internal error),
+// 2 usage error or bad input file.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitUsage = 2;
+
+struct OfflineOptions {
+  std::string input;
+  std::string output;      // empty: stdout
+  std::string params_out;  // empty: none
+  std::string gyro_unit = "rad/s";
+  std::string acc_unit = "m/s2";
+  int window = 500;
+  int order = 6;
+  int hop = 0;
+  std::string zero_at;             // empty: no zero reference
+  std::string flexion_sign = "auto";
+  bool no_repair = false;
+  bool no_unit_check = false;
+  bool quiet = false;
+  bool progress = false;
+  int max_warnings = 20;           // reader warnings printed; 0 = all
+};
+
+// Parses argv. Returns -1 when the program should go on, otherwise the exit code (0 after
+// --help / --version, kExitUsage after a parse error, whose message is already on stderr).
+int parse_command_line(int argc, char** argv, OfflineOptions& opt);
+
+// Validates option values and fills the estimator and reader parameters. On failure returns
+// false with a message naming the option.
+bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvReadOptions& read,
+                  std::string& error);
+
+}  // namespace jointflow::offline

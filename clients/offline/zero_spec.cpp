@@ -1,0 +1,61 @@
+#include "zero_spec.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <string_view>
+
+namespace jointflow::offline {
+
+namespace {
+
+bool parse_number(std::string_view s, double& v) {
+  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
+  if (s.size() > 1 && s.front() == '+') s.remove_prefix(1);
+  if (s.empty()) return false;
+  const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+  return res.ec == std::errc() && res.ptr == s.data() + s.size() && std::isfinite(v);
+}
+
+}  // namespace
+
+bool parse_zero_spec(const std::string& text, ZeroReference& out, std::string& error) {
+  const std::string form = " (expected T0:T1 or T0:T1=DEG, times in s, e.g. 0.5:2.5=10)";
+  std::string_view s = text;
+  std::string_view deg_part;
+  if (const std::size_t eq = s.find('='); eq != std::string_view::npos) {
+    deg_part = s.substr(eq + 1);
+    s = s.substr(0, eq);
+    if (deg_part.empty()) {
+      error = "--zero-at '" + text + "': missing DEG after '='" + form;
+      return false;
+    }
+  }
+  const std::size_t colon = s.find(':');
+  if (colon == std::string_view::npos) {
+    error = "--zero-at '" + text + "': missing ':' between T0 and T1" + form;
+    return false;
+  }
+  ZeroReference z;
+  z.enabled = true;
+  if (!parse_number(s.substr(0, colon), z.t0)) {
+    error = "--zero-at '" + text + "': T0 is not a finite number" + form;
+    return false;
+  }
+  if (!parse_number(s.substr(colon + 1), z.t1)) {
+    error = "--zero-at '" + text + "': T1 is not a finite number" + form;
+    return false;
+  }
+  if (!deg_part.empty() && !parse_number(deg_part, z.angle_deg)) {
+    error = "--zero-at '" + text + "': DEG is not a finite number" + form;
+    return false;
+  }
+  if (!(z.t0 < z.t1)) {
+    error = "--zero-at '" + text + "': T0 must be less than T1";
+    return false;
+  }
+  out = z;
+  return true;
+}
+
+}  // namespace jointflow::offline
