@@ -72,6 +72,12 @@ int run(int argc, char** argv) {
     return fail(kExitUsage, buf);
   }
 
+  if (!opt.quiet && samples.size() < static_cast<std::size_t>(params.fitter.window))
+    std::fprintf(stderr,
+                 "jointflow-offline: warning: the recording has %zu rows, fewer than --window %d: "
+                 "no window will be fitted and every angle will be nan\n",
+                 samples.size(), params.fitter.window);
+
   CsvOutput out;
   if (!out.open(opt.output, error)) return fail(kExitFailure, error);
   CsvOutput params_out;

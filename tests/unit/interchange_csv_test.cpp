@@ -280,6 +280,16 @@ TEST_F(CsvTest, MissingColumnsAreAllListed) {
   EXPECT_MSG_HAS(r.status(), "missing required column(s): t, acc_s_y");
 }
 
+TEST_F(CsvTest, HeaderlessFileGetsAHint) {
+  Table t = make_table(20);
+  t.header = t.rows[0];
+  auto r = read_interchange_csv(write_table(t));
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.status().code(), StatusCode::ParseError);
+  EXPECT_MSG_HAS(r.status(), ":1:");
+  EXPECT_MSG_HAS(r.status(), "is the header missing?");
+}
+
 TEST_F(CsvTest, DuplicateColumn) {
   Table t = make_table(20);
   t.header[t.col("ref_deg")] = "gyr_t_x";
