@@ -163,4 +163,27 @@ TEST(SimKinematics, StandingStillMeasuresGravityOnly) {
     EXPECT_NEAR(s.acc_s.norm(), 9.81, 1e-9);
     EXPECT_NEAR(r.angle_deg[k], SimParams{}.knee_standing_deg, 1e-9);
   }
+  // The norm test above is blind to the sign of gravity: the specific force of a sensor at rest
+  // must point UP in the world (the accelerometer reads +9.81 along world z).
+  const KneeModel m(rigid_params());
+  for (const std::size_t k : {0u, 100u, 300u}) {
+    const KinematicState st = m.evaluate(r.samples[k].t);
+    EXPECT_LT((st.r_sensor_t.v * r.samples[k].acc_t - Vec3(0, 0, 9.81)).norm(), 1e-9);
+    EXPECT_LT((st.r_sensor_s.v * r.samples[k].acc_s - Vec3(0, 0, 9.81)).norm(), 1e-9);
+  }
+}
+
+// While walking, the specific force rotated to the world is the sensor's acceleration minus
+// gravity, with the acceleration from a finite difference of the analytic velocity.
+TEST(SimKinematics, SpecificForceIsAccelerationMinusGravity) {
+  const SimResult r = run(rigid_params());
+  const KneeModel m(rigid_params());
+  const double h = 1e-5;
+  for (std::size_t k = 600; k < r.samples.size(); k += 97) {
+    const double t = r.samples[k].t;
+    const KinematicState st = m.evaluate(t), a = m.evaluate(t - h), b = m.evaluate(t + h);
+    const Vec3 acc_fd = (b.p_sensor_s.d - a.p_sensor_s.d) / (2 * h);
+    const Vec3 f_world = st.r_sensor_s.v * r.samples[k].acc_s;
+    EXPECT_LT((f_world - (acc_fd - Vec3(0, 0, -9.81))).norm(), 1e-4) << t;
+  }
 }
