@@ -7,9 +7,11 @@ class ComplementaryFilter {
  public:
   ComplementaryFilter(double q = 5e-6, double r = 0.2, double p0 = 1.0) : q_(q), r_(r), p_(p0) {}
   // One predict/correct step with measurement z = alpha_acc - alpha_gyro. Returns the estimate.
-  double update(double z) {
+  double update(double z) { return update(z, r_); }
+  // Same, with the measurement noise of this step.
+  double update(double z, double r) {
     p_ += q_;                       // predict (x stays)
-    const double k = p_ / (p_ + r_);
+    const double k = p_ / (p_ + r);
     x_ += k * (z - x_);
     p_ = (1.0 - k) * p_;
     return x_;

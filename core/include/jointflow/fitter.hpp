@@ -15,6 +15,8 @@
 #include "jointflow/params_update.hpp"
 #include "jointflow/sample_window.hpp"
 #include "jointflow/types.hpp"
+#include "jointflow/window_fit.hpp"
+#include "jointflow/status.hpp"
 
 namespace jointflow {
 
@@ -35,9 +37,22 @@ struct FitterParams {
   double ekf_p0 = 1.0;      // P0 = p0 I (paper: 1)
 
   // --- Robustness (not in the paper; see METHOD-NOTES.md) ---
+  // Start each window's filter from the previous window's posterior covariance instead of P0.
+  // The paper resets to P0 = I; then a window whose motion leaves a direction of j or o
+  // unobservable lets that direction wander freely (seen on the OpenAXES robot data, where j_S
+  // drifted by 70 deg over 40 s). Carrying the covariance keeps the information of earlier windows,
+  // and Q (added each iteration) still lets the parameters follow slow changes.
+  bool carry_covariance = true;
+  // A refit replaces the parameters only if it lowers the window's RMS e_j by at least this
+  // fraction against the parameters in use. Where the cost is flat (weak excitation, e.g. a robot
+  // moving mostly about parallel axes) the minimiser otherwise wanders along the valley and moves
+  // the angle's zero; where parameters really changed, the old ones fit much worse. 0 = always.
+  double min_rel_improvement = 0.1;
+  double axial_weight = 0.1;     // rad/s per m/s^2, see EkfConfig::axial_weight (0 = paper)
   int check_every = 25;          // samples between slip checks (boundary grid); must divide hop
-  double min_gyro_rms = 0.2;     // rad/s, each sensor, below which a window is "standing still"
-  double min_axis_info = 0.02;   // (rad/s)^2, smallest eigenvalue of H^T H / N for j (excitation)
+  double min_gyro_rms = 0.05;    // rad/s, each sensor, below which a window is "standing still"
+  double min_axis_info = 1e-5;   // (rad/s)^2, smallest eigenvalue of H^T H / N for j: a first fit
+                                 // or slip refit below it is not informative (one-axis motion)
   double max_rel_cost_j = 0.35;  // accept a j fit only if RMS(e_j) / RMS(|g|) is below this
   double min_pos_info = 1e-3;    // smallest non-flat eigenvalue of H^T H / N for o, else o is held
   double max_offset = 1.0;       // m, |o_i| bound (paper: o in [-1, 1])
@@ -56,6 +71,9 @@ struct FitterParams {
   int effective_min_refit() const { return slip_min_refit > 0 ? slip_min_refit : window / 3; }
 };
 
+// Checks a parameter set; the CLIs and the config loader report its message.
+Status validate(const FitterParams& p);
+
 class ParameterFitter {
  public:
   explicit ParameterFitter(const FitterParams& params);
@@ -67,29 +85,37 @@ class ParameterFitter {
   std::vector<ParamsUpdate> finish();
 
   const FitterParams& params() const { return p_; }
-  std::uint64_t samples_pushed() const { return window_.size_total(); }
+  std::uint64_t samples_pushed() const { return pushed_; }
 
  private:
+  std::optional<ParamsUpdate> on_sample(const DerivedSample& d);
   ParamsUpdate process_boundary(std::uint64_t b);
-  ParamsUpdate scheduled_window(std::uint64_t b, ParamsUpdate u);
-  bool check_for_slip(std::uint64_t b);
-  ParamsUpdate slip_refit(std::uint64_t b, ParamsUpdate u);
-  bool fit_range(std::uint64_t first, std::uint64_t last, bool first_fit, ParamsUpdate& u);
+  void monitor_slip(std::uint64_t b);
+  enum class FitMode { First, Regular, Slip };
+  // Fits [first, last]; fills u and returns true when the fit was accepted and installed.
+  bool fit_range(std::uint64_t first, std::uint64_t last, FitMode mode, ParamsUpdate& u);
+  SampleSpan span(std::uint64_t first, std::uint64_t last) const;
+  double zero_interval_mean(const JointParams& p) const;
 
   FitterParams p_;
+  DerivativeDelayLine delay_;
   SampleWindow window_;
-  std::uint64_t next_boundary_ = 0;  // index of the next boundary to process
+  std::vector<DerivedSample> zero_samples_;  // samples inside the zero-reference interval
+  std::uint64_t pushed_ = 0;
   std::uint64_t window_count_ = 0;
   std::uint64_t version_ = 0;
   bool has_params_ = false;
   JointParams current_;
-  double baseline_cost_j_ = 0.0;     // RMS e_j of the last accepted fit
-  int global_sign_ = 0;              // settled flexion sign convention (+1 / -1), 0 = not yet
+  Eigen::Matrix4d cov_j_ = Eigen::Matrix4d::Identity();            // posterior of Psi_j
+  Eigen::Matrix<double, 6, 6> cov_o_ = Eigen::Matrix<double, 6, 6>::Identity();  // of Psi_o
+  FitStatus last_status_ = FitStatus::Initialising;
+  double baseline_cost_j_ = 0.0;     // RMS e_j of the last accepted fit, rad/s
   // Slip state
-  int elevated_run_ = 0;
-  std::int64_t elevated_first_ = -1;  // first sample of the first elevated block of the run
-  std::int64_t slip_start_ = -1;      // detected slip start, awaiting enough data for a refit
-  std::int64_t post_slip_first_ = -1; // first sample usable after the last slip (for windows)
+  int elevated_run_ = 0;              // consecutive check blocks with an elevated e_j
+  std::int64_t elevated_first_ = -1;  // first sample of the run's first block
+  std::int64_t slip_start_ = -1;      // detected slip start, awaiting enough post-slip data
+  std::int64_t slip_fit_first_ = -1;  // first sample the slip refit may use
+  std::int64_t post_slip_first_ = -1; // windows never reach back before this sample
   std::uint64_t last_refit_len_ = 0;  // length of the last post-slip refit (growing schedule)
 };
 

@@ -24,6 +24,9 @@ struct FusionParams {
   double ckf_q = 5e-6;   // rad^2, process noise of the angle error (paper: 5e-6)
   double ckf_r = 0.2;    // rad^2, accelerometer-angle noise (paper: 0.2)
   double ckf_p0 = 1.0;   // initial error variance (paper: 1)
+  // R is scaled by (9.81 / m)^2 where m is the smaller in-plane joint-centre acceleration (m/s^2),
+  // floored at this value; the paper's fixed R is the case m = 1 g.
+  double min_in_plane_acc = 0.5;  // m/s^2
   ZeroReference zero;    // optional neutral pose making the output absolute
   int history = 2048;    // samples kept for slip re-anchoring and the zero reference (>= window)
 };
@@ -54,6 +57,8 @@ class AngleFusion {
 
   std::optional<AngleOutput> push(const ImuPairSample& s);
   std::vector<AngleOutput> finish();
+  // End of stream, one sample at a time, so a caller can adopt updates between the last outputs.
+  std::optional<AngleOutput> finish_next();
   // Install the update of the boundary that ended at the last sample output.
   void adopt(const ParamsUpdate& u);
   void mark_stale(bool stale) { stale_ = stale; }
@@ -62,7 +67,8 @@ class AngleFusion {
  private:
   AngleOutput process(const DerivedSample& d);
   double accel_angle(const DerivedSample& d) const;  // raw signed angle in the current basis
-  void reanchor_after_slip(std::int64_t slip_sample);
+  double accel_angle_with_magnitude(const DerivedSample& d, double* in_plane) const;
+  void reanchor_after_slip(std::int64_t slip_sample, std::uint64_t fit_first);
   void try_settle_zero(double t_now);
 
   FusionParams p_;
@@ -86,6 +92,9 @@ class AngleFusion {
   double zero_offset_ = 0.0;    // rad
   std::uint64_t last_index_ = 0;
   bool any_output_ = false;
+  std::vector<DerivedSample> pending_tail_;  // finish_next() state
+  std::size_t tail_pos_ = 0;
+  bool tail_taken_ = false;
 };
 
 }  // namespace jointflow

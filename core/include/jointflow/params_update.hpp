@@ -38,6 +38,7 @@ struct ParamsUpdate {
   double t_end = 0.0;
   double cost_j = 0.0;                // RMS of e_j over the fitted samples, rad/s
   double cost_o = 0.0;                // RMS of e_o over the fitted samples, m/s^2
+  double axis_info = 0.0;             // (rad/s)^2, smallest eigenvalue of H^T H / N (excitation)
   // When status == SlipRefit: first sample believed to be after the slip began. The fusion
   // re-integrates from there with the new parameters so the angle keeps its pre-slip zero.
   std::int64_t slip_sample = -1;

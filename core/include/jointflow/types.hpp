@@ -1,6 +1,7 @@
 #pragma once
 // Plain data shared by every part of the estimator. SI units throughout.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 
 namespace jointflow {

@@ -1,0 +1,30 @@
+#pragma once
+// Accelerometer joint angle (eqs. 4-6, signed): both joint-centre accelerations projected onto
+// their joint planes, and the signed angle from u_T to u_S. Its rate equals g_T.j_T - g_S.j_S
+// when the joint-centre acceleration is fixed in the world, matching the gyroscope angle (eq. 1).
+#include <vector>
+
+#include "jointflow/gyro_derivative.hpp"
+#include "jointflow/plane_basis.hpp"
+#include "jointflow/types.hpp"
+#include "jointflow/window_fit.hpp"
+
+namespace jointflow {
+
+// Raw signed angle in (-pi, pi], rad.
+double accel_angle(const DerivedSample& d, const JointParams& p, const PlaneBasis& b_t,
+                   const PlaneBasis& b_s);
+// g_T.j_T - g_S.j_S, rad/s.
+inline double relative_rate(const ImuPairSample& s, const JointParams& p) {
+  return s.gyr_t.dot(p.j_t) - s.gyr_s.dot(p.j_s);
+}
+
+// Gyro angle (trapezoid rule, starting at 0) and unwrapped accelerometer angle over a span.
+struct AngleSeries {
+  std::vector<double> gyro;  // rad
+  std::vector<double> acc;   // rad, unwrapped
+};
+AngleSeries angle_series(const SampleSpan& w, const JointParams& p, const PlaneBasis& b_t,
+                         const PlaneBasis& b_s);
+
+}  // namespace jointflow

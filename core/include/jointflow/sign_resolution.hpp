@@ -1,0 +1,37 @@
+#pragma once
+// Sign conventions of the joint axes (METHOD-NOTES trap 2).
+// e_j is blind to j_T -> -j_T and j_S -> -j_S separately. The *relative* sign decides whether the
+// gyro angle is the joint angle or a sum of segment rotations, so it is resolved from the data.
+// The *global* sign (flipping both) only mirrors the angle; it is a convention: flexion positive.
+#include "jointflow/types.hpp"
+#include "jointflow/window_fit.hpp"
+
+namespace jointflow {
+
+struct RelativeSignEvidence {
+  double consistency_plus = 0.0;   // circular variance of (acc - gyro) angle with j_S as given
+  double consistency_minus = 0.0;  // ... with j_S negated
+  double axial_plus = 0.0;         // mean (a~_T.j_T - a~_S.j_S)^2 / mean(a~_T.j_T^2 + a~_S.j_S^2)
+  double axial_minus = 0.0;        // ... with j_S negated
+  int sign = +1;                   // +1 keep j_S, -1 negate it
+};
+
+// Two independent pieces of evidence, combined as a sum of log-ratios:
+//  - with the right sign, the accelerometer angle moves with the integrated gyro rate; with the
+//    wrong one they differ by twice the direction of the joint-centre acceleration in the plane;
+//  - the component of the joint-centre acceleration along the axis is the same physical quantity
+//    in both frames (Olsson et al. 2020): a~_T.j_T = a~_S.j_S.
+RelativeSignEvidence resolve_relative_sign(const SampleSpan& w, const JointParams& p);
+
+// Flexion-positive heuristic for the global sign, from the accelerometer angle over the window:
+// with a neutral-pose angle known (zero reference), flexion is the direction the joint moves away
+// from it; otherwise a knee's angle distribution has its long tail on the flexion side (positive
+// skewness). Returns +1 to keep the axes, -1 to flip both.
+// `zero_mean` is the mean accelerometer angle over the zero-reference interval, or NaN.
+int flexion_sign_heuristic(const SampleSpan& w, const JointParams& p, double zero_mean);
+
+// Deterministic geometric convention used when the sign is forced (+1/-1): j_T's component of
+// largest magnitude is positive. Returns +1 or -1, the factor to apply to both axes.
+int canonical_axis_sign(const Vec3& j_t);
+
+}  // namespace jointflow

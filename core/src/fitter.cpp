@@ -1,0 +1,333 @@
+#include "jointflow/fitter.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "jointflow/accel_angle.hpp"
+#include "jointflow/sign_resolution.hpp"
+
+namespace jointflow {
+
+Status validate(const FitterParams& p) {
+  if (p.window < 10) return Status::invalid("window must be >= 10 samples (got " + std::to_string(p.window) + ")");
+  if (p.order < 1) return Status::invalid("order must be >= 1 (got " + std::to_string(p.order) + ")");
+  if (p.hop < 0) return Status::invalid("hop must be >= 0 (got " + std::to_string(p.hop) + ")");
+  if (p.hop > p.window * 100) return Status::invalid("hop is more than 100 windows");
+  if (p.check_every < 1) return Status::invalid("check_every must be >= 1");
+  if (!(p.ekf_q > 0 && p.ekf_r > 0 && p.ekf_p0 > 0)) return Status::invalid("EKF q, r, p0 must be > 0");
+  if (p.flexion_sign < -1 || p.flexion_sign > 1) return Status::invalid("flexion_sign must be -1, 0 or +1");
+  if (p.zero.enabled && !(p.zero.t1 > p.zero.t0)) return Status::invalid("zero reference needs t0 < t1");
+  return Status::ok();
+}
+
+namespace {
+FitterParams sanitised(FitterParams p) {
+  // The boundary grid must contain every window boundary: check_every has to divide hop.
+  p.check_every = std::gcd(std::max(1, p.check_every), p.effective_hop());
+  return p;
+}
+EkfConfig ekf_config(const FitterParams& p) { return {p.axial_weight, p.order, p.ekf_q, p.ekf_r, p.ekf_p0}; }
+bool finite(const JointParams& p) {
+  return p.j_t.allFinite() && p.j_s.allFinite() && p.o_t.allFinite() && p.o_s.allFinite();
+}
+}  // namespace
+
+ParameterFitter::ParameterFitter(const FitterParams& params)
+    : p_(sanitised(params)),
+      window_(static_cast<std::size_t>(p_.window + 4 * p_.check_every + 16)) {}
+
+std::optional<ParamsUpdate> ParameterFitter::push(const ImuPairSample& s) {
+  ++pushed_;
+  const std::optional<DerivedSample> d = delay_.push(s);
+  if (!d) return std::nullopt;
+  return on_sample(*d);
+}
+
+std::vector<ParamsUpdate> ParameterFitter::finish() {
+  std::vector<ParamsUpdate> out;
+  for (const DerivedSample& d : delay_.finish())
+    if (auto u = on_sample(d)) out.push_back(*u);
+  return out;
+}
+
+std::optional<ParamsUpdate> ParameterFitter::on_sample(const DerivedSample& d) {
+  window_.append(d);
+  if (p_.zero.enabled && d.s.t >= p_.zero.t0 && d.s.t <= p_.zero.t1 && zero_samples_.size() < 20000)
+    zero_samples_.push_back(d);
+  if ((d.index + 1) % static_cast<std::uint64_t>(p_.check_every) != 0) return std::nullopt;
+  return process_boundary(d.index);
+}
+
+SampleSpan ParameterFitter::span(std::uint64_t first, std::uint64_t last) const {
+  SampleSpan w;
+  first = std::max(first, window_.first_available());
+  if (last < first) return w;
+  w.reserve(last - first + 1);
+  for (std::uint64_t k = first; k <= last; ++k) w.push_back(&window_.at(k));
+  return w;
+}
+
+double ParameterFitter::zero_interval_mean(const JointParams& p) const {
+  if (zero_samples_.empty()) return std::numeric_limits<double>::quiet_NaN();
+  SampleSpan w;
+  for (const DerivedSample& d : zero_samples_) w.push_back(&d);
+  const AngleSeries a = angle_series(w, p, PlaneBasis::initial(p.j_t), PlaneBasis::initial(p.j_s));
+  return std::accumulate(a.acc.begin(), a.acc.end(), 0.0) / static_cast<double>(a.acc.size());
+}
+
+ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
+  const std::uint64_t ce = static_cast<std::uint64_t>(p_.check_every);
+  const std::uint64_t hop = static_cast<std::uint64_t>(p_.effective_hop());
+  const std::uint64_t window = static_cast<std::uint64_t>(p_.window);
+  const bool is_window = (b + 1) % hop == 0;
+  if (is_window) ++window_count_;
+
+  ParamsUpdate u;
+  u.boundary_index = (b + 1) / ce - 1;
+  u.boundary_sample = b;
+  u.window_index = window_count_ > 0 ? window_count_ - 1 : 0;
+  u.kind = is_window ? BoundaryKind::Window : BoundaryKind::Check;
+  auto fill_current = [&] {
+    u.has_params = has_params_;
+    u.params = current_;
+    u.version = version_;
+    u.status = last_status_;
+  };
+  fill_current();
+
+  if (has_params_ && p_.slip_detection) monitor_slip(b);
+
+  // 1. A detected slip: refit on post-slip data as soon as there is enough of it.
+  if (slip_start_ >= 0) {
+    const std::uint64_t first = static_cast<std::uint64_t>(slip_fit_first_);
+    const std::uint64_t len = b >= first ? b - first + 1 : 0;
+    if (len >= static_cast<std::uint64_t>(p_.effective_min_refit())) {
+      const SampleSpan w = span(first, b);
+      const double old_rms = axis_rms(w, current_.j_t, current_.j_s);
+      ParamsUpdate trial = u;
+      const JointParams before = current_;
+      const std::uint64_t before_version = version_;
+      const double before_baseline = baseline_cost_j_;
+      if (fit_range(first, b, FitMode::Slip, trial)) {
+        if (trial.cost_j < 0.5 * old_rms) {
+          trial.status = FitStatus::SlipRefit;
+          trial.slip_sample = slip_start_;
+          last_status_ = FitStatus::SlipRefit;
+          post_slip_first_ = slip_fit_first_;
+          last_refit_len_ = len;
+          slip_start_ = -1;
+          elevated_run_ = 0;
+          return trial;
+        }
+        // Not better than the old parameters: it was no slip. Undo.
+        current_ = before;
+        version_ = before_version;
+        baseline_cost_j_ = before_baseline;
+        slip_start_ = -1;
+        elevated_run_ = 0;
+      } else if (len >= window) {
+        slip_start_ = -1;  // never found usable post-slip data: give up on this detection
+        elevated_run_ = 0;
+      }
+      fill_current();
+    }
+  }
+
+  // 2. After a slip refit, refit on the growing post-slip data (doubling) until a full window.
+  if (!is_window && slip_start_ < 0 && post_slip_first_ >= 0 && last_refit_len_ > 0) {
+    const std::uint64_t first = static_cast<std::uint64_t>(post_slip_first_);
+    const std::uint64_t len = b - first + 1;
+    if (len >= window) {
+      last_refit_len_ = 0;
+    } else if (len >= 2 * last_refit_len_) {
+      ParamsUpdate trial = u;
+      if (fit_range(first, b, FitMode::Regular, trial)) {
+        trial.status = FitStatus::SlipRefit;
+        last_status_ = FitStatus::SlipRefit;
+        last_refit_len_ = len;
+        return trial;
+      }
+    }
+  }
+
+  if (!is_window) return u;
+
+  // 3. The scheduled window: the last s_w samples (never reaching back before a slip).
+  std::uint64_t first = b + 1 >= window ? b + 1 - window : 0;
+  if (post_slip_first_ >= 0) first = std::max(first, static_cast<std::uint64_t>(post_slip_first_));
+  if (slip_start_ >= 0) {
+    u.status = has_params_ ? FitStatus::Held : FitStatus::Initialising;
+    u.note = "slip suspected: waiting for post-slip data";
+    last_status_ = u.status;
+    return u;
+  }
+  const FitMode mode = has_params_ ? FitMode::Regular : FitMode::First;
+  u.status = has_params_ ? FitStatus::Held : FitStatus::Initialising;  // unless the fit says so
+  fit_range(first, b, mode, u);
+  last_status_ = u.status;
+  return u;
+}
+
+void ParameterFitter::monitor_slip(std::uint64_t b) {
+  const std::uint64_t ce = static_cast<std::uint64_t>(p_.check_every);
+  const std::uint64_t first = b + 1 - ce;
+  const SampleSpan w = span(first, b);
+  double rt = 0.0, rs = 0.0;
+  gyro_rms(w, &rt, &rs);
+  if (std::min(rt, rs) < p_.min_gyro_rms) return;  // too little motion to tell either way
+  const double rms = axis_rms(w, current_.j_t, current_.j_s);
+  const bool elevated = rms > std::max(p_.slip_ratio * baseline_cost_j_, p_.slip_floor);
+  if (!elevated) {
+    elevated_run_ = 0;
+    return;
+  }
+  if (elevated_run_ == 0) elevated_first_ = static_cast<std::int64_t>(first);
+  ++elevated_run_;
+  if (elevated_run_ >= p_.slip_blocks && slip_start_ < 0) {
+    slip_start_ = elevated_first_;
+    // Skip the first elevated block: it holds the slip motion itself.
+    slip_fit_first_ = elevated_first_ + static_cast<std::int64_t>(ce);
+  }
+}
+
+bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode mode,
+                                ParamsUpdate& u) {
+  const SampleSpan w = span(first, last);
+  if (w.empty()) {
+    u.note = "no samples";
+    return false;
+  }
+  u.fit_first_sample = w.front()->index;
+  u.fit_last_sample = w.back()->index;
+  u.t_begin = w.front()->s.t;
+  u.t_end = w.back()->s.t;
+  if (has_params_) u.cost_j = axis_rms(w, current_.j_t, current_.j_s);
+  double rt = 0.0, rs = 0.0;
+  gyro_rms(w, &rt, &rs);
+  if (std::min(rt, rs) < p_.min_gyro_rms) {
+    u.note = "low excitation: a sensor is nearly still";
+    return false;
+  }
+  const EkfConfig c = ekf_config(p_);
+  AxisFit af;
+  if (mode == FitMode::First) {
+    af = fit_axes_multistart(w, p_.multistart_grid, c);
+  } else {
+    const bool regular = mode == FitMode::Regular;
+    af = fit_axes(w, current_.j_t, current_.j_s, c,
+                  p_.carry_covariance && regular ? &cov_j_ : nullptr, regular ? &current_.o_t : nullptr,
+                  regular ? &current_.o_s : nullptr);
+    if (mode == FitMode::Slip && af.rms > p_.max_rel_cost_j * af.rms_gyro)
+      af = fit_axes_multistart(w, p_.multistart_grid, c);
+  }
+  u.axis_info = af.min_info;
+  if (!af.j_t.allFinite() || !af.j_s.allFinite()) {
+    u.note = "axis fit diverged";
+    return false;
+  }
+  if (af.rms > p_.max_rel_cost_j * af.rms_gyro) {
+    u.note = "axis fit rejected: residual too large for a hinge";
+    return false;
+  }
+
+  if (mode == FitMode::Regular && p_.min_rel_improvement > 0.0 &&
+      af.rms > (1.0 - p_.min_rel_improvement) * u.cost_j) {
+    // The parameters in use explain this window about as well as its own minimiser: keep them.
+    u.status = FitStatus::Fitted;
+    u.note = "confirmed: refit would lower RMS e_j by only " +
+             std::to_string(static_cast<int>(100.0 * (1.0 - af.rms / std::max(u.cost_j, 1e-12)))) + "%";
+    return false;
+  }
+  JointParams np;
+  np.j_t = af.j_t;
+  np.j_s = af.j_s;
+  const Vec3 o_t0 = has_params_ ? current_.o_t : Vec3::Zero();
+  const Vec3 o_s0 = has_params_ ? current_.o_s : Vec3::Zero();
+
+  if (mode == FitMode::Regular) {
+    // Continuity: e_j cannot tell j from -j; keep each axis on the side of the previous one.
+    if (np.j_t.dot(current_.j_t) < 0.0) np.j_t = -np.j_t;
+    if (np.j_s.dot(current_.j_s) < 0.0) np.j_s = -np.j_s;
+  } else {
+    // Relative sign from the data (needs positions for the joint-centre accelerations).
+    const PositionFit prelim = fit_positions(w, o_t0, o_s0, np.j_t, np.j_s, c);
+    np.o_t = prelim.o_t;
+    np.o_s = prelim.o_s;
+    if (resolve_relative_sign(w, np).sign < 0) np.j_s = -np.j_s;
+    int global = +1;
+    if (mode == FitMode::Slip) {
+      global = np.j_t.dot(current_.j_t) + np.j_s.dot(current_.j_s) >= 0.0 ? +1 : -1;
+    } else if (p_.flexion_sign == 0) {
+      global = flexion_sign_heuristic(w, np, zero_interval_mean(np));
+    } else {
+      global = canonical_axis_sign(np.j_t) * p_.flexion_sign;
+    }
+    np.j_t *= global;
+    np.j_s *= global;
+    // With the signs settled, refine with the accelerometer axial rows as regular windows do.
+    if (p_.axial_weight > 0.0) {
+      const AxisFit refined = fit_axes(w, np.j_t, np.j_s, c, nullptr, &np.o_t, &np.o_s);
+      if (refined.j_t.allFinite() && refined.j_s.allFinite() &&
+          refined.rms <= p_.max_rel_cost_j * refined.rms_gyro) {
+        af = refined;
+        np.j_t = af.j_t.dot(np.j_t) >= 0.0 ? af.j_t : Vec3(-af.j_t);
+        np.j_s = af.j_s.dot(np.j_s) >= 0.0 ? af.j_s : Vec3(-af.j_s);
+        u.axis_info = af.min_info;
+      }
+    }
+  }
+
+  // Regular windows start from the carried covariance, which holds what earlier windows said about
+  // the weak directions; the improvement test above keeps them from wandering. The first fit and
+  // slip refits have no such prior and must be informative on their own.
+  if (mode != FitMode::Regular && af.min_info < p_.min_axis_info) {
+    u.note = "low excitation: axis not observable (motion about one axis only)";
+    return false;
+  }
+  const bool carry_o = p_.carry_covariance && mode == FitMode::Regular;
+  const PositionFit pf = fit_positions(w, o_t0, o_s0, np.j_t, np.j_s, c, carry_o ? &cov_o_ : nullptr);
+  u.cost_o = pf.rms;
+  const bool o_ok = pf.o_t.allFinite() && pf.o_s.allFinite() && pf.min_info >= p_.min_pos_info &&
+                    pf.o_t.norm() <= p_.max_offset && pf.o_s.norm() <= p_.max_offset;
+  if (o_ok) {
+    np.o_t = pf.o_t;
+    np.o_s = pf.o_s;
+    cov_o_ = pf.cov;
+  } else {
+    np.o_t = o_t0;
+    np.o_s = o_s0;
+    shift_along_axis(np.o_t, np.o_s, np.j_t, np.j_s);
+    u.note = "positions held (not observable in this window)";
+  }
+  if (!finite(np)) {
+    u.note = "fit produced non-finite parameters";
+    return false;
+  }
+  current_ = np;
+  // Sign flips of the axes change the spherical angles; a fresh start of the covariance is the
+  // honest choice after the first fit and after a slip.
+  cov_j_ = mode == FitMode::Regular ? af.cov : Eigen::Matrix4d(p_.ekf_p0 * Eigen::Matrix4d::Identity());
+  if (mode != FitMode::Regular && !o_ok) cov_o_ = p_.ekf_p0 * Eigen::Matrix<double, 6, 6>::Identity();
+  has_params_ = true;
+  ++version_;
+  baseline_cost_j_ = af.rms;
+  u.has_params = true;
+  u.params = np;
+  u.version = version_;
+  u.cost_j = af.rms;
+  u.status = FitStatus::Fitted;
+  return true;
+}
+
+const char* to_string(FitStatus s) {
+  switch (s) {
+    case FitStatus::Initialising: return "initialising";
+    case FitStatus::Fitted: return "fitted";
+    case FitStatus::Held: return "held";
+    case FitStatus::SlipRefit: return "slip_refit";
+  }
+  return "unknown";
+}
+
+}  // namespace jointflow

@@ -1,0 +1,44 @@
+#include "jointflow/pipeline.hpp"
+
+namespace jointflow {
+
+Pipeline::Pipeline(const PipelineParams& p, AngleSink on_angle, ParamsSink on_params)
+    : fitter_(p.fitter), fusion_(p.fusion), on_angle_(std::move(on_angle)),
+      on_params_(std::move(on_params)) {}
+
+void Pipeline::deliver(const ParamsUpdate& u) {
+  if (on_params_) on_params_(u);
+  fusion_.adopt(u);
+}
+
+// Both the fitter and the fusion delay by two samples: pushing sample k outputs sample k-2 and
+// returns the update of the boundary that ended at k-2, which then applies from k-1 on.
+void Pipeline::push(const ImuPairSample& s) {
+  if (auto out = fusion_.push(s)) on_angle_(*out);
+  if (auto u = fitter_.push(s)) deliver(*u);
+}
+
+void Pipeline::finish() {
+  pending_ = fitter_.finish();
+  std::size_t next = 0;
+  while (auto out = fusion_.finish_next()) {
+    on_angle_(*out);
+    while (next < pending_.size() && pending_[next].boundary_sample <= out->index)
+      deliver(pending_[next++]);
+  }
+  while (next < pending_.size()) deliver(pending_[next++]);
+  pending_.clear();
+}
+
+PipelineRun run_pipeline(const PipelineParams& p, const std::vector<ImuPairSample>& samples) {
+  PipelineRun run;
+  run.angles.reserve(samples.size());
+  Pipeline pipe(
+      p, [&](const AngleOutput& a) { run.angles.push_back(a); },
+      [&](const ParamsUpdate& u) { run.updates.push_back(u); });
+  for (const ImuPairSample& s : samples) pipe.push(s);
+  pipe.finish();
+  return run;
+}
+
+}  // namespace jointflow
