@@ -56,6 +56,34 @@ TEST(SimKinematics, GyroIntegralMatchesAngleChange) {
   }
 }
 
+// Over ARBITRARY 20 s windows the trapezoid error is not always below 0.05 deg: it is the
+// Euler-Maclaurin endpoint term h^2/12 (angle''(b) - angle''(a)), which reaches ~0.066 deg at
+// 100 Hz with knee accelerations of ~70 rad/s^2 (realistic swing). The windows above are
+// fixed; here every window must match that prediction, which leaves no room for simulator error.
+TEST(SimKinematics, TrapezoidErrorIsOnlyTheEndpointTerm) {
+  const SimParams p = rigid_params(3);
+  const SimResult r = run(p);
+  const KneeModel m(p);
+  const double h = 1.0 / p.rate_hz;
+  auto rate_at = [&](std::size_t k) {
+    return r.samples[k].gyr_t.dot(r.truth[k].j_t) - r.samples[k].gyr_s.dot(r.truth[k].j_s);
+  };
+  double worst_residual = 0.0, worst_error = 0.0;
+  for (std::size_t k0 = 450; k0 + 2000 < r.samples.size(); k0 += 23) {
+    const std::size_t k1 = k0 + 2000;
+    double integral = 0.0;
+    for (std::size_t k = k0; k < k1; ++k) integral += 0.5 * h * (rate_at(k) + rate_at(k + 1));
+    const double err = integral * kRad2Deg - (r.angle_deg[k1] - r.angle_deg[k0]);
+    const double predicted =
+        h * h / 12.0 * (m.evaluate(r.samples[k1].t).knee.dd - m.evaluate(r.samples[k0].t).knee.dd) * kRad2Deg;
+    worst_residual = std::max(worst_residual, std::abs(err - predicted));
+    worst_error = std::max(worst_error, std::abs(err));
+  }
+  EXPECT_LT(worst_residual, 2e-4);  // deg (measured 5e-5)
+  EXPECT_LT(worst_error, 0.08);     // deg, the endpoint term itself
+  EXPECT_GT(worst_error, 1e-3);     // the check has something to explain
+}
+
 // The integrand equals the analytic flexion rate at every sample, not only on average.
 TEST(SimKinematics, RelativeRateEqualsFlexionRate) {
   const SimResult r = run(rigid_params());
