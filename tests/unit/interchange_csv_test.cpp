@@ -319,6 +319,35 @@ TEST_F(CsvTest, WrongFieldCount) {
   EXPECT_MSG_HAS(r2.status(), "15 fields");
 }
 
+TEST_F(CsvTest, CutOffLastLineIsDroppedWithAWarning) {
+  Table t = make_table(30);
+  std::string text;
+  for (std::size_t i = 0; i < t.header.size(); ++i) text += (i ? "," : "") + t.header[i];
+  text += '\n';
+  for (const auto& r : t.rows) {
+    for (std::size_t i = 0; i < r.size(); ++i) text += (i ? "," : "") + r[i];
+    text += '\n';
+  }
+  text += "0.3,0.1,0.2";  // line 32, cut off mid-row
+  const std::string p = write_text(text);
+  auto r = read_interchange_csv(p);
+  ASSERT_TRUE(r) << r.status().message();
+  EXPECT_EQ(r->samples.size(), 30u);
+  EXPECT_EQ(r->dropped_lines, 1u);
+  ASSERT_EQ(r->warnings.size(), 1u);
+  EXPECT_TRUE(contains(r->warnings[0], p + ":32: last line is incomplete")) << r->warnings[0];
+  // Not with repair disabled, and not when the short line is properly terminated.
+  CsvReadOptions o;
+  o.repair = false;
+  auto strict = read_interchange_csv(p, o);
+  ASSERT_FALSE(strict);
+  EXPECT_EQ(strict.status().code(), StatusCode::ParseError);
+  EXPECT_MSG_HAS(strict.status(), ":32:");
+  auto terminated = read_interchange_csv(write_text(text + "\n", "t.csv"));
+  ASSERT_FALSE(terminated);
+  EXPECT_MSG_HAS(terminated.status(), ":32:");
+}
+
 TEST_F(CsvTest, NonNumericField) {
   for (const std::string bad : {"abc", "1.2.3", "0x12", "1,5e", "--1", "12abc"}) {
     Table t = make_table(20);

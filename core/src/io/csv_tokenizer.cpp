@@ -14,7 +14,8 @@ bool LineCursor::next(std::string_view& line) {
   const std::size_t stop = end == std::string_view::npos ? text_.size() : end;
   line = text_.substr(pos_, stop - pos_);
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-  pos_ = end == std::string_view::npos ? text_.size() : end + 1;
+  unterminated_ = end == std::string_view::npos;
+  pos_ = unterminated_ ? text_.size() : end + 1;
   ++line_no_;
   return true;
 }

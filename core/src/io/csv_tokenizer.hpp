@@ -16,11 +16,15 @@ class LineCursor {
   // Next line without its terminator; false at the end of the buffer.
   bool next(std::string_view& line);
   std::size_t line_number() const { return line_no_; }  // of the line last returned
+  // The line last returned was the end of the buffer without a line terminator: the typical
+  // trace of a recording cut off while it was being written.
+  bool unterminated() const { return unterminated_; }
 
  private:
   std::string_view text_;
   std::size_t pos_ = 0;
   std::size_t line_no_ = 0;
+  bool unterminated_ = false;
 };
 
 // Removes spaces, tabs and CR/LF at both ends.

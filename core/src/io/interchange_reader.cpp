@@ -52,7 +52,8 @@ std::string quoted(std::string_view s) {
 
 class Parser {
  public:
-  Parser(const std::string& path, const CsvReadOptions& opt) : path_(path), opt_(opt) {}
+  Parser(const std::string& path, const CsvReadOptions& opt, std::vector<std::string>& warnings)
+      : path_(path), opt_(opt), warnings_(warnings) {}
 
   Status parse(std::string_view text, RawTable& t) {
     LineCursor cur(text);
@@ -67,6 +68,14 @@ class Parser {
         t.has_ref = map_.ref != kNoColumn;
         continue;
       }
+      if (opt_.repair && cur.unterminated() && fields_.size() < map_.field_count) {
+        warnings_.push_back(where(path_, cur.line_number()) + ": last line is incomplete (" +
+                            std::to_string(fields_.size()) + " of " +
+                            std::to_string(map_.field_count) +
+                            " fields, no line end): dropped, the recording was probably cut off");
+        ++dropped_;
+        continue;
+      }
       if (Status s = parse_row(cur.line_number(), t); !s) return s;
     }
     if (!have_header) return Status::parse(path_ + ": empty file (no header line)");
@@ -74,6 +83,7 @@ class Parser {
       return Status::data(path_ + ": no data rows after the header (line 1 is the header)");
     return Status::ok();
   }
+  std::size_t dropped() const { return dropped_; }
 
  private:
   std::string at(std::size_t line, std::size_t column_field) const {
@@ -148,6 +158,8 @@ class Parser {
   const CsvReadOptions& opt_;
   ColumnMap map_;
   std::vector<std::string_view> fields_;
+  std::vector<std::string>& warnings_;
+  std::size_t dropped_ = 0;
 };
 
 }  // namespace
@@ -165,10 +177,11 @@ Result<InterchangeRecording> read_interchange_csv(const std::string& path,
   t.line.reserve(guess);
 
   InterchangeRecording rec;
-  Parser parser(path, opt);
+  Parser parser(path, opt, rec.warnings);
   if (Status s = parser.parse(*text, t); !s) return s;
   if (Status s = repair_missing(t, path, rec.warnings); !s) return s;
   rec.repaired_values = t.missing.size();
+  rec.dropped_lines = parser.dropped();
   const std::size_t before_gaps = rec.warnings.size();
   report_time_gaps(t, path, rec.warnings);
   rec.time_gaps = rec.warnings.size() - before_gaps;

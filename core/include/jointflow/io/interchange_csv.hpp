@@ -30,7 +30,11 @@
 //   - Time gaps (a step dt > 2x the file's median dt) are kept as they are, because the
 //     estimator integrates over the real dt; each gap adds a warning "file:line: field 't':
 //     time gap of ...".
-//   - With repair = false any missing sensor value is an error [DataError]; gaps still only warn.
+//   - A last line that is incomplete (fewer fields than the header and no line terminator: the
+//     recording was cut off while being written) is dropped with a warning "file:line: last
+//     line is incomplete ...". Anywhere else a short line is an error.
+//   - With repair = false any missing sensor value and a cut-off last line are errors
+//     [DataError / ParseError]; gaps still only warn.
 //
 // Unit checks (CsvReadOptions::check_units, default true), done on the values converted to SI:
 //   - accelerometer: median |a| of each sensor over the first second (at least 25 rows) between
@@ -71,6 +75,7 @@ struct InterchangeRecording {
   std::vector<std::size_t> lines;      // physical line number of each sample in the file
   std::size_t repaired_values = 0;     // how many sensor values the recovery policy filled in
   std::size_t time_gaps = 0;           // how many gap warnings were issued
+  std::size_t dropped_lines = 0;       // a cut-off last line (0 or 1)
 };
 
 Result<InterchangeRecording> read_interchange_csv(const std::string& path,
