@@ -1,5 +1,7 @@
 #include "jointflow/gyro_derivative.hpp"
 
+#include <algorithm>
+
 namespace jointflow {
 
 Vec3 five_point_derivative(const Vec3& gm2, const Vec3& gm1, const Vec3& gp1, const Vec3& gp2,
@@ -37,6 +39,15 @@ DerivedSample DerivativeDelayLine::make(std::uint64_t k) const {
     d.dgyr_t = two_point(m1.gyr_t, d.s.gyr_t, m1.t, d.s.t);
     d.dgyr_s = two_point(m1.gyr_s, d.s.gyr_s, m1.t, d.s.t);
   }  // a single-sample stream has zero derivative
+  const std::uint64_t lo = k >= 2 ? k - 2 : 0, hi = std::min<std::uint64_t>(k + 2, n - 1);
+  Vec3 st = Vec3::Zero(), ss = Vec3::Zero();
+  for (std::uint64_t i = lo; i <= hi; ++i) {
+    st += at(i).gyr_t;
+    ss += at(i).gyr_s;
+  }
+  const double m = static_cast<double>(hi - lo + 1);
+  d.sgyr_t = st / m;
+  d.sgyr_s = ss / m;
   return d;
 }
 

@@ -25,14 +25,16 @@ NormalEquations<4> axis_normal_equations(const SampleSpan& w, const Eigen::Vecto
   NormalEquations<4> ne;
   Eigen::Matrix<double, 1, 4> h;
   for (const DerivedSample* d : w) {
-    const Vec3 c_t = d->s.gyr_t.cross(j_t), c_s = d->s.gyr_s.cross(j_s);
+    const Vec3& g_t = d->sgyr_t;
+    const Vec3& g_s = d->sgyr_s;
+    const Vec3 c_t = g_t.cross(j_t), c_s = g_s.cross(j_s);
     const double n_t = c_t.norm(), n_s = c_s.norm();
     if (n_t > kAxisNormEpsilon)
-      h.head<2>() = (c_t.cross(d->s.gyr_t) / n_t).transpose() * dj_t;
+      h.head<2>() = (c_t.cross(g_t) / n_t).transpose() * dj_t;
     else
       h.head<2>().setZero();
     if (n_s > kAxisNormEpsilon)
-      h.tail<2>() = -(c_s.cross(d->s.gyr_s) / n_s).transpose() * dj_s;
+      h.tail<2>() = -(c_s.cross(g_s) / n_s).transpose() * dj_s;
     else
       h.tail<2>().setZero();
     ne.add(h, n_t - n_s);
@@ -70,7 +72,7 @@ double axis_rms(const SampleSpan& w, const Vec3& j_t, const Vec3& j_s) {
   if (w.empty()) return 0.0;
   double s = 0.0;
   for (const DerivedSample* d : w) {
-    const double e = axis_residual(d->s.gyr_t, d->s.gyr_s, j_t, j_s);
+    const double e = axis_residual(d->sgyr_t, d->sgyr_s, j_t, j_s);
     s += e * e;
   }
   return std::sqrt(s / static_cast<double>(w.size()));
@@ -133,7 +135,7 @@ namespace {
 Vec3 principal_gyro_axis(const SampleSpan& w, bool proximal) {
   Mat3 c = Mat3::Zero();
   for (const DerivedSample* d : w) {
-    const Vec3& g = proximal ? d->s.gyr_t : d->s.gyr_s;
+    const Vec3& g = proximal ? d->sgyr_t : d->sgyr_s;
     c.noalias() += g * g.transpose();
   }
   Eigen::SelfAdjointEigenSolver<Mat3> es(c);

@@ -24,6 +24,11 @@ struct DerivedSample {
   ImuPairSample s;
   Vec3 dgyr_t = Vec3::Zero();  // rad/s^2
   Vec3 dgyr_s = Vec3::Zero();  // rad/s^2
+  // Centred 5-sample mean of each gyro (same look-ahead as the derivative; fewer samples at the
+  // stream's ends). The axis fit uses it: soft-tissue wobble puts most of its angular velocity
+  // above the gait band, and |g x j| of a noisy g is biased upwards.
+  Vec3 sgyr_t = Vec3::Zero();  // rad/s
+  Vec3 sgyr_s = Vec3::Zero();  // rad/s
 };
 
 // Delays a stream by two samples and attaches g_dot.
