@@ -46,8 +46,11 @@ int main(int argc, char** argv) {
   app.add_option("--duration", p.duration_s, "Length, s")->capture_default_str();
   app.add_option("--seed", p.seed, "Random seed (mounting, turns, wobble, noise)")->capture_default_str();
   app.add_option("--standing", p.standing_s, "Standing still at the start, s")->capture_default_str();
-  std::vector<std::string> pause_args, slip_args;
+  std::vector<std::string> pause_args, slip_args, swing_args;
   app.add_option("--pause", pause_args, "Standing pause mid-run TIME_S:DURATION_S (repeatable)");
+  app.add_option("--knee-swing", swing_args,
+                 "Knee-only flexion with the thigh still TIME_S:DURATION_S[:AMPLITUDE_DEG[:FREQ_HZ]] "
+                 "(defaults 40 deg, 0.5 Hz; put it inside a pause; repeatable)");
   app.add_option("--slip", slip_args,
                  "Sensor slip about its segment's long axis SENSOR:TIME_S:ANGLE_DEG[:DURATION_S], "
                  "SENSOR = T|S, default duration 0.2 s (repeatable)");
@@ -110,6 +113,11 @@ int main(int argc, char** argv) {
     if (!sim_cli::parse_pause(s, &e, &err)) return usage_error(err);
     p.pauses.push_back(e);
   }
+  for (const auto& s : swing_args) {
+    sim::KneeSwingEvent e;
+    if (!sim_cli::parse_knee_swing(s, &e, &err)) return usage_error(err);
+    p.knee_swings.push_back(e);
+  }
   const std::pair<const std::string*, Vec3*> vectors[] = {
       {&gbt, &p.gyr_bias_t}, {&gbs, &p.gyr_bias_s}, {&abt, &p.acc_bias_t}, {&abs_, &p.acc_bias_s}};
   for (const auto& [text, target] : vectors) {
@@ -162,7 +170,7 @@ int main(int argc, char** argv) {
               p.rate_hz, static_cast<double>(r.samples.size()) / p.rate_hz,
               static_cast<unsigned long long>(p.seed), r.events.size());
   for (const auto& e : r.events) {
-    std::printf("  %-8s %s %8.3f .. %8.3f s  %g deg\n", sim::kind_name(e.kind),
+    std::printf("  %-10s %s %8.3f .. %8.3f s  %g deg\n", sim::kind_name(e.kind),
                 e.kind == sim::SimEvent::Kind::Slip ? sim::sensor_name(e.sensor) : "-", e.t_start_s,
                 e.t_end_s, e.angle_deg);
   }

@@ -67,6 +67,22 @@ bool parse_pause(const std::string& text, sim::PauseEvent* out, std::string* err
   return true;
 }
 
+bool parse_knee_swing(const std::string& text, sim::KneeSwingEvent* out, std::string* error) {
+  const auto parts = split(text, ':');
+  sim::KneeSwingEvent e;
+  bool ok = (parts.size() >= 2 && parts.size() <= 4) && parse_number(parts[0], &e.t_s) &&
+            parse_number(parts[1], &e.duration_s) && e.duration_s > 0.0;
+  if (ok && parts.size() >= 3) ok = parse_number(parts[2], &e.amplitude_deg);
+  if (ok && parts.size() == 4) ok = parse_number(parts[3], &e.freq_hz) && e.freq_hz > 0.0;
+  if (!ok) {
+    *error = "--knee-swing '" + text +
+             "': expected TIME_S:DURATION_S[:AMPLITUDE_DEG[:FREQ_HZ]] with DURATION_S, FREQ_HZ > 0";
+    return false;
+  }
+  *out = e;
+  return true;
+}
+
 bool parse_vec3(const std::string& text, Vec3* out, std::string* error) {
   const auto parts = split(text, ',');
   Vec3 v;

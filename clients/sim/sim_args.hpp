@@ -11,6 +11,8 @@ namespace jointflow::sim_cli {
 bool parse_slip(const std::string& text, sim::SlipEvent* out, std::string* error);
 // "TIME_S:DURATION_S".
 bool parse_pause(const std::string& text, sim::PauseEvent* out, std::string* error);
+// "TIME_S:DURATION_S[:AMPLITUDE_DEG[:FREQ_HZ]]".
+bool parse_knee_swing(const std::string& text, sim::KneeSwingEvent* out, std::string* error);
 // "X,Y,Z", three finite numbers.
 bool parse_vec3(const std::string& text, Vec3* out, std::string* error);
 

@@ -188,6 +188,31 @@ TEST(SimPause, PauseIsStillAndReported) {
   EXPECT_GT(r.samples[index_at(r, 28.0)].gyr_s.norm() + r.samples[index_at(r, 28.3)].gyr_s.norm(), 0.5);
 }
 
+// Knee-only motion inside a pause: the thigh is still and the shank turns about the hinge only
+// (g_S parallel to j_S), the case in which j cannot be identified from the data.
+TEST(SimKneeSwing, HingeOnlyMotionInsidePause) {
+  SimParams p = base();
+  p.pauses.push_back({20.0, 8.0});
+  p.knee_swings.push_back({21.0, 6.0, 40.0, 0.5});
+  const SimResult r = run(p);
+  double lo = 1e9, hi = -1e9, max_gs = 0.0;
+  for (std::size_t k = index_at(r, 20.0); k <= index_at(r, 28.0); ++k) {
+    const auto& s = r.samples[k];
+    EXPECT_LT(s.gyr_t.norm(), 1e-12);
+    EXPECT_LT(s.gyr_s.cross(r.truth[k].j_s).norm(), 1e-9);
+    EXPECT_NEAR(s.gyr_s.dot(r.truth[k].j_s) * -kRad2Deg, r.rate_dps[k], 1e-9);
+    lo = std::min(lo, r.angle_deg[k]);
+    hi = std::max(hi, r.angle_deg[k]);
+    max_gs = std::max(max_gs, s.gyr_s.norm());
+  }
+  EXPECT_NEAR(lo, p.knee_standing_deg, 1e-9);
+  EXPECT_NEAR(hi, p.knee_standing_deg + 40.0, 0.5);
+  EXPECT_GT(max_gs, 0.5);
+  bool found = false;
+  for (const auto& e : r.events) found |= e.kind == SimEvent::Kind::KneeSwing && e.t_start_s == 21.0;
+  EXPECT_TRUE(found);
+}
+
 TEST(SimParamsValidation, BadFieldsAreNamed) {
   auto message = [](const SimParams& p) { return simulate(p).status().message(); };
   SimParams p = base();

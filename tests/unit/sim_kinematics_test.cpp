@@ -155,6 +155,8 @@ TEST(SimKinematics, JetDerivativesMatchFiniteDifferences) {
   SimParams p = rigid_params();
   p.wobble_deg = 3.0;  // exercise the wobble and slip code paths as well
   p.slips.push_back({12.0, Sensor::S, 30.0, 0.3});
+  p.pauses.push_back({25.0, 6.0});
+  p.knee_swings.push_back({26.0, 4.0, 40.0, 0.7});
   const KneeModel m(p);
   const double h = 1e-5;
   for (double t = 3.7; t < 35.0; t += 0.577) {

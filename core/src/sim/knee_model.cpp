@@ -145,6 +145,19 @@ Jet KneeModel::slip_angle(Sensor s, double t) const {
   return a;
 }
 
+Jet KneeModel::knee_swing_deg(double t) const {
+  Jet k;
+  for (const auto& q : p_.knee_swings) {
+    if (t <= q.t_s || t >= q.t_s + q.duration_s) continue;
+    const double ramp = std::min(0.5, 0.25 * q.duration_s);
+    const Jet env = smootherstep(t, q.t_s, ramp) *
+                    (Jet::constant(1.0) - smootherstep(t, q.t_s + q.duration_s - ramp, ramp));
+    const Jet phase = Jet{kTwoPi * q.freq_hz * (t - q.t_s), kTwoPi * q.freq_hz, 0.0};
+    k = k + (0.5 * q.amplitude_deg) * (env * (Jet::constant(1.0) - cos(phase)));
+  }
+  return k;
+}
+
 Vec3 KneeModel::walk_velocity(double t) const {
   const double v = p_.walk_speed_mps * gait_amplitude(t).v;
   const double h = heading(t).v;
@@ -226,7 +239,8 @@ KinematicState KneeModel::evaluate(double t) const {
   // Knee: hinge about the thigh y axis; positive flexion moves the foot backward.
   const Jet knee_gait = knee_profile_deg(phase, p_.knee_min_deg, p_.knee_loading_deg,
                                          p_.knee_swing_peak_deg, scale);
-  st.knee = kDeg * (w * knee_gait + (Jet::constant(1.0) - w) * p_.knee_standing_deg);
+  st.knee = kDeg * (w * knee_gait + (Jet::constant(1.0) - w) * p_.knee_standing_deg +
+                    knee_swing_deg(t));
   st.p_knee = p_hip + st.r_thigh * JetVec::constant(Vec3(0.0, 0.0, -p_.thigh_length_m));
   st.r_shank = st.r_thigh * rot_axis(Vec3::UnitY(), st.knee);
 

@@ -29,6 +29,14 @@ Status validate(const SimParams& p) {
     if (i > 0 && q.t_s - p.gait_ramp_s < p.pauses[i - 1].t_s + p.pauses[i - 1].duration_s + p.gait_ramp_s)
       return bad(f, "overlaps the previous pause (pauses must be sorted and separated by 2 ramps)");
   }
+  for (std::size_t i = 0; i < p.knee_swings.size(); ++i) {
+    const auto& q = p.knee_swings[i];
+    const std::string f = "knee_swings[" + std::to_string(i) + "]";
+    if (!finite(q.t_s) || !(q.duration_s > 0.0 && finite(q.duration_s)))
+      return bad(f, "t_s must be finite and duration_s > 0");
+    if (!finite(q.amplitude_deg) || !(q.freq_hz > 0.0 && finite(q.freq_hz)))
+      return bad(f, "amplitude_deg must be finite and freq_hz > 0");
+  }
   if (!finite(p.cadence_spm) || p.cadence_spm <= 0.0) return bad("cadence_spm", "must be > 0");
   if (!finite(p.walk_speed_mps) || p.walk_speed_mps < 0.0) return bad("walk_speed_mps", "must be >= 0");
   if (!finite(p.turn_interval_s) || p.turn_interval_s < 0.0) return bad("turn_interval_s", "must be >= 0");

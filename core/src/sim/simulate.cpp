@@ -26,6 +26,8 @@ std::vector<SimEvent> collect_events(const SimParams& p, const KneeModel& m) {
     ev.push_back({SimEvent::Kind::Standing, Sensor::T, q.t_s, q.t_s + q.duration_s, 0.0});
   for (const auto& s : p.slips)
     ev.push_back({SimEvent::Kind::Slip, s.sensor, s.t_s, s.t_s + s.duration_s, s.angle_deg});
+  for (const auto& q : p.knee_swings)
+    ev.push_back({SimEvent::Kind::KneeSwing, Sensor::T, q.t_s, q.t_s + q.duration_s, q.amplitude_deg});
   for (const auto& tr : m.turns())
     ev.push_back({SimEvent::Kind::Turn, Sensor::T, tr.t_s, tr.t_s + tr.duration_s, tr.angle_deg});
   std::stable_sort(ev.begin(), ev.end(),
@@ -40,6 +42,7 @@ const char* kind_name(SimEvent::Kind k) {
     case SimEvent::Kind::Standing: return "standing";
     case SimEvent::Kind::Slip: return "slip";
     case SimEvent::Kind::Turn: return "turn";
+    case SimEvent::Kind::KneeSwing: return "knee_swing";
   }
   return "?";
 }

@@ -57,6 +57,7 @@ class KneeModel {
   Jet gait_amplitude(double t) const;
   Jet heading(double t) const;
   Jet slip_angle(Sensor s, double t) const;
+  Jet knee_swing_deg(double t) const;
   Vec3 path_position(double t) const;  // m, integral of the horizontal walking velocity
   Vec3 walk_velocity(double t) const;  // m/s
   void sensor_pose(Sensor s, double t, const Jet& gait, const JetMat& r_seg, const JetVec& p_knee,

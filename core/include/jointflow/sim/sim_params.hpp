@@ -32,6 +32,17 @@ struct PauseEvent {
   double duration_s = 5.0;  // s, length of the still interval
 };
 
+// Knee-only motion: with the thigh held still the knee flexes by
+// amplitude_deg * (1 - cos(2 pi freq_hz (t - t_s))) / 2 on top of the standing angle, faded in
+// and out over min(0.5 s, duration_s / 4). Place it inside a standing phase (a pause or the initial
+// standing): then all motion is about the hinge axis only, which does not determine j.
+struct KneeSwingEvent {
+  double t_s = 0.0;             // s, start
+  double duration_s = 5.0;      // s
+  double amplitude_deg = 40.0;  // deg, peak extra flexion
+  double freq_hz = 0.5;         // Hz
+};
+
 struct SimParams {
   // --- Sampling ---
   double rate_hz = 100.0;    // Hz, sample rate of both sensors (synchronous)
@@ -43,6 +54,7 @@ struct SimParams {
   std::vector<PauseEvent> pauses;     // standing pauses mid-run (activity mix)
   double gait_ramp_s = 1.0;           // s, fade between standing and walking (gait amplitude 0..1)
   double knee_standing_deg = 2.0;     // deg, knee flexion while standing
+  std::vector<KneeSwingEvent> knee_swings;  // knee-only motion (thigh still), see KneeSwingEvent
 
   // --- Gait (pelvis) ---
   double cadence_spm = 110.0;         // steps/min (one stride = two steps)

@@ -26,14 +26,15 @@
 namespace jointflow::sim {
 
 struct SimEvent {
-  enum class Kind { Standing, Slip, Turn };
+  enum class Kind { Standing, Slip, Turn, KneeSwing };
   Kind kind = Kind::Standing;
   Sensor sensor = Sensor::T;  // only meaningful for Slip
   double t_start_s = 0.0;     // s
   double t_end_s = 0.0;       // s
-  double angle_deg = 0.0;     // deg: slip angle (Slip), heading change (Turn), 0 (Standing)
+  double angle_deg = 0.0;     // deg: slip angle (Slip), heading change (Turn), amplitude
+                              // (KneeSwing), 0 (Standing)
 };
-const char* kind_name(SimEvent::Kind k);  // "standing", "slip", "turn"
+const char* kind_name(SimEvent::Kind k);  // "standing", "slip", "turn", "knee_swing"
 
 struct SimResult {
   std::vector<ImuPairSample> samples;  // with noise and biases
@@ -42,7 +43,9 @@ struct SimResult {
   std::vector<double> rate_dps;        // deg/s, true knee flexion rate per sample
   std::vector<JointParams> truth;      // true j_t, j_s, o_t, o_s per sample (see conventions)
   std::vector<Vec3> dgyr_t, dgyr_s;    // rad/s^2, exact angular acceleration, sensor frames
-  std::vector<SimEvent> events;        // standing phases (fully still), slips, turns, by start
+  // By start time: standing phases (pelvis and thigh still; the shank too unless a knee swing
+  // overlaps), slips, turns, knee swings.
+  std::vector<SimEvent> events;
   Mat3 mount_t = Mat3::Identity();     // R_mount used for T (see SimParams)
   Mat3 mount_s = Mat3::Identity();
 };
@@ -58,7 +61,7 @@ JointParams shift_to_closest_point(const JointParams& jp);
 // Truth CSV: header "t,j_t_x,j_t_y,j_t_z,j_s_x,j_s_y,j_s_z,o_t_x,o_t_y,o_t_z,o_s_x,o_s_y,o_s_z,
 // angle_deg"; t in s, o in m, angle in deg.
 Status write_truth_csv(const std::string& path, const SimResult& r);
-// Events CSV: header "kind,sensor,t_start_s,t_end_s,angle_deg"; kind standing|slip|turn, sensor
+// Events CSV: header "kind,sensor,t_start_s,t_end_s,angle_deg"; kind standing|slip|turn|knee_swing, sensor
 // T|S for slips and empty otherwise.
 Status write_events_csv(const std::string& path, const SimResult& r);
 
