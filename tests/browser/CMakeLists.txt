@@ -1,0 +1,19 @@
+# Headless-Chromium tests of the HTML/SVG outputs. The test itself skips (exit 77) when chromium
+# is not installed; the helpers below are plain C++ (png_check needs zlib, zlib1g-dev).
+find_package(ZLIB)
+if(NOT ZLIB_FOUND)
+  message(WARNING "zlib (zlib1g-dev) not found: browser tests are not built")
+  return()
+endif()
+
+add_executable(jf_png_check png_check.cpp)
+target_link_libraries(jf_png_check PRIVATE ZLIB::ZLIB)
+add_executable(jf_make_plot_fixtures make_plot_fixtures.cpp)
+
+if(TARGET jointflow-eval)
+  add_test(NAME browser_eval_plots
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval_plots_browser_test.sh
+                   $<TARGET_FILE:jointflow-eval> $<TARGET_FILE:jf_make_plot_fixtures>
+                   $<TARGET_FILE:jf_png_check> ${CMAKE_CURRENT_BINARY_DIR}/eval_plots)
+  set_tests_properties(browser_eval_plots PROPERTIES SKIP_RETURN_CODE 77 LABELS browser TIMEOUT 600)
+endif()
