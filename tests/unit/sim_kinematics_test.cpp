@@ -217,3 +217,51 @@ TEST(SimKinematics, SpecificForceIsAccelerationMinusGravity) {
     EXPECT_LT((f_world - (acc_fd - Vec3(0, 0, -9.81))).norm(), 1e-4) << t;
   }
 }
+
+// End to end: with the true j, o and exact g_dot, the signed accelerometer angle of METHOD-NOTES
+// (joint-plane projection of the joint-centre acceleration, atan2) follows the knee angle up to a
+// constant offset, as it must if both sensors see the same joint-centre acceleration.
+TEST(SimKinematics, AccelerometerJointPlaneAngleTracksKneeAngle) {
+  const SimResult r = run(rigid_params(9));
+  auto gamma = [](const Vec3& g, const Vec3& gd, const Vec3& o) {
+    return Vec3(g.cross(g.cross(o)) + gd.cross(o));
+  };
+  const Vec3 c(1.0, 0.0, 0.0);
+  std::vector<double> diff_minus, diff_plus;
+  for (std::size_t k = 0; k < r.samples.size(); k += 3) {
+    const auto& s = r.samples[k];
+    const auto& jp = r.truth[k];
+    const Vec3 at = s.acc_t - gamma(s.gyr_t, r.dgyr_t[k], jp.o_t);
+    const Vec3 as = s.acc_s - gamma(s.gyr_s, r.dgyr_s[k], jp.o_s);
+    const Vec3 xt = jp.j_t.cross(c).normalized(), yt = jp.j_t.cross(xt);
+    const Vec3 xs = jp.j_s.cross(c).normalized(), ys = jp.j_s.cross(xs);
+    const Eigen::Vector2d ut(at.dot(xt), at.dot(yt)), us(as.dot(xs), as.dot(ys));
+    if (ut.norm() < 1.0) continue;  // m/s^2: direction undefined
+    const double alpha = std::atan2(ut.x() * us.y() - ut.y() * us.x(), ut.dot(us)) * kRad2Deg;
+    auto wrap = [](double a) { return std::remainder(a, 360.0); };
+    diff_minus.push_back(wrap(alpha - r.angle_deg[k]));
+    diff_plus.push_back(wrap(alpha + r.angle_deg[k]));
+  }
+  ASSERT_GT(diff_minus.size(), 1000u);
+  auto spread = [](const std::vector<double>& v) {
+    double worst = 0.0;
+    for (double x : v) worst = std::max(worst, std::abs(std::remainder(x - v.front(), 360.0)));
+    return worst;
+  };
+  EXPECT_LT(std::min(spread(diff_minus), spread(diff_plus)), 1e-6);  // deg
+  EXPECT_GT(std::max(spread(diff_minus), spread(diff_plus)), 10.0);  // the knee does move
+}
+
+// shift_to_closest_point() lands on the same point whatever point of the axis o started from.
+TEST(SimKinematics, ClosestPointShiftIsUniqueAlongTheAxis) {
+  const SimResult r = run(rigid_params());
+  const JointParams a = r.truth[700];
+  JointParams b = a;
+  b.o_t += 0.3 * a.j_t;
+  b.o_s += 0.3 * a.j_s;
+  const JointParams sa = shift_to_closest_point(a), sb = shift_to_closest_point(b);
+  EXPECT_LT((sa.o_t - sb.o_t).norm(), 1e-12);
+  EXPECT_LT((sa.o_s - sb.o_s).norm(), 1e-12);
+  EXPECT_NEAR(sa.o_t.dot(sa.j_t) + sa.o_s.dot(sa.j_s), 0.0, 1e-12);
+  EXPECT_GT((sa.o_t - a.o_t).norm(), 1e-4);  // the truth's knee centre is not that point
+}
