@@ -77,7 +77,7 @@ bool CsvOutput::commit(std::string& error) {
 const char* const kParamsCsvHeader =
     "index,kind,window_index,boundary_sample,t_begin,t_end,fit_first_sample,fit_last_sample,"
     "j_t_x,j_t_y,j_t_z,j_s_x,j_s_y,j_s_z,o_t_x,o_t_y,o_t_z,o_s_x,o_s_y,o_s_z,"
-    "cost_j,cost_o,status,version,slip_sample,note";
+    "cost_j,cost_o,axis_info,status,version,slip_sample,note";
 
 bool params_row_wanted(const ParamsUpdate& u) {
   return u.kind == BoundaryKind::Window || u.status == FitStatus::SlipRefit;
@@ -127,6 +127,7 @@ void append_params_row(std::string& out, const ParamsUpdate& u) {
   append_vec(out, u.params.o_s, u.has_params);
   append_num(out, u.cost_j);
   append_num(out, u.cost_o);
+  append_num(out, u.axis_info);
   out += ',';
   out += to_string(u.status);
   out += ',' + std::to_string(u.version);
