@@ -5,6 +5,7 @@
 // --out is the interchange CSV (ref_deg = true knee flexion), --truth the true j/o per sample,
 // --events the standing phases, slips and turns. Exit codes: 0 ok, 2 bad arguments, 1 I/O error.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -68,7 +69,8 @@ int main(int argc, char** argv) {
   bool random_mount = false;
   app.add_option("--mount-t", mount_t_arg,
                  "T sensor mounting rotation vector RX,RY,RZ in DEGREES relative to its cuff "
-                 "(x radial out, z up the bone); disables random mounting");
+                 "(x radial out, z up the bone); disables random mounting (the other sensor then "
+                 "uses 0,0,0 unless given)");
   app.add_option("--mount-s", mount_s_arg, "Same for the S sensor");
   app.add_flag("--random-mount", random_mount,
                "Random mounting from the seed (the default unless --mount-t/--mount-s is given)");
@@ -113,6 +115,8 @@ int main(int argc, char** argv) {
     if (!sim_cli::parse_pause(s, &e, &err)) return usage_error(err);
     p.pauses.push_back(e);
   }
+  std::sort(p.pauses.begin(), p.pauses.end(),
+            [](const sim::PauseEvent& a, const sim::PauseEvent& b) { return a.t_s < b.t_s; });
   for (const auto& s : swing_args) {
     sim::KneeSwingEvent e;
     if (!sim_cli::parse_knee_swing(s, &e, &err)) return usage_error(err);
