@@ -79,8 +79,12 @@ const char* const kParamsCsvHeader =
     "j_t_x,j_t_y,j_t_z,j_s_x,j_s_y,j_s_z,o_t_x,o_t_y,o_t_z,o_s_x,o_s_y,o_s_z,"
     "cost_j,cost_o,axis_info,status,version,slip_sample,note";
 
-bool params_row_wanted(const ParamsUpdate& u) {
-  return u.kind == BoundaryKind::Window || u.status == FitStatus::SlipRefit;
+bool is_slip_refit(const ParamsUpdate& u, std::uint64_t previous_version) {
+  return u.status == FitStatus::SlipRefit && u.version != previous_version;
+}
+
+bool params_row_wanted(const ParamsUpdate& u, std::uint64_t previous_version) {
+  return u.kind == BoundaryKind::Window || is_slip_refit(u, previous_version);
 }
 
 namespace {

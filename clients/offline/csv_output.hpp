@@ -38,7 +38,12 @@ class CsvOutput {
 // The params CSV: one row per scheduled window (kind "window") plus each slip refit
 // (kind "slip_refit"); check boundaries that change nothing are not written.
 extern const char* const kParamsCsvHeader;
-bool params_row_wanted(const ParamsUpdate& u);
+
+// A slip refit is a check boundary that installed new parameters. The fitter keeps reporting
+// status SlipRefit on the check boundaries that follow one (the status of the parameters in
+// use), so the version change is what tells an actual refit apart.
+bool is_slip_refit(const ParamsUpdate& u, std::uint64_t previous_version);
+bool params_row_wanted(const ParamsUpdate& u, std::uint64_t previous_version);
 void append_params_row(std::string& out, const ParamsUpdate& u);
 
 // One angle row as io::append_angle_csv_row formats it.

@@ -101,12 +101,14 @@ int run(int argc, char** argv) {
     append_angle_row(out.buffer(), a);
     out.row_done();
   };
+  std::uint64_t last_version = 0;
   auto on_params = [&](const ParamsUpdate& u) {
-    sum.count(u);
-    if (want_params && params_row_wanted(u)) {
+    sum.count(u, last_version);
+    if (want_params && params_row_wanted(u, last_version)) {
       append_params_row(params_out.buffer(), u);
       params_out.row_done();
     }
+    last_version = u.version;
   };
 
   const Clock::time_point t_est = Clock::now();

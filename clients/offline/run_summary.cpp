@@ -4,8 +4,8 @@
 
 namespace jointflow::offline {
 
-void RunSummary::count(const ParamsUpdate& u) {
-  if (u.status == FitStatus::SlipRefit) ++slip_refits;
+void RunSummary::count(const ParamsUpdate& u, std::uint64_t previous_version) {
+  if (is_slip_refit(u, previous_version)) ++slip_refits;
   if (u.kind != BoundaryKind::Window) return;
   ++windows;
   switch (u.status) {

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "jointflow/fusion.hpp"
+#include "csv_output.hpp"
 #include "jointflow/params_update.hpp"
 
 namespace jointflow::offline {
@@ -22,7 +23,7 @@ struct RunSummary {
   double estimate_s = 0.0;
   double total_s = 0.0;
 
-  void count(const ParamsUpdate& u);
+  void count(const ParamsUpdate& u, std::uint64_t previous_version);
   void count(const AngleOutput& a) {
     ++rows;
     if (a.status == AngleStatus::Initialising) ++initialising_rows;

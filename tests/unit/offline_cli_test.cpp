@@ -14,6 +14,11 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
+#include "jointflow/io/interchange_csv.hpp"
+#include "jointflow/pipeline.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -297,6 +302,69 @@ TEST_F(OfflineCli, ProgressEveryTenPercent) {
   EXPECT_TRUE(has(r.err, " 10%")) << r.err;
   EXPECT_TRUE(has(r.err, " 50%")) << r.err;
   EXPECT_TRUE(has(r.err, "100%")) << r.err;
+}
+
+// The tool is a thin wrapper: its output must be byte-identical to formatting what
+// run_pipeline() produces with the default parameters.
+TEST_F(OfflineCli, OutputIsExactlyThePipelinesOutput) {
+  auto rec = jointflow::io::read_interchange_csv(kRing);
+  ASSERT_TRUE(rec) << rec.status().message();
+  const jointflow::PipelineRun run_ref = jointflow::run_pipeline({}, rec->samples);
+  std::string expected = std::string(jointflow::io::kAngleCsvHeader) + "\n";
+  for (const jointflow::AngleOutput& a : run_ref.angles) {
+    jointflow::io::append_angle_csv_row(expected, a.t, a.angle, a.angle_gyro, a.angle_acc,
+                                        a.params_version, jointflow::to_string(a.status));
+    expected += '\n';
+  }
+  RunResult r = run("'" + kRing + "' -q");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(r.out == expected) << "the CLI output differs from run_pipeline()";
+}
+
+// A 50 deg rotation of the thigh sensor half-way through: the params file must list every slip
+// refit the summary counts, each with a new parameter version.
+TEST_F(OfflineCli, SlipRefitsAreListed) {
+  auto rec = jointflow::io::read_interchange_csv(kRing);
+  ASSERT_TRUE(rec) << rec.status().message();
+  std::vector<jointflow::ImuPairSample> s = rec->samples;
+  const Eigen::Matrix3d rot =
+      Eigen::AngleAxisd(50.0 * M_PI / 180.0, Eigen::Vector3d(0.3, 0.2, 1.0).normalized())
+          .toRotationMatrix();
+  for (auto& x : s)
+    if (x.t > 30.0) {
+      x.gyr_t = rot * x.gyr_t;
+      x.acc_t = rot * x.acc_t;
+    }
+  const std::string in = path("slip.csv");
+  ASSERT_TRUE(jointflow::io::write_interchange_csv(in, s, rec->ref_deg));
+  RunResult r = run("'" + in + "' -o '" + path("o.csv") + "' --params-out '" + path("p.csv") + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const std::size_t at = r.err.find(" slip refits");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  const std::size_t num_start = r.err.rfind(' ', at - 1) + 1;
+  const std::size_t reported = std::stoul(r.err.substr(num_start, at - num_start));
+  const std::vector<std::string> params = lines_of(slurp(path("p.csv")));
+  const std::vector<std::string> header = split(params[0]);
+  const auto col = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  std::size_t refits = 0, windows = 0;
+  unsigned long prev_version = 0;
+  for (std::size_t i = 1; i < params.size(); ++i) {
+    const std::vector<std::string> f = split(params[i]);
+    const unsigned long version = std::stoul(f[col("version")]);
+    if (f[col("kind")] == "slip_refit") {
+      ++refits;
+      EXPECT_EQ(f[col("status")], "slip_refit");
+      EXPECT_GT(version, prev_version) << params[i];
+    } else {
+      ++windows;
+    }
+    prev_version = version;
+  }
+  EXPECT_EQ(refits, reported);
+  EXPECT_EQ(windows, s.size() / 500);
+  EXPECT_EQ(lines_of(slurp(path("o.csv"))).size(), s.size() + 1);
 }
 
 }  // namespace
