@@ -28,11 +28,12 @@ add_library(jointflow_recording STATIC
   ${JF_REC_OUT}/recording.pb.cc
   src/recording/descriptor_set.cpp
   src/recording/conventions.cpp
-  src/recording/inspect.cpp)
+  src/recording/inspect.cpp
+  src/recording/recording_writer.cpp)
 target_include_directories(jointflow_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(jointflow_recording SYSTEM PUBLIC ${JF_REC_OUT})
 target_link_libraries(jointflow_recording PUBLIC jointflow_mcap protobuf::libprotobuf)
 target_compile_definitions(jointflow_recording PRIVATE JOINTFLOW_VERSION="${PROJECT_VERSION}")
 # Warnings for our sources only; the generated file is not ours to fix.
 set_source_files_properties(src/recording/descriptor_set.cpp src/recording/conventions.cpp
-                            src/recording/inspect.cpp PROPERTIES COMPILE_OPTIONS "${JOINTFLOW_WARNINGS}")
+                            src/recording/inspect.cpp src/recording/recording_writer.cpp PROPERTIES COMPILE_OPTIONS "${JOINTFLOW_WARNINGS}")

@@ -29,6 +29,8 @@ class SplitWriter {
   Status add_schema(const Schema& s);
   Status add_channel(const Channel& c);
   Status add_metadata(const Metadata& m);  // written now and repeated in every later part
+  // Written in the current part only (e.g. end-of-session counts before close()).
+  Status add_part_metadata(const Metadata& m) { return current_->add_metadata(m); }
   Status write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time,
                std::uint64_t publish_time, const std::uint8_t* data, std::size_t size);
   Status write(const Message& m) {
