@@ -19,7 +19,7 @@ int parse_command_line(int argc, char** argv, OfflineOptions& opt) {
       "2 usage error or bad input.",
       "jointflow-offline"};
   app.add_option("INPUT", opt.input, "Interchange CSV (t, gyr_t_*, acc_t_*, gyr_s_*, acc_s_*, "
-                                     "optional ref_deg)")
+                                     "optional ref_deg); - reads stdin")
       ->required();
   app.add_option("-o,--output", opt.output, "Angle CSV to write (default: stdout)");
   app.add_option("--params-out", opt.params_out,
@@ -121,7 +121,7 @@ bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvRe
     error = "invalid parameters: " + s.message();
     return false;
   }
-  if (!opt.output.empty() && opt.output == opt.input) {
+  if (!opt.output.empty() && opt.output != "-" && opt.output == opt.input) {
     error = "-o/--output is the input file; refusing to overwrite the recording";
     return false;
   }

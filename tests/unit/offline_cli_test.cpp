@@ -282,6 +282,18 @@ TEST_F(OfflineCli, StdoutByDefaultAndDeterministic) {
   EXPECT_FALSE(fs::exists(path("o.csv.partial")));
 }
 
+TEST_F(OfflineCli, ReadsStdin) {
+  const std::string in = write_small("in.csv");
+  RunResult a = run("'" + in + "' --window 100 -q");
+  RunResult b = run("- --window 100 -q < '" + in + "'");
+  ASSERT_EQ(b.rc, 0) << b.err;
+  EXPECT_EQ(a.out, b.out);
+  const std::string bad = write_small("bad.csv", 33, "x");
+  RunResult c = run("- < '" + bad + "'");
+  EXPECT_EQ(c.rc, 2);
+  EXPECT_TRUE(has(c.err, "(stdin):33: field 'gyr_t_y'")) << c.err;
+}
+
 TEST_F(OfflineCli, OptionsReachTheEstimator) {
   const std::string in = write_small("in.csv");
   RunResult r = run("'" + in + "' --window 100 --hop 50 --order 3 --params-out '" +

@@ -24,7 +24,21 @@ using namespace detail;
 
 // One read of the whole file: far faster than line-by-line streams, and the tokenizer works on
 // views into this buffer.
+std::string read_stream(std::FILE* f) {
+  std::string text;
+  char buf[1 << 16];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  return text;
+}
+
 Result<std::string> load_file(const std::string& path) {
+  if (path == "-") {
+    // Standard input, so that a simulator or converter can pipe straight into the tools.
+    std::string text = read_stream(stdin);
+    if (std::ferror(stdin) != 0) return Status::io("(stdin): read error");
+    return text;
+  }
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0)
     return Status(errno == ENOENT ? StatusCode::NotFound : StatusCode::IoError,
@@ -34,10 +48,7 @@ Result<std::string> load_file(const std::string& path) {
   if (f == nullptr)
     return Status(errno == ENOENT ? StatusCode::NotFound : StatusCode::IoError,
                   path + ": cannot open: " + std::strerror(errno));
-  std::string text;
-  char buf[1 << 16];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  std::string text = read_stream(f);
   const bool failed = std::ferror(f) != 0;
   std::fclose(f);
   if (failed) return Status::io(path + ": read error");
@@ -164,9 +175,10 @@ class Parser {
 
 }  // namespace
 
-Result<InterchangeRecording> read_interchange_csv(const std::string& path,
+Result<InterchangeRecording> read_interchange_csv(const std::string& file,
                                                   const CsvReadOptions& opt) {
-  Result<std::string> text = load_file(path);
+  Result<std::string> text = load_file(file);
+  const std::string path = file == "-" ? std::string("(stdin)") : file;  // name in messages
   if (!text) return text.status();
   if (text->empty()) return Status::parse(path + ": empty file (no header line)");
 

@@ -78,6 +78,7 @@ struct InterchangeRecording {
   std::size_t dropped_lines = 0;       // a cut-off last line (0 or 1)
 };
 
+// path "-" reads standard input (messages then say "(stdin):line").
 Result<InterchangeRecording> read_interchange_csv(const std::string& path,
                                                   const CsvReadOptions& opt = {});
 
