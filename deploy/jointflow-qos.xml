@@ -1,0 +1,221 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Fast DDS 2.9 QoS profiles of jointflow. Loaded by every service through the config's
+     dds.profiles_file; dds.participant_profile picks a participant profile below.
+     Why each setting is what it is: docs/ARCHITECTURE.md ("QoS"). -->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <!-- Tests / single host: UDP on loopback only (discovery) plus shared memory (data). -->
+      <transport_descriptor>
+        <transport_id>jf_udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>jf_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <!-- One host or a LAN: Fast DDS' builtin transports (SHM between local processes, UDPv4). -->
+    <participant profile_name="jointflow">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>10</sec></leaseDuration>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- Never leaves the host: unicast discovery to 127.0.0.1, data over SHM. Integration tests. -->
+    <participant profile_name="jointflow_localhost">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>jf_shm</transport_id>
+          <transport_id>jf_udp_loopback</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>10</sec></leaseDuration>
+          </discovery_config>
+          <avoid_builtin_multicast>true</avoid_builtin_multicast>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+        <defaultUnicastLocatorList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </defaultUnicastLocatorList>
+      </rtps>
+    </participant>
+
+    <!-- jointflow/imu: every sample matters; deep per-sensor history absorbs bursts and covers the
+         lockstep in-flight window (lockstep.max_in_flight, 256 by default). -->
+    <data_writer profile_name="jointflow_imu_writer">
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>1</sec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>128000</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>2000</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="jointflow_imu_reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>128000</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>2000</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+    </data_reader>
+
+    <!-- jointflow/params: the newest parameters per joint; a late joiner gets them at once.
+         max_instances sized for many joints (Fast DDS' default is 10). -->
+    <data_writer profile_name="jointflow_params_writer">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="jointflow_params_reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+    </data_reader>
+
+    <!-- jointflow/boundary (lockstep): every boundary's update, none replaced or lost.
+         KEEP_ALL needs a short heartbeat or a fast writer stalls (~40 samples/s at 3 s). -->
+    <data_writer profile_name="jointflow_boundary_writer">
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec></max_blocking_time></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1280000</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>20000</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="jointflow_boundary_reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1280000</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>20000</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+    </data_reader>
+
+    <!-- jointflow/angle: one per paired sample, to displays and loggers. -->
+    <data_writer profile_name="jointflow_angle_writer">
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>1</sec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>128000</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>2000</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="jointflow_angle_reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>128000</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>2000</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+    </data_reader>
+
+    <!-- jointflow/progress (lockstep flow control): the latest position per consumer and joint. -->
+    <data_writer profile_name="jointflow_progress_writer">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="jointflow_progress_reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+    </data_reader>
+  </profiles>
+</dds>

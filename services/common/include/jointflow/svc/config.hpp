@@ -1,0 +1,43 @@
+#pragma once
+// The one config file of the three services (schema: idl/config.proto, Protobuf text format).
+// Loading resolves the core parameters of every joint and checks cross references, so each
+// service starts from the same numbers; errors name the file, line and field.
+#include <string>
+#include <vector>
+
+#include "config.pb.h"
+#include "jointflow/pipeline.hpp"
+#include "jointflow/status.hpp"
+
+namespace jointflow::svc {
+
+struct JointSpec {
+  std::string id;
+  std::string proximal;  // sensor id (T)
+  std::string distal;    // sensor id (S)
+  PipelineParams params;  // core defaults, then top-level fitter/fusion, then the joint's own
+};
+
+struct LoadedConfig {
+  config::Config pb;
+  std::string path;            // as given
+  std::string dir;             // directory of the file, for relative paths
+  std::vector<JointSpec> joints;
+  std::string profiles_file;   // resolved, "" = none
+  bool lockstep() const { return pb.mode() == config::Config::LOCKSTEP; }
+  // Resolved tunables with their defaults applied.
+  unsigned params_wait_ms() const;
+  unsigned max_in_flight() const;
+  unsigned consumers_wait_ms() const;
+  unsigned progress_every() const;
+  unsigned stale_after_boundaries() const;
+  long long pair_tolerance_ns() const;
+  std::string resolve(const std::string& p) const;  // relative to dir
+};
+
+Result<LoadedConfig> load_config(const std::string& path);
+// The same, from text (tests); `name` stands in for the file name in messages.
+Result<LoadedConfig> parse_config(const std::string& text, const std::string& name,
+                                  const std::string& dir);
+
+}  // namespace jointflow::svc

@@ -1,0 +1,32 @@
+#pragma once
+// Replay sources of the gateway and the IMU emulator: interchange CSV files or the simulator,
+// turned into one table of rows (common time) x sensors. No DDS here.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "jointflow/status.hpp"
+#include "jointflow/svc/config.hpp"
+
+namespace jointflow::svc {
+
+struct SourceTable {
+  std::vector<double> t;                 // s, per row, exactly as read / simulated
+  std::vector<std::string> sensors;      // sensor ids, one column group each
+  // data[sensor][row] = gx gy gz (rad/s) ax ay az (m/s^2)
+  std::vector<std::vector<std::array<double, 6>>> data;
+  std::vector<std::string> warnings;
+};
+
+struct SourceOverrides {
+  std::string csv;        // --csv: one file for the first joint's proximal/distal
+  bool sim = false;       // --sim
+  double sim_duration_s = 0.0;
+  double sim_rate_hz = 0.0;
+  long long sim_seed = -1;
+};
+
+// gateway.csv entries (several files aligned by row) or gateway.sim, after overrides.
+Result<SourceTable> load_replay_source(const LoadedConfig& cfg, const SourceOverrides& o);
+
+}  // namespace jointflow::svc

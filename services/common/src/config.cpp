@@ -1,0 +1,232 @@
+#include "jointflow/svc/config.hpp"
+
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace jointflow::svc {
+namespace {
+
+namespace pb = google::protobuf;
+
+// Collects the parser's messages as "file:line:col: message" (protobuf counts from 0).
+class Collector : public pb::io::ErrorCollector {
+ public:
+  explicit Collector(std::string name) : name_(std::move(name)) {}
+  void AddError(int line, int column, const std::string& message) override {
+    add("error", line, column, message);
+  }
+  void AddWarning(int line, int column, const std::string& message) override {
+    add("warning", line, column, message);
+  }
+  const std::string& text() const { return text_; }
+
+ private:
+  void add(const char* what, int line, int column, const std::string& m) {
+    if (!text_.empty()) text_ += "\n";
+    text_ += name_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " +
+             what + ": " + m;
+  }
+  std::string name_;
+  std::string text_;
+};
+
+// Points validation errors at the field's line using the parser's location tree.
+class Locator {
+ public:
+  Locator(std::string name, const pb::TextFormat::ParseInfoTree* tree)
+      : name_(std::move(name)), tree_(tree) {}
+  std::string at(const pb::TextFormat::ParseInfoTree* tree, const pb::Message& m,
+                 const std::string& field, int index = -1) const {
+    const auto* fd = m.GetDescriptor()->FindFieldByName(field);
+    int line = -1, col = -1;
+    if (tree && fd) {
+      auto loc = tree->GetLocation(fd, index);
+      line = loc.line;
+      col = loc.column;
+    }
+    if (line < 0) return name_;
+    return name_ + ":" + std::to_string(line + 1) + ":" + std::to_string(col + 1);
+  }
+  const pb::TextFormat::ParseInfoTree* root() const { return tree_; }
+
+ private:
+  std::string name_;
+  const pb::TextFormat::ParseInfoTree* tree_;
+};
+
+void apply(const config::FitterConfig& c, FitterParams& f) {
+  if (c.has_window()) f.window = c.window();
+  if (c.has_order()) f.order = c.order();
+  if (c.has_hop()) f.hop = c.hop();
+  if (c.has_ekf_q()) f.ekf_q = c.ekf_q();
+  if (c.has_ekf_r()) f.ekf_r = c.ekf_r();
+  if (c.has_ekf_p0()) f.ekf_p0 = c.ekf_p0();
+  if (c.has_check_every()) f.check_every = c.check_every();
+  if (c.has_min_gyro_rms()) f.min_gyro_rms = c.min_gyro_rms();
+  if (c.has_min_axis_info()) f.min_axis_info = c.min_axis_info();
+  if (c.has_max_rel_cost_j()) f.max_rel_cost_j = c.max_rel_cost_j();
+  if (c.has_min_pos_info()) f.min_pos_info = c.min_pos_info();
+  if (c.has_max_offset()) f.max_offset = c.max_offset();
+  if (c.has_multistart_grid()) f.multistart_grid = c.multistart_grid();
+  if (c.has_slip_detection()) f.slip_detection = c.slip_detection();
+  if (c.has_slip_ratio()) f.slip_ratio = c.slip_ratio();
+  if (c.has_slip_floor()) f.slip_floor = c.slip_floor();
+  if (c.has_slip_blocks()) f.slip_blocks = c.slip_blocks();
+  if (c.has_slip_min_refit()) f.slip_min_refit = c.slip_min_refit();
+  if (c.has_flexion_sign()) f.flexion_sign = c.flexion_sign();
+}
+
+void apply(const config::FusionConfig& c, FusionParams& f) {
+  if (c.has_ckf_q()) f.ckf_q = c.ckf_q();
+  if (c.has_ckf_r()) f.ckf_r = c.ckf_r();
+  if (c.has_ckf_p0()) f.ckf_p0 = c.ckf_p0();
+  if (c.has_history()) f.history = c.history();
+}
+
+// The core's own validation, so the services accept exactly what jointflow-offline accepts.
+std::string check_fitter(const FitterParams& f) {
+  const Status st = validate(f);
+  return st.is_ok() ? std::string() : st.message();
+}
+
+}  // namespace
+
+unsigned LoadedConfig::params_wait_ms() const {
+  return pb.lockstep().params_wait_ms() ? pb.lockstep().params_wait_ms() : 10000;
+}
+unsigned LoadedConfig::max_in_flight() const {
+  return pb.lockstep().max_in_flight() ? pb.lockstep().max_in_flight() : 256;
+}
+unsigned LoadedConfig::consumers_wait_ms() const {
+  return pb.lockstep().consumers_wait_ms() ? pb.lockstep().consumers_wait_ms() : 30000;
+}
+unsigned LoadedConfig::progress_every() const {
+  return pb.lockstep().progress_every() ? pb.lockstep().progress_every() : 32;
+}
+unsigned LoadedConfig::stale_after_boundaries() const {
+  return pb.live().stale_after_boundaries() ? pb.live().stale_after_boundaries() : 8;
+}
+long long LoadedConfig::pair_tolerance_ns() const {
+  return pb.live().pair_tolerance_ns() ? pb.live().pair_tolerance_ns() : 2'000'000;
+}
+std::string LoadedConfig::resolve(const std::string& p) const {
+  if (p.empty()) return p;
+  std::filesystem::path fp(p);
+  if (fp.is_absolute() || dir.empty()) return p;
+  return (std::filesystem::path(dir) / fp).lexically_normal().string();
+}
+
+Result<LoadedConfig> parse_config(const std::string& text, const std::string& name,
+                                  const std::string& dir) {
+  LoadedConfig out;
+  out.path = name;
+  out.dir = dir;
+  Collector errors(name);
+  pb::TextFormat::Parser parser;
+  parser.RecordErrorsTo(&errors);
+  pb::TextFormat::ParseInfoTree tree;
+  parser.WriteLocationsTo(&tree);
+  if (!parser.ParseFromString(text, &out.pb)) return Status::parse(errors.text());
+  const Locator loc(name, &tree);
+  const auto& c = out.pb;
+
+  if (c.sensor_size() == 0) return Status::invalid(name + ": sensor: at least one sensor is needed");
+  std::set<std::string> sensors;
+  for (int i = 0; i < c.sensor_size(); ++i) {
+    const auto* t = tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("sensor"), i);
+    const auto& s = c.sensor(i);
+    if (s.id().empty())
+      return Status::invalid(loc.at(t, s, "id") + ": sensor[" + std::to_string(i) +
+                             "].id: must not be empty");
+    if (!sensors.insert(s.id()).second)
+      return Status::invalid(loc.at(t, s, "id") + ": sensor[" + std::to_string(i) +
+                             "].id: duplicate sensor id '" + s.id() + "'");
+  }
+  if (c.joint_size() == 0) return Status::invalid(name + ": joint: at least one joint is needed");
+  std::set<std::string> joints;
+  for (int i = 0; i < c.joint_size(); ++i) {
+    const auto* t = tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("joint"), i);
+    const auto& j = c.joint(i);
+    const std::string jn = "joint[" + std::to_string(i) + "]";
+    if (j.id().empty()) return Status::invalid(loc.at(t, j, "id") + ": " + jn + ".id: must not be empty");
+    if (!joints.insert(j.id()).second)
+      return Status::invalid(loc.at(t, j, "id") + ": " + jn + ".id: duplicate joint id '" + j.id() + "'");
+    for (const char* f : {"proximal", "distal"}) {
+      const std::string& v = std::string(f) == "proximal" ? j.proximal() : j.distal();
+      if (!sensors.count(v))
+        return Status::invalid(loc.at(t, j, f) + ": " + jn + "." + f + ": unknown sensor '" + v + "'");
+    }
+    if (j.proximal() == j.distal())
+      return Status::invalid(loc.at(t, j, "distal") + ": " + jn + ".distal: same sensor as proximal");
+    JointSpec spec;
+    spec.id = j.id();
+    spec.proximal = j.proximal();
+    spec.distal = j.distal();
+    apply(c.fitter(), spec.params.fitter);
+    apply(j.fitter(), spec.params.fitter);
+    apply(c.fusion(), spec.params.fusion);
+    apply(j.fusion(), spec.params.fusion);
+    if (j.has_zero()) {
+      ZeroReference z{true, j.zero().t0(), j.zero().t1(), j.zero().angle_deg()};
+      spec.params.fitter.zero = z;
+      spec.params.fusion.zero = z;
+    }
+    const std::string bad = check_fitter(spec.params.fitter);
+    if (!bad.empty()) {
+      const bool own = j.has_fitter();
+      return Status::invalid((own ? loc.at(t, j, "fitter") : loc.at(&tree, c, "fitter")) + ": " +
+                             (own ? jn + ".fitter." : std::string("fitter.")) + bad);
+    }
+    if (spec.params.fusion.history < spec.params.fitter.window)
+      return Status::invalid(loc.at(&tree, c, "fusion") + ": fusion.history: must be >= window (" +
+                             std::to_string(spec.params.fitter.window) + ")");
+    out.joints.push_back(spec);
+  }
+  if (c.dds().domain_id() < 0 || c.dds().domain_id() > 232) {
+    const auto* t = tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("dds"), -1);
+    return Status::invalid(loc.at(t, c.dds(), "domain_id") + ": dds.domain_id: must be 0..232");
+  }
+  out.profiles_file = out.resolve(c.dds().profiles_file());
+  if (!out.profiles_file.empty() && !std::filesystem::exists(out.profiles_file)) {
+    const auto* t = tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("dds"), -1);
+    return Status::invalid(loc.at(t, c.dds(), "profiles_file") + ": dds.profiles_file: no such file '" +
+                           out.profiles_file + "'");
+  }
+  const auto& g = c.gateway();
+  const auto* gt = tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("gateway"), -1);
+  for (int i = 0; i < g.csv_size(); ++i) {
+    const auto* t = gt ? gt->GetTreeForNested(g.GetDescriptor()->FindFieldByName("csv"), i) : nullptr;
+    const auto& s = g.csv(i);
+    const std::string sn = "gateway.csv[" + std::to_string(i) + "]";
+    for (const char* f : {"t_sensor", "s_sensor"}) {
+      const std::string& v = std::string(f) == "t_sensor" ? s.t_sensor() : s.s_sensor();
+      if (!v.empty() && !sensors.count(v))
+        return Status::invalid(loc.at(t, s, f) + ": " + sn + "." + f + ": unknown sensor '" + v + "'");
+    }
+  }
+  for (const char* f : {"t_sensor", "s_sensor"}) {
+    const std::string& v = std::string(f) == "t_sensor" ? g.sim().t_sensor() : g.sim().s_sensor();
+    if (!v.empty() && !sensors.count(v)) {
+      const auto* t = gt ? gt->GetTreeForNested(g.GetDescriptor()->FindFieldByName("sim"), -1) : nullptr;
+      return Status::invalid(loc.at(t, g.sim(), f) + ": gateway.sim." + f + ": unknown sensor '" + v + "'");
+    }
+  }
+  if (g.rate() < 0) return Status::invalid(loc.at(gt, g, "rate") + ": gateway.rate: must be >= 0");
+  return out;
+}
+
+Result<LoadedConfig> load_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return Status::io(path + ": cannot open config file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const auto dir = std::filesystem::absolute(path).parent_path().string();
+  return parse_config(ss.str(), path, dir);
+}
+
+}  // namespace jointflow::svc

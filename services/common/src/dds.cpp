@@ -1,0 +1,179 @@
+#include "jointflow/svc/dds.hpp"
+
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <spdlog/spdlog.h>
+
+#include <thread>
+
+#include "jointflowPubSubTypes.h"
+#include "jointflow/svc/process.hpp"
+
+namespace jointflow::svc {
+namespace {
+
+constexpr int kMaxInstances = 256;  // joints / sensors per topic; Fast DDS defaults to 10
+
+struct TopicInfo {
+  const char* name;
+  const char* type;
+  const char* wprof;
+  const char* rprof;
+};
+const TopicInfo kTopics[] = {
+    {"jointflow/imu", "jointflow::msg::ImuSample", "jointflow_imu_writer", "jointflow_imu_reader"},
+    {"jointflow/params", "jointflow::msg::JointParameters", "jointflow_params_writer", "jointflow_params_reader"},
+    {"jointflow/boundary", "jointflow::msg::JointParameters", "jointflow_boundary_writer", "jointflow_boundary_reader"},
+    {"jointflow/angle", "jointflow::msg::JointAngle", "jointflow_angle_writer", "jointflow_angle_reader"},
+    {"jointflow/progress", "jointflow::msg::Progress", "jointflow_progress_writer", "jointflow_progress_reader"},
+};
+const TopicInfo& info(TopicId t) { return kTopics[static_cast<int>(t)]; }
+
+// Built-in QoS used when no XML profile is configured; deploy/jointflow-qos.xml has the same.
+void builtin_history(TopicId t, dds::HistoryQosPolicy& h, dds::DurabilityQosPolicy& d,
+                     dds::ResourceLimitsQosPolicy& rl) {
+  rl.max_instances = kMaxInstances;
+  switch (t) {
+    case TopicId::Imu:       // per sensor, deep enough for lockstep's in-flight window
+    case TopicId::Angle:
+      h.kind = dds::KEEP_LAST_HISTORY_QOS;
+      h.depth = 2000;
+      d.kind = dds::VOLATILE_DURABILITY_QOS;
+      rl.max_instances = 64;
+      rl.max_samples_per_instance = 2000;
+      rl.max_samples = 2000 * 64;  // Fast DDS requires >= instances x per instance
+      break;
+    case TopicId::Params:    // the newest parameters per joint, also for late joiners
+    case TopicId::Progress:
+      h.kind = dds::KEEP_LAST_HISTORY_QOS;
+      h.depth = 1;
+      d.kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      rl.max_samples_per_instance = 1;
+      rl.max_samples = kMaxInstances;
+      break;
+    case TopicId::Boundary:  // every boundary, none lost (lockstep)
+      h.kind = dds::KEEP_ALL_HISTORY_QOS;
+      d.kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      rl.max_instances = 64;
+      rl.max_samples_per_instance = 20000;
+      rl.max_samples = 20000 * 64;
+      break;
+  }
+}
+
+}  // namespace
+
+const char* topic_name(TopicId t) { return info(t).name; }
+const char* writer_profile(TopicId t) { return info(t).wprof; }
+const char* reader_profile(TopicId t) { return info(t).rprof; }
+
+Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int domain_override,
+                                                  const std::string& name) {
+  std::unique_ptr<DdsNode> n(new DdsNode());
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  if (!cfg.profiles_file.empty()) {
+    if (factory->load_XML_profiles_file(cfg.profiles_file) != ReturnCode_t::RETCODE_OK)
+      return Status::invalid(cfg.path + ": dds.profiles_file: Fast DDS could not load '" +
+                             cfg.profiles_file + "'");
+    n->xml_ = true;
+  }
+  n->domain_ = domain_override >= 0 ? domain_override : cfg.pb.dds().domain_id();
+  dds::DomainParticipantQos pq = factory->get_default_participant_qos();
+  const auto& prof = cfg.pb.dds().participant_profile();
+  if (!prof.empty()) {
+    if (!n->xml_ || factory->get_participant_qos_from_profile(prof, pq) != ReturnCode_t::RETCODE_OK)
+      return Status::invalid(cfg.path + ": dds.participant_profile: no participant profile '" + prof +
+                             "' in '" + cfg.profiles_file + "'");
+  }
+  pq.name(name);
+  n->participant_ = factory->create_participant(n->domain_, pq);
+  if (!n->participant_) return Status(StatusCode::Unavailable, "cannot create DDS participant");
+  for (auto* t : {static_cast<dds::TopicDataType*>(new msg::ImuSamplePubSubType()),
+                  static_cast<dds::TopicDataType*>(new msg::JointParametersPubSubType()),
+                  static_cast<dds::TopicDataType*>(new msg::JointAnglePubSubType()),
+                  static_cast<dds::TopicDataType*>(new msg::ProgressPubSubType())}) {
+    dds::TypeSupport ts(t);
+    ts.register_type(n->participant_);
+  }
+  n->pub_ = n->participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  n->sub_ = n->participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (!n->pub_ || !n->sub_) return Status(StatusCode::Unavailable, "cannot create publisher/subscriber");
+  spdlog::debug("DDS participant '{}' on domain {} ({})", name, n->domain_,
+                n->xml_ ? cfg.profiles_file : std::string("built-in QoS"));
+  return n;
+}
+
+DdsNode::~DdsNode() {
+  if (participant_) {
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+  dds::Log::Flush();
+}
+
+dds::Topic* DdsNode::topic(TopicId t) {
+  auto& slot = topics_[static_cast<int>(t)];
+  if (!slot) slot = participant_->create_topic(info(t).name, info(t).type, dds::TOPIC_QOS_DEFAULT);
+  return slot;
+}
+
+dds::DataWriter* DdsNode::writer(TopicId t) {
+  dds::DataWriterQos q = pub_->get_default_datawriter_qos();
+  if (!xml_ || pub_->get_datawriter_qos_from_profile(info(t).wprof, q) != ReturnCode_t::RETCODE_OK) {
+    if (xml_) spdlog::warn("no XML profile '{}': using built-in QoS", info(t).wprof);
+    q.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+    builtin_history(t, q.history(), q.durability(), q.resource_limits());
+    q.reliable_writer_qos().times.heartbeatPeriod = {0, 20'000'000};  // 20 ms: fast repair
+    q.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
+    q.reliability().max_blocking_time = {1, 0};
+  }
+  auto* w = pub_->create_datawriter(topic(t), q);
+  if (!w) spdlog::error("cannot create writer on {}", info(t).name);
+  return w;
+}
+
+dds::DataReader* DdsNode::reader(TopicId t) {
+  dds::DataReaderQos q = sub_->get_default_datareader_qos();
+  if (!xml_ || sub_->get_datareader_qos_from_profile(info(t).rprof, q) != ReturnCode_t::RETCODE_OK) {
+    if (xml_) spdlog::warn("no XML profile '{}': using built-in QoS", info(t).rprof);
+    q.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;  // reader default is BEST_EFFORT
+    builtin_history(t, q.history(), q.durability(), q.resource_limits());
+  }
+  auto* r = sub_->create_datareader(topic(t), q);
+  if (!r) spdlog::error("cannot create reader on {}", info(t).name);
+  return r;
+}
+
+int matched_readers(dds::DataWriter* w) {
+  dds::PublicationMatchedStatus st;
+  w->get_publication_matched_status(st);
+  return st.current_count;
+}
+int matched_writers(dds::DataReader* r) {
+  dds::SubscriptionMatchedStatus st;
+  r->get_subscription_matched_status(st);
+  return st.current_count;
+}
+
+template <typename F>
+static bool wait_until(F ok, int timeout_ms) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  while (!ok()) {
+    if (shutdown_requested() || std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+bool wait_for_readers(dds::DataWriter* w, int n, int timeout_ms) {
+  return wait_until([&] { return matched_readers(w) >= n; }, timeout_ms);
+}
+bool wait_for_writers(dds::DataReader* r, int n, int timeout_ms) {
+  return wait_until([&] { return matched_writers(r) >= n; }, timeout_ms);
+}
+
+}  // namespace jointflow::svc

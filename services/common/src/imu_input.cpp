@@ -1,0 +1,66 @@
+#include "jointflow/svc/imu_input.hpp"
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <spdlog/spdlog.h>
+
+#include "jointflowPubSubTypes.h"
+
+namespace jointflow::svc {
+
+ImuInput::ImuInput(const LoadedConfig& cfg) {
+  for (const auto& j : cfg.joints) joints_.push_back({j, JointPairer(cfg.pair_tolerance_ns()), 0});
+}
+
+int ImuInput::take(dds::DataReader* r) {
+  msg::ImuSample m;
+  dds::SampleInfo info;
+  int n = 0;
+  while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    ++n;
+    const bool eos = m.flags() & msg::IMU_END_OF_STREAM;
+    const bool valid = (m.flags() & msg::IMU_GYRO_VALID) && (m.flags() & msg::IMU_ACCEL_VALID);
+    StampedReading rd;
+    rd.seq = m.seq();
+    rd.timestamp_ns = m.timestamp_ns();
+    rd.time_s = m.time_s();
+    rd.gyr = Vec3(m.gyro()[0], m.gyro()[1], m.gyro()[2]);
+    rd.acc = Vec3(m.accel()[0], m.accel()[1], m.accel()[2]);
+    rd.publish_ns = m.publish_ns();
+    bool used = false;
+    for (auto& j : joints_) {
+      const bool prox = j.spec.proximal == m.sensor_id();
+      const bool dist = j.spec.distal == m.sensor_id();
+      if (!prox && !dist) continue;
+      used = true;
+      if (eos) {
+        if (prox) j.pairer.end_proximal();
+        if (dist) j.pairer.end_distal();
+      } else if (!valid) {
+        ++j.invalid;
+      } else if (prox) {
+        j.pairer.add_proximal(rd);
+      } else {
+        j.pairer.add_distal(rd);
+      }
+    }
+    if (!used && unknown_++ == 0) spdlog::warn("ignoring ImuSamples of sensor '{}' (no joint uses it)", m.sensor_id());
+  }
+  return n;
+}
+
+void ProgressReporter::processed(const std::string& joint, std::uint64_t seq) {
+  if (++count_[joint] % every_ == 0) publish(joint, seq + 1, false);
+}
+
+void ProgressReporter::publish(const std::string& joint, std::uint64_t processed_seq, bool finished) {
+  if (!w_) return;
+  msg::Progress p;
+  p.consumer(consumer_);
+  p.joint_id(joint);
+  p.processed_seq(processed_seq);
+  p.finished(finished);
+  w_->write(&p);
+}
+
+}  // namespace jointflow::svc

@@ -1,0 +1,79 @@
+#include "jointflow/svc/sources.hpp"
+
+#include <algorithm>
+
+#include "jointflow/io/interchange_csv.hpp"
+#include "jointflow/sim/simulate.hpp"
+
+namespace jointflow::svc {
+namespace {
+
+std::array<double, 6> pack(const Vec3& g, const Vec3& a) {
+  return {g.x(), g.y(), g.z(), a.x(), a.y(), a.z()};
+}
+
+Status add_pair(SourceTable& tab, const std::vector<ImuPairSample>& s, const std::string& t_sensor,
+                const std::string& s_sensor, const std::string& what) {
+  if (tab.t.empty()) {
+    for (const auto& x : s) tab.t.push_back(x.t);
+  } else if (s.size() != tab.t.size()) {
+    return Status::data(what + ": " + std::to_string(s.size()) + " rows, the first source has " +
+                        std::to_string(tab.t.size()) + " (files are aligned by row)");
+  }
+  for (const auto& [id, is_t] : {std::pair{t_sensor, true}, std::pair{s_sensor, false}}) {
+    if (id.empty()) continue;
+    if (std::find(tab.sensors.begin(), tab.sensors.end(), id) != tab.sensors.end())
+      return Status::invalid(what + ": sensor '" + id + "' already comes from another source");
+    std::vector<std::array<double, 6>> col;
+    col.reserve(s.size());
+    for (const auto& x : s) col.push_back(is_t ? pack(x.gyr_t, x.acc_t) : pack(x.gyr_s, x.acc_s));
+    tab.sensors.push_back(id);
+    tab.data.push_back(std::move(col));
+  }
+  return Status::ok();
+}
+
+}  // namespace
+
+Result<SourceTable> load_replay_source(const LoadedConfig& cfg, const SourceOverrides& o) {
+  SourceTable tab;
+  const auto& g = cfg.pb.gateway();
+  const auto& j0 = cfg.joints.front();
+  const bool use_sim = o.sim || (o.csv.empty() && g.source() == config::GatewayConfig::SOURCE_SIM);
+  if (use_sim) {
+    sim::SimParams sp;
+    if (g.sim().duration_s() > 0) sp.duration_s = g.sim().duration_s();
+    if (g.sim().rate_hz() > 0) sp.rate_hz = g.sim().rate_hz();
+    if (g.sim().seed() > 0) sp.seed = g.sim().seed();
+    if (o.sim_duration_s > 0) sp.duration_s = o.sim_duration_s;
+    if (o.sim_rate_hz > 0) sp.rate_hz = o.sim_rate_hz;
+    if (o.sim_seed >= 0) sp.seed = static_cast<std::uint64_t>(o.sim_seed);
+    auto r = sim::simulate(sp);
+    if (!r) return r.status();
+    const std::string ts = g.sim().t_sensor().empty() ? j0.proximal : g.sim().t_sensor();
+    const std::string ss = g.sim().s_sensor().empty() ? j0.distal : g.sim().s_sensor();
+    auto st = add_pair(tab, r->samples, ts, ss, "simulator");
+    if (!st) return st;
+    return tab;
+  }
+  std::vector<config::CsvSource> files(g.csv().begin(), g.csv().end());
+  if (!o.csv.empty()) {
+    config::CsvSource c;
+    c.set_path(o.csv);  // given on the command line: relative to the working directory
+    c.set_t_sensor(j0.proximal);
+    c.set_s_sensor(j0.distal);
+    files = {c};
+  }
+  if (files.empty()) return Status::invalid(cfg.path + ": gateway.csv: no CSV source configured (or pass --csv / --sim)");
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const auto path = o.csv.empty() ? cfg.resolve(files[i].path()) : files[i].path();
+    auto rec = io::read_interchange_csv(path);
+    if (!rec) return rec.status();
+    for (auto& w : rec->warnings) tab.warnings.push_back(w);
+    auto st = add_pair(tab, rec->samples, files[i].t_sensor(), files[i].s_sensor(), path);
+    if (!st) return st;
+  }
+  return tab;
+}
+
+}  // namespace jointflow::svc

@@ -1,0 +1,5 @@
+if(JOINTFLOW_BUILD_DDS)
+  add_executable(jointflow-fitter main.cpp)
+  target_link_libraries(jointflow-fitter PRIVATE jointflow_svc_dds)
+  target_compile_options(jointflow-fitter PRIVATE ${JOINTFLOW_WARNINGS})
+endif()

@@ -1,0 +1,363 @@
+// jointflow-fusion: gyro integration, accelerometer angle and complementary filter per joint,
+// publishing one JointAngle per paired sample. Parameters change only at batch boundaries:
+// - live: at each boundary adopt the newest JointParameters received (never wait); angles are
+//   marked Stale when the fitter has gone quiet or was restarted and has no parameters yet;
+// - lockstep: at each boundary wait (bounded) for that boundary's update on jointflow/boundary,
+//   exactly as core::Pipeline wires fitter and fusion, so the output equals jointflow-offline.
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "jointflow/svc/angle_csv.hpp"
+#include "jointflow/svc/config.hpp"
+#include "jointflow/svc/convert.hpp"
+#include "jointflow/svc/dds.hpp"
+#include "jointflow/svc/imu_input.hpp"
+#include "jointflow/svc/process.hpp"
+
+using namespace jointflow;
+using namespace jointflow::svc;
+
+namespace {
+
+struct Meta {
+  std::uint64_t seq;
+  std::int64_t timestamp_ns;
+  std::int64_t publish_ns;
+};
+
+struct FusionJoint {
+  explicit FusionJoint(const JointSpec& s)
+      : fusion(s.params.fusion),
+        // The fitter's own (sanitised) grid: a boundary ends at every check_every-th sample.
+        check_every(static_cast<std::uint64_t>(ParameterFitter(s.params.fitter).params().check_every)) {}
+  AngleFusion fusion;
+  std::uint64_t check_every;
+  std::deque<Meta> meta;           // pushed samples not yet output
+  std::uint64_t meta_base = 0;     // output index of meta.front()
+  bool started = false;
+  std::uint64_t first_seq = 0;
+  bool finished = false;
+  std::uint64_t outputs = 0;
+  std::uint64_t last_seq = 0;
+  // lockstep
+  std::deque<msg::JointParameters> boundaries;  // received, not yet adopted
+  bool boundary_eos = false;
+  // live
+  std::optional<msg::JointParameters> newest;   // newest received on jointflow/params
+  std::uint64_t adopted_session = 0;
+  std::uint64_t adopted_boundary = UINT64_MAX;
+  std::uint64_t version_offset = 0;   // keeps versions monotonic across fitter restarts
+  std::uint64_t last_local_version = 0;
+  bool any_adopted = false;
+};
+
+bool is_boundary(const FusionJoint& j, std::uint64_t index) { return (index + 1) % j.check_every == 0; }
+
+class FusionService {
+ public:
+  FusionService(const LoadedConfig& cfg, DdsNode& node, AngleCsvFiles* csv, unsigned print_every)
+      : cfg_(cfg), csv_(csv), print_every_(print_every), input_(cfg) {
+    lockstep_ = cfg.lockstep();
+    imu_ = node.reader(TopicId::Imu);
+    angle_ = node.writer(TopicId::Angle);
+    if (lockstep_) {
+      boundary_ = node.reader(TopicId::Boundary);
+      progress_w_ = node.writer(TopicId::Progress);
+    } else {
+      params_ = node.reader(TopicId::Params);
+    }
+    for (const auto& j : cfg.joints) joints_.push_back(std::make_unique<FusionJoint>(j));
+    progress_ = std::make_unique<ProgressReporter>(progress_w_, "fusion", cfg.progress_every());
+  }
+  bool ok() const { return imu_ && angle_ && (lockstep_ ? boundary_ && progress_w_ : params_ != nullptr); }
+
+  void announce() {
+    if (!lockstep_) return;
+    for (const auto& j : cfg_.joints) progress_->publish(j.id, 0, false);
+  }
+
+  // One pass: take IMU samples, process every complete pair. Returns true when all joints ended.
+  bool step() {
+    imu_->wait_for_unread_message({0, 100'000'000});
+    input_.take(imu_);
+    if (!lockstep_) poll_params();
+    bool all = true;
+    for (std::size_t k = 0; k < joints_.size() && !shutdown_requested(); ++k) {
+      auto& in = input_.joints()[k];
+      auto& j = *joints_[k];
+      while (auto p = in.pairer.next()) {
+        if (!j.started) {
+          j.started = true;
+          j.first_seq = p->seq;
+        }
+        j.last_seq = p->seq;
+        j.meta.push_back({p->seq, p->timestamp_ns, p->publish_ns});
+        if (auto out = j.fusion.push(p->s)) after_output(k, *out);
+        progress_->processed(in.spec.id, p->seq);
+        if (shutdown_requested()) break;
+      }
+      if (!j.finished && in.pairer.finished()) finish_joint(k);
+      all = all && j.finished;
+    }
+    csv_flush();
+    return all;
+  }
+
+ private:
+  void after_output(std::size_t k, const AngleOutput& out) {
+    auto& j = *joints_[k];
+    emit(k, out);
+    if (!is_boundary(j, out.index)) return;
+    if (lockstep_) {
+      if (auto u = wait_boundary(k, out.index)) j.fusion.adopt(*u);
+    } else {
+      live_adopt(k, out.index);
+    }
+  }
+
+  void emit(std::size_t k, const AngleOutput& out) {
+    auto& j = *joints_[k];
+    const auto& id = cfg_.joints[k].id;
+    Meta mt{0, 0, 0};
+    if (!j.meta.empty() && out.index >= j.meta_base) {
+      mt = j.meta[out.index - j.meta_base];
+      while (!j.meta.empty() && j.meta_base <= out.index) {
+        j.meta.pop_front();
+        ++j.meta_base;
+      }
+    }
+    to_msg(out, angle_msg_);
+    angle_msg_.joint_id(id);
+    angle_msg_.seq(mt.seq);
+    angle_msg_.timestamp_ns(mt.timestamp_ns);
+    angle_msg_.source_publish_ns(mt.publish_ns);
+    angle_msg_.publish_ns(monotonic_ns());
+    angle_->write(&angle_msg_);
+    ++j.outputs;
+    if (csv_) csv_->write(id, out);
+    if (print_every_ && out.index % print_every_ == 0)
+      spdlog::info("[angle] joint={} t={:.3f} angle={:.2f} deg (gyro {:.2f}, acc {:.2f}) v{} {}", id,
+                   out.t, out.angle * 180.0 / M_PI, out.angle_gyro * 180.0 / M_PI,
+                   out.angle_acc * 180.0 / M_PI, out.params_version, to_string(out.status));
+  }
+
+  void csv_flush() {
+    if (csv_) csv_->flush();
+  }
+
+  // ---- lockstep ----
+  void drain_boundaries() {
+    msg::JointParameters m;
+    svc::dds::SampleInfo info;
+    while (boundary_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      for (std::size_t k = 0; k < joints_.size(); ++k) {
+        if (cfg_.joints[k].id != m.joint_id()) continue;
+        if (m.end_of_stream())
+          joints_[k]->boundary_eos = true;
+        else
+          joints_[k]->boundaries.push_back(m);
+      }
+    }
+  }
+
+  std::optional<ParamsUpdate> wait_boundary(std::size_t k, std::uint64_t b) {
+    auto& j = *joints_[k];
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg_.params_wait_ms());
+    while (true) {
+      drain_boundaries();
+      while (!j.boundaries.empty() && j.boundaries.front().boundary_sample() < b) {
+        spdlog::warn("joint {}: dropping parameters of boundary sample {} (< {})", cfg_.joints[k].id,
+                     j.boundaries.front().boundary_sample(), b);
+        j.boundaries.pop_front();
+      }
+      if (!j.boundaries.empty()) {
+        const auto& m = j.boundaries.front();
+        if (m.boundary_sample() == b) {
+          if (m.first_seq() != j.first_seq)
+            spdlog::error("joint {}: fitter started at seq {}, fusion at {}: lockstep needs both from the start",
+                          cfg_.joints[k].id, m.first_seq(), j.first_seq);
+          ParamsUpdate u = from_msg(m);
+          j.boundaries.pop_front();
+          return u;
+        }
+        spdlog::error("joint {}: expected boundary at sample {}, got {}", cfg_.joints[k].id, b, m.boundary_sample());
+        return std::nullopt;
+      }
+      if (j.boundary_eos || shutdown_requested()) return std::nullopt;
+      if (std::chrono::steady_clock::now() > deadline) {
+        spdlog::error("joint {}: no parameters for the boundary at sample {} within {} ms; going on without",
+                      cfg_.joints[k].id, b, cfg_.params_wait_ms());
+        return std::nullopt;
+      }
+      boundary_->wait_for_unread_message({0, 20'000'000});
+    }
+  }
+
+  void finish_joint(std::size_t k) {
+    auto& j = *joints_[k];
+    const auto& id = cfg_.joints[k].id;
+    j.finished = true;
+    if (lockstep_) {
+      // The fitter's finish() updates follow its end-of-stream; wait for its marker (bounded).
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg_.params_wait_ms());
+      while (!j.boundary_eos && !shutdown_requested() && std::chrono::steady_clock::now() < deadline) {
+        boundary_->wait_for_unread_message({0, 20'000'000});
+        drain_boundaries();
+      }
+      if (!j.boundary_eos) spdlog::error("joint {}: no end-of-stream from the fitter", id);
+    }
+    // As core::Pipeline::finish: each remaining update right after the output of its boundary.
+    while (auto out = j.fusion.finish_next()) {
+      emit(k, *out);
+      if (lockstep_) {
+        while (!j.boundaries.empty() && j.boundaries.front().boundary_sample() <= out->index) {
+          j.fusion.adopt(from_msg(j.boundaries.front()));
+          j.boundaries.pop_front();
+        }
+      } else if (is_boundary(j, out->index)) {
+        live_adopt(k, out->index);
+      }
+    }
+    while (!j.boundaries.empty()) {
+      j.fusion.adopt(from_msg(j.boundaries.front()));
+      j.boundaries.pop_front();
+    }
+    progress_->publish(id, j.started ? j.last_seq + 1 : 0, true);
+    spdlog::info("joint {}: end of stream, {} angles published ({} unpaired, {} invalid)", id, j.outputs,
+                 input_.joints()[k].pairer.dropped(), input_.joints()[k].invalid);
+  }
+
+  // ---- live ----
+  void poll_params() {
+    msg::JointParameters m;
+    svc::dds::SampleInfo info;
+    while (params_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      for (std::size_t k = 0; k < joints_.size(); ++k) {
+        if (cfg_.joints[k].id != m.joint_id()) continue;
+        auto& j = *joints_[k];
+        const bool new_session = !j.newest || j.newest->session() != m.session();
+        if (new_session)
+          spdlog::info("[received] joint={} session={:016x} version={} boundary={} status={} has_params={}",
+                       m.joint_id(), m.session(), m.version(), m.boundary_index(),
+                       to_string(static_cast<FitStatus>(m.status())), m.has_params() ? 1 : 0);
+        j.newest = m;
+      }
+    }
+  }
+
+  // Maps a fitter sample index onto this process's sample index through the gateway seq.
+  static std::int64_t to_local(const FusionJoint& j, const msg::JointParameters& m, std::int64_t idx) {
+    return idx + static_cast<std::int64_t>(m.first_seq()) - static_cast<std::int64_t>(j.first_seq);
+  }
+
+  void live_adopt(std::size_t k, std::uint64_t b) {
+    auto& j = *joints_[k];
+    poll_params();
+    bool stale = true;
+    if (j.newest) {
+      const auto& m = *j.newest;
+      const std::int64_t lag = static_cast<std::int64_t>(b) - to_local(j, m, static_cast<std::int64_t>(m.boundary_sample()));
+      const bool fresh = lag <= static_cast<std::int64_t>(cfg_.stale_after_boundaries() * j.check_every);
+      const bool is_new = m.session() != j.adopted_session || m.boundary_index() != j.adopted_boundary;
+      if (is_new && m.has_params()) {
+        if (m.session() != j.adopted_session) {
+          j.version_offset = j.last_local_version;
+          j.adopted_session = m.session();
+          if (j.any_adopted) spdlog::info("joint {}: adopting parameters of a new fitter session {:016x}", cfg_.joints[k].id, m.session());
+        }
+        j.adopted_boundary = m.boundary_index();
+        ParamsUpdate u = from_msg(m);
+        u.version += j.version_offset;
+        u.boundary_sample = b;
+        if (u.slip_sample >= 0) u.slip_sample = to_local(j, m, u.slip_sample);
+        const std::int64_t ff = to_local(j, m, static_cast<std::int64_t>(u.fit_first_sample));
+        u.fit_first_sample = ff > 0 ? static_cast<std::uint64_t>(ff) : 0;
+        j.fusion.adopt(u);
+        j.last_local_version = std::max(j.last_local_version, u.version);
+        j.any_adopted = true;
+      }
+      // Stale: the fitter is quiet, or the parameters in use come from a fitter that has gone.
+      stale = !fresh || (j.any_adopted && m.session() != j.adopted_session);
+    }
+    j.fusion.mark_stale(stale);
+  }
+
+  const LoadedConfig& cfg_;
+  AngleCsvFiles* csv_;
+  unsigned print_every_;
+  bool lockstep_ = false;
+  ImuInput input_;
+  svc::dds::DataReader* imu_ = nullptr;
+  svc::dds::DataReader* boundary_ = nullptr;
+  svc::dds::DataReader* params_ = nullptr;
+  svc::dds::DataWriter* angle_ = nullptr;
+  svc::dds::DataWriter* progress_w_ = nullptr;
+  std::unique_ptr<ProgressReporter> progress_;
+  std::vector<std::unique_ptr<FusionJoint>> joints_;
+  msg::JointAngle angle_msg_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"jointflow-fusion: joint angles from paired IMU samples and the fitter's parameters, over DDS"};
+  CommonOptions co;
+  add_common_options(app, co);
+  std::string angles_out;
+  unsigned print_every = 0;
+  bool exit_at_end = false;
+  app.add_option("--angles-out", angles_out,
+                 "Also write angles as jointflow-offline's CSV; '{joint}' in the path = joint id");
+  app.add_option("--print-every", print_every, "Log one angle every N samples per joint (0 = never)");
+  app.add_flag("--exit-at-end", exit_at_end, "Exit once every joint's stream has ended");
+  JF_PARSE_CLI(app, argc, argv);
+  if (!setup_logging("fusion", co.log_level)) return 2;
+  install_shutdown_handlers();
+
+  auto cfg = load_config(co.config);
+  if (!cfg) {
+    spdlog::error("{}", cfg.status().message());
+    return 2;
+  }
+  std::unique_ptr<AngleCsvFiles> csv;
+  if (!angles_out.empty()) {
+    csv = std::make_unique<AngleCsvFiles>(angles_out);
+    std::vector<std::string> ids;
+    for (const auto& j : cfg->joints) ids.push_back(j.id);
+    const auto err = csv->open(ids);
+    if (!err.empty()) {
+      spdlog::error("{}", err);
+      return 2;
+    }
+  }
+  auto node_r = DdsNode::create(*cfg, co.domain, "jointflow-fusion");
+  if (!node_r) {
+    spdlog::error("{}", node_r.status().message());
+    return 3;
+  }
+  auto node = std::move(node_r).value();
+  int rc = 0;
+  {
+    FusionService svc(*cfg, *node, csv.get(), print_every);
+    if (!svc.ok()) return 3;
+    svc.announce();
+    spdlog::info("ready: {} joint(s), domain {}, {} mode", cfg->joints.size(), node->domain(),
+                 cfg->lockstep() ? "lockstep" : "live");
+    while (!shutdown_requested()) {
+      if (svc.step() && exit_at_end) break;
+    }
+  }
+  spdlog::info("shutting down{}", signal_received() ? " (signal)" : "");
+  csv.reset();
+  node.reset();
+  return rc;
+}

@@ -1,0 +1,292 @@
+// jointflow-gateway: the only producer of jointflow/imu. Sources: interchange CSV, the built-in
+// simulator (both replayed as fast as possible, in real time or at x rate) and live UDP/Protobuf
+// from IMU boards. In lockstep mode it never runs more than lockstep.max_in_flight samples ahead
+// of the slowest consumer (fitter and fusion report on jointflow/progress).
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <map>
+#include <thread>
+
+#include "jointflow/svc/config.hpp"
+#include "jointflow/svc/dds.hpp"
+#include "jointflow/svc/process.hpp"
+#include "jointflow/svc/sources.hpp"
+#include "jointflowPubSubTypes.h"
+#include "udp_input.hpp"
+
+using namespace jointflow;
+using namespace jointflow::svc;
+
+namespace {
+
+// Lockstep flow control: the slowest (consumer, joint) bounds what may be published.
+class ConsumerGate {
+ public:
+  ConsumerGate(svc::dds::DataReader* r, const LoadedConfig& cfg) : r_(r) {
+    for (const char* c : {"fitter", "fusion"})
+      for (const auto& j : cfg.joints) state_[{c, j.id}] = {0, false, false};
+  }
+  void poll() {
+    msg::Progress p;
+    svc::dds::SampleInfo info;
+    while (r_->take_next_sample(&p, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      auto it = state_.find({p.consumer(), p.joint_id()});
+      if (it == state_.end()) continue;
+      it->second.seen = true;
+      it->second.processed = std::max(it->second.processed, p.processed_seq());
+      it->second.finished = it->second.finished || p.finished();
+    }
+  }
+  bool all_seen() const {
+    for (const auto& [k, s] : state_)
+      if (!s.seen) return false;
+    return true;
+  }
+  bool all_finished() const {
+    for (const auto& [k, s] : state_)
+      if (!s.finished) return false;
+    return true;
+  }
+  std::uint64_t min_processed() const {
+    std::uint64_t m = UINT64_MAX;
+    for (const auto& [k, s] : state_) m = std::min(m, s.processed);
+    return m;
+  }
+  std::string missing() const {
+    std::string out;
+    for (const auto& [k, s] : state_)
+      if (!s.seen) out += (out.empty() ? "" : ", ") + k.first + "/" + k.second;
+    return out;
+  }
+  // Waits for new progress for up to `ms`.
+  void wait(int ms) {
+    r_->wait_for_unread_message({0, static_cast<std::uint32_t>(ms) * 1'000'000u});
+    poll();
+  }
+
+ private:
+  struct S {
+    std::uint64_t processed;
+    bool seen, finished;
+  };
+  svc::dds::DataReader* r_;
+  std::map<std::pair<std::string, std::string>, S> state_;
+};
+
+class Publisher {
+ public:
+  explicit Publisher(svc::dds::DataWriter* w) : w_(w) {}
+  void sample(const std::string& sensor, std::uint64_t seq, std::int64_t ts, double t, const double* g,
+              const double* a, bool gv, bool av) {
+    m_.sensor_id(sensor);
+    m_.seq(seq);
+    m_.timestamp_ns(ts);
+    m_.time_s(t);
+    m_.gyro({g[0], g[1], g[2]});
+    m_.accel({a[0], a[1], a[2]});
+    m_.flags(static_cast<uint16_t>((gv ? msg::IMU_GYRO_VALID : 0) | (av ? msg::IMU_ACCEL_VALID : 0)));
+    m_.publish_ns(monotonic_ns());
+    if (!w_->write(&m_)) ++failed_;
+    ++published_;
+  }
+  void end_of_stream(const std::string& sensor, std::uint64_t seq) {
+    m_ = msg::ImuSample();
+    m_.sensor_id(sensor);
+    m_.seq(seq);
+    m_.flags(msg::IMU_END_OF_STREAM);
+    m_.publish_ns(monotonic_ns());
+    w_->write(&m_);
+  }
+  std::uint64_t published() const { return published_; }
+  std::uint64_t failed() const { return failed_; }
+
+ private:
+  svc::dds::DataWriter* w_;
+  msg::ImuSample m_;
+  std::uint64_t published_ = 0, failed_ = 0;
+};
+
+int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, DdsNode& node,
+               svc::dds::DataWriter* w) {
+  Publisher pub(w);
+  std::unique_ptr<ConsumerGate> gate;
+  const bool lockstep = cfg.lockstep();
+  if (lockstep) {
+    auto* r = node.reader(TopicId::Progress);
+    if (!r) return 3;
+    gate = std::make_unique<ConsumerGate>(r, cfg);
+    // Every consumer must be subscribed before the first sample: nothing may be lost.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg.consumers_wait_ms());
+    spdlog::info("lockstep: waiting for fitter and fusion (up to {} ms)", cfg.consumers_wait_ms());
+    while (!shutdown_requested()) {
+      gate->wait(50);
+      if (gate->all_seen() && matched_readers(w) >= 2) break;
+      if (std::chrono::steady_clock::now() > deadline) {
+        spdlog::error("lockstep: consumers did not appear within {} ms (missing: {}; imu readers matched: {})",
+                      cfg.consumers_wait_ms(), gate->missing(), matched_readers(w));
+        return 4;
+      }
+    }
+  }
+  const std::size_t n = tab.t.size();
+  spdlog::info("replaying {} rows x {} sensors ({}), rate {}", n, tab.sensors.size(),
+               lockstep ? "lockstep" : "live", rate > 0 ? std::to_string(rate) + "x" : std::string("max"));
+  const auto start = std::chrono::steady_clock::now();
+  const std::uint64_t window = cfg.max_in_flight();
+  for (std::size_t r = 0; r < n && !shutdown_requested(); ++r) {
+    if (rate > 0) {
+      const auto due = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                   std::chrono::duration<double>((tab.t[r] - tab.t[0]) / rate));
+      std::this_thread::sleep_until(due);
+    }
+    if (gate) {
+      gate->poll();
+      auto stall = std::chrono::steady_clock::now();
+      std::uint64_t seen = gate->min_processed();
+      while (r >= gate->min_processed() + window && !shutdown_requested()) {
+        gate->wait(20);
+        if (gate->min_processed() != seen) {
+          seen = gate->min_processed();
+          stall = std::chrono::steady_clock::now();
+        } else if (std::chrono::steady_clock::now() - stall > std::chrono::milliseconds(cfg.consumers_wait_ms())) {
+          spdlog::error("lockstep: consumers made no progress for {} ms at row {}", cfg.consumers_wait_ms(), r);
+          return 4;
+        }
+      }
+    }
+    const auto ts = static_cast<std::int64_t>(std::llround(tab.t[r] * 1e9));
+    for (std::size_t s = 0; s < tab.sensors.size(); ++s) {
+      const auto& v = tab.data[s][r];
+      pub.sample(tab.sensors[s], r, ts, tab.t[r], v.data(), v.data() + 3, true, true);
+    }
+  }
+  for (const auto& s : tab.sensors) pub.end_of_stream(s, n);
+  spdlog::info("published {} samples ({} write failures) in {:.2f} s", pub.published(), pub.failed(),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  if (gate) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg.consumers_wait_ms());
+    while (!gate->all_finished() && !shutdown_requested() && std::chrono::steady_clock::now() < deadline) gate->wait(50);
+    if (!gate->all_finished()) spdlog::warn("lockstep: not every consumer reported the end of stream");
+  }
+  w->wait_for_acknowledgments({5, 0});
+  return 0;
+}
+
+int run_udp(const LoadedConfig& cfg, const std::string& address, unsigned port, bool exit_at_end,
+            svc::dds::DataWriter* w) {
+  gateway::UdpInput in(cfg);
+  const auto err = in.open(address, port);
+  if (!err.empty()) {
+    spdlog::error("{}", err);
+    return 2;
+  }
+  spdlog::info("listening for IMU packets on udp://{}:{}", address, in.port());
+  Publisher pub(w);
+  std::vector<gateway::Reading> rd;
+  std::vector<std::string> eos;
+  std::map<std::string, bool> ended;
+  for (const auto& s : cfg.pb.sensor()) ended[s.id()] = false;
+  auto last_log = std::chrono::steady_clock::now();
+  std::uint64_t last_malformed = 0;
+  while (!shutdown_requested()) {
+    rd.clear();
+    eos.clear();
+    in.poll(100, rd, eos);
+    for (const auto& x : rd) pub.sample(x.sensor_id, x.seq, x.timestamp_ns, x.time_s, x.gyro, x.accel, x.gyro_valid, x.accel_valid);
+    for (const auto& s : eos) {
+      pub.end_of_stream(s, 0);
+      ended[s] = true;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (in.stats().malformed != last_malformed && now - last_log > std::chrono::seconds(2)) {
+      spdlog::warn("udp: {} malformed datagrams dropped so far", in.stats().malformed);
+      last_malformed = in.stats().malformed;
+      last_log = now;
+    }
+    if (exit_at_end && !eos.empty()) {
+      bool all = true;
+      for (const auto& [s, e] : ended) all = all && e;
+      if (all) break;
+    }
+  }
+  w->wait_for_acknowledgments({2, 0});
+  spdlog::info("[udp-stats] datagrams={} readings={} malformed={} published={}", in.stats().datagrams,
+               in.stats().readings, in.stats().malformed, pub.published());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"jointflow-gateway: publishes ImuSamples from a CSV, the simulator or live UDP boards"};
+  CommonOptions co;
+  add_common_options(app, co);
+  SourceOverrides so;
+  double rate = -1;
+  bool udp = false, exit_at_end = false;
+  unsigned udp_port = 0;
+  std::string udp_address;
+  app.add_option("--csv", so.csv, "Replay this interchange CSV (first joint's sensors)")->check(CLI::ExistingFile);
+  app.add_flag("--sim", so.sim, "Replay the built-in simulator");
+  app.add_option("--sim-duration", so.sim_duration_s, "Simulated seconds");
+  app.add_option("--sim-rate", so.sim_rate_hz, "Simulated sample rate, Hz");
+  app.add_option("--sim-seed", so.sim_seed, "Simulator seed");
+  app.add_option("--rate", rate, "Replay speed: 0 = as fast as possible, 1 = real time, x = x rate")->check(CLI::NonNegativeNumber);
+  app.add_flag("--udp", udp, "Live UDP/Protobuf input (idl/imu_packet.proto)");
+  app.add_option("--udp-port", udp_port, "UDP port (default gateway.udp.port or 8400)");
+  app.add_option("--udp-address", udp_address, "UDP bind address (default 127.0.0.1)");
+  app.add_flag("--exit-at-end", exit_at_end, "UDP: exit once every sensor sent end_of_stream");
+  JF_PARSE_CLI(app, argc, argv);
+  if (!setup_logging("gateway", co.log_level)) return 2;
+  install_shutdown_handlers();
+
+  auto cfg = load_config(co.config);
+  if (!cfg) {
+    spdlog::error("{}", cfg.status().message());
+    return 2;
+  }
+  const auto& g = cfg->pb.gateway();
+  udp = udp || (!so.sim && so.csv.empty() && g.source() == config::GatewayConfig::SOURCE_UDP);
+  if (udp && cfg->lockstep()) {
+    spdlog::error("{}: mode LOCKSTEP needs a replay source (csv or sim), not UDP", cfg->path);
+    return 2;
+  }
+  SourceTable tab;
+  if (!udp) {
+    auto t = load_replay_source(*cfg, so);
+    if (!t) {
+      spdlog::error("{}", t.status().message());
+      return 2;
+    }
+    tab = std::move(t).value();
+    for (const auto& wmsg : tab.warnings) spdlog::warn("{}", wmsg);
+    if (tab.t.empty()) {
+      spdlog::error("the source has no samples");
+      return 2;
+    }
+  }
+  auto node_r = DdsNode::create(*cfg, co.domain, "jointflow-gateway");
+  if (!node_r) {
+    spdlog::error("{}", node_r.status().message());
+    return 3;
+  }
+  auto node = std::move(node_r).value();
+  auto* w = node->writer(TopicId::Imu);
+  if (!w) return 3;
+  int rc;
+  if (udp) {
+    const std::string addr = !udp_address.empty() ? udp_address
+                             : !g.udp().bind_address().empty() ? g.udp().bind_address() : "127.0.0.1";
+    const unsigned port = udp_port ? udp_port : g.udp().port() ? g.udp().port() : 8400;
+    rc = run_udp(*cfg, addr, port, exit_at_end, w);
+  } else {
+    rc = run_replay(*cfg, tab, rate >= 0 ? rate : g.rate(), *node, w);
+  }
+  spdlog::info("shutting down{}", signal_received() ? " (signal)" : "");
+  node.reset();
+  return rc;
+}
