@@ -471,6 +471,39 @@ TEST_F(CsvTest, BundledRecordingsPassTheUnitChecks) {
   }
 }
 
+// The unit checks on real motion: every bundled recording, rewritten in deg/s or in g, is
+// rejected when declared in SI and accepted with the right declaration.
+TEST_F(CsvTest, UnitMistakesDetectedOnBundledRecordings) {
+  for (const char* f : {"/ring_t2_rigid_34.csv", "/openaxes_circle-100.csv", "/openaxes_circle-150.csv"}) {
+    auto si = read_interchange_csv(std::string(JOINTFLOW_DATA_DIR) + f);
+    ASSERT_TRUE(si) << si.status().message();
+    std::vector<ImuPairSample> deg = si->samples, g = si->samples;
+    for (auto& s : deg) {
+      s.gyr_t *= 180.0 / M_PI;
+      s.gyr_s *= 180.0 / M_PI;
+    }
+    for (auto& s : g) {
+      s.acc_t /= 9.80665;
+      s.acc_s /= 9.80665;
+    }
+    const std::string pd = (dir_ / "deg.csv").string(), pg = (dir_ / "g.csv").string();
+    ASSERT_TRUE(write_interchange_csv(pd, deg, si->ref_deg));
+    ASSERT_TRUE(write_interchange_csv(pg, g, si->ref_deg));
+    auto rd = read_interchange_csv(pd);
+    ASSERT_FALSE(rd) << f;
+    EXPECT_MSG_HAS(rd.status(), "--gyro-unit deg/s");
+    auto rg = read_interchange_csv(pg);
+    ASSERT_FALSE(rg) << f;
+    EXPECT_MSG_HAS(rg.status(), "--acc-unit g");
+    CsvReadOptions od;
+    od.gyro_unit = GyroUnit::DegPerSec;
+    EXPECT_TRUE(read_interchange_csv(pd, od)) << f;
+    CsvReadOptions og;
+    og.acc_unit = AccUnit::G;
+    EXPECT_TRUE(read_interchange_csv(pg, og)) << f;
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Recovery policy
 
