@@ -1,0 +1,306 @@
+// jointflow-replay: publish the samples of jointflow recordings (MCAP files written by
+// jointflow-record) on DDS again, in real time, at x rate or as fast as possible; with loop,
+// start offset, duration and topic filter; and a lockstep mode that, like the gateway's, never
+// runs more than lockstep.max_in_flight samples ahead of the fitter and fusion services.
+// Payloads are published exactly as recorded (publish_ns included, unless --restamp), so
+// record -> replay -> record gives bit-identical samples.
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <map>
+#include <regex>
+#include <thread>
+
+#include "dds_proto.hpp"
+#include "jointflow/mcap/reader.hpp"
+#include "jointflow/svc/config.hpp"
+#include "jointflow/svc/dds.hpp"
+#include "jointflow/svc/process.hpp"
+
+using namespace jointflow;
+
+namespace {
+
+struct Options {
+  svc::CommonOptions common;
+  std::vector<std::string> files;
+  double rate = 1.0;  // 0 = as fast as possible
+  bool fast = false;
+  bool loop = false;
+  double start_s = 0, duration_s = 0;
+  std::vector<std::string> topics;
+  std::string topic_regex;
+  bool lockstep = false;
+  int wait_readers = 0;
+  double wait_timeout_s = 30;
+  bool restamp = false;
+};
+
+struct Sample {
+  svc::TopicId topic;
+  std::uint64_t log_time;
+  mcap::Bytes payload;
+};
+
+const svc::TopicId kAll[] = {svc::TopicId::Imu, svc::TopicId::Params, svc::TopicId::Boundary,
+                             svc::TopicId::Angle, svc::TopicId::Progress};
+
+bool topic_id(const std::string& name, svc::TopicId& out) {
+  for (auto id : kAll)
+    if (name == svc::topic_name(id)) {
+      out = id;
+      return true;
+    }
+  return false;
+}
+
+Result<std::vector<Sample>> load(const Options& o) {
+  std::regex re;
+  if (!o.topic_regex.empty()) re = std::regex(o.topic_regex);
+  std::vector<Sample> out;
+  for (const auto& f : o.files) {
+    std::map<std::uint16_t, std::pair<bool, svc::TopicId>> chan;  // replayed?, topic
+    mcap::ReadVisitor v;
+    v.on_channel = [&](const mcap::Channel& c) {
+      svc::TopicId id{};
+      bool on = topic_id(c.topic, id);
+      if (on && !o.topics.empty()) on = std::find(o.topics.begin(), o.topics.end(), c.topic) != o.topics.end();
+      else if (on) on = id != svc::TopicId::Progress;  // flow control of another run: only on request
+      if (on && !o.topic_regex.empty()) on = std::regex_match(c.topic, re);
+      chan[c.id] = {on, id};
+    };
+    v.on_message = [&](const mcap::Message& m) {
+      const auto& [on, id] = chan[m.channel_id];
+      if (on) out.push_back({id, m.log_time, m.data});
+    };
+    auto r = mcap::read_file(f, v);  // strict except for a truncated tail
+    if (!r) return r.status();
+    if (r->truncated) spdlog::warn("{}: truncated, replaying every whole chunk", f);
+  }
+  std::stable_sort(out.begin(), out.end(), [](const Sample& a, const Sample& b) { return a.log_time < b.log_time; });
+  if (out.empty()) return out;
+  const std::uint64_t t0 = out.front().log_time + std::uint64_t(o.start_s * 1e9);
+  const std::uint64_t t1 = o.duration_s > 0 ? t0 + std::uint64_t(o.duration_s * 1e9) : UINT64_MAX;
+  out.erase(std::remove_if(out.begin(), out.end(), [&](const Sample& s) { return s.log_time < t0 || s.log_time >= t1; }),
+            out.end());
+  return out;
+}
+
+// Lockstep flow control, as in the gateway: the slowest (consumer, joint) bounds what may go out.
+class Gate {
+ public:
+  Gate(svc::dds::DataReader* r, const svc::LoadedConfig& cfg) : r_(r) {
+    for (const char* c : {"fitter", "fusion"})
+      for (const auto& j : cfg.joints) processed_[{c, j.id}] = {0, false};
+  }
+  void poll() {
+    msg::Progress p;
+    svc::dds::SampleInfo info;
+    while (r_->take_next_sample(&p, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      auto it = processed_.find({p.consumer(), p.joint_id()});
+      if (it == processed_.end()) continue;
+      it->second.first = std::max(it->second.first, p.processed_seq());
+      it->second.second = true;
+    }
+  }
+  bool all_seen() const {
+    return std::all_of(processed_.begin(), processed_.end(), [](const auto& kv) { return kv.second.second; });
+  }
+  std::uint64_t min_processed() const {
+    std::uint64_t m = UINT64_MAX;
+    for (const auto& [k, v] : processed_) m = std::min(m, v.first);
+    return m;
+  }
+  void wait(int ms) {
+    r_->wait_for_unread_message({0, std::uint32_t(ms) * 1'000'000u});
+    poll();
+  }
+
+ private:
+  svc::dds::DataReader* r_;
+  std::map<std::pair<std::string, std::string>, std::pair<std::uint64_t, bool>> processed_;
+};
+
+// Decodes a recorded payload and writes it on its topic.
+class Publisher {
+ public:
+  Publisher(svc::DdsNode& node, bool restamp) : restamp_(restamp) {
+    for (auto id : kAll) writers_[int(id)] = nullptr;
+    (void)node;
+  }
+  bool open(svc::DdsNode& node, svc::TopicId id) {
+    if (!writers_[int(id)]) writers_[int(id)] = node.writer(id);
+    return writers_[int(id)] != nullptr;
+  }
+  svc::dds::DataWriter* writer(svc::TopicId id) { return writers_[int(id)]; }
+  // Returns the ImuSample seq for lockstep gating (or -1), false on a decode/write failure.
+  bool publish(const Sample& s, std::int64_t& imu_seq) {
+    imu_seq = -1;
+    svc::dds::DataWriter* w = writers_[int(s.topic)];
+    const int n = int(s.payload.size());
+    switch (s.topic) {
+      case svc::TopicId::Imu: {
+        recording::ImuSample p;
+        if (!p.ParseFromArray(s.payload.data(), n)) return false;
+        record::from_proto(p, imu_);
+        if (restamp_) imu_.publish_ns(svc::monotonic_ns());
+        imu_seq = std::int64_t(imu_.seq());
+        return w->write(&imu_);
+      }
+      case svc::TopicId::Params:
+      case svc::TopicId::Boundary: {
+        recording::JointParameters p;
+        if (!p.ParseFromArray(s.payload.data(), n)) return false;
+        record::from_proto(p, params_);
+        return w->write(&params_);
+      }
+      case svc::TopicId::Angle: {
+        recording::JointAngle p;
+        if (!p.ParseFromArray(s.payload.data(), n)) return false;
+        record::from_proto(p, angle_);
+        if (restamp_) angle_.publish_ns(svc::monotonic_ns());
+        return w->write(&angle_);
+      }
+      case svc::TopicId::Progress: {
+        recording::Progress p;
+        if (!p.ParseFromArray(s.payload.data(), n)) return false;
+        record::from_proto(p, progress_);
+        return w->write(&progress_);
+      }
+    }
+    return false;
+  }
+
+ private:
+  bool restamp_;
+  svc::dds::DataWriter* writers_[5];
+  msg::ImuSample imu_;
+  msg::JointParameters params_;
+  msg::JointAngle angle_;
+  msg::Progress progress_;
+};
+
+int replay(const Options& o) {
+  auto cfg = svc::load_config(o.common.config);
+  if (!cfg) {
+    spdlog::error("{}", cfg.status().message());
+    return 2;
+  }
+  for (const auto& t : o.topics) {
+    svc::TopicId id{};
+    if (!topic_id(t, id)) {
+      spdlog::error("--topic: unknown topic '{}'", t);
+      return 2;
+    }
+  }
+  Result<std::vector<Sample>> samples = Status::invalid("");
+  try {
+    samples = load(o);
+  } catch (const std::regex_error& e) {
+    spdlog::error("--topic-regex: {}", e.what());
+    return 2;
+  }
+  if (!samples) {
+    spdlog::error("{}", samples.status().message());
+    return 1;
+  }
+  if (samples->empty()) {
+    spdlog::error("nothing to replay (check --topic, --start, --duration)");
+    return 1;
+  }
+  auto node = svc::DdsNode::create(*cfg, o.common.domain, "jointflow-replay");
+  if (!node) {
+    spdlog::error("{}", node.status().message());
+    return 1;
+  }
+  Publisher pub(**node, o.restamp);
+  std::map<svc::TopicId, std::uint64_t> counts;
+  for (const auto& s : *samples) ++counts[s.topic];
+  for (const auto& [id, n] : counts) {
+    if (!pub.open(**node, id)) return 1;
+    if (o.wait_readers > 0 &&
+        !svc::wait_for_readers(pub.writer(id), o.wait_readers, int(o.wait_timeout_s * 1000))) {
+      spdlog::error("{}: fewer than {} reader(s) within {} s", svc::topic_name(id), o.wait_readers, o.wait_timeout_s);
+      return 4;
+    }
+    spdlog::info("{}: {} samples to replay", svc::topic_name(id), n);
+  }
+
+  std::unique_ptr<Gate> gate;
+  if (o.lockstep) {
+    auto* r = (*node)->reader(svc::TopicId::Progress);
+    if (!r) return 1;
+    gate = std::make_unique<Gate>(r, *cfg);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg->consumers_wait_ms());
+    spdlog::info("lockstep: waiting for fitter and fusion");
+    while (!svc::shutdown_requested() && !gate->all_seen()) {
+      if (std::chrono::steady_clock::now() > deadline) {
+        spdlog::error("lockstep: fitter/fusion did not report within {} ms", cfg->consumers_wait_ms());
+        return 4;
+      }
+      gate->wait(50);
+    }
+  }
+  const double rate = o.fast ? 0.0 : o.rate;
+  const std::uint64_t window = cfg->max_in_flight();
+  std::uint64_t published = 0, failed = 0;
+  int pass = 0;
+  do {
+    const auto start = std::chrono::steady_clock::now();
+    const std::uint64_t t0 = samples->front().log_time;
+    for (const auto& s : *samples) {
+      if (svc::shutdown_requested()) break;
+      if (rate > 0) {
+        std::this_thread::sleep_until(start + std::chrono::nanoseconds(std::int64_t(double(s.log_time - t0) / rate)));
+      }
+      if (gate && s.topic == svc::TopicId::Imu) {
+        recording::ImuSample peek;
+        peek.ParseFromArray(s.payload.data(), int(s.payload.size()));
+        gate->poll();
+        while (!(peek.flags() & 4u) && peek.seq() >= gate->min_processed() + window && !svc::shutdown_requested())
+          gate->wait(20);
+      }
+      std::int64_t seq = -1;
+      if (pub.publish(s, seq)) ++published;
+      else ++failed;
+    }
+    ++pass;
+    spdlog::info("pass {}: {} published, {} failed", pass, published, failed);
+  } while (o.loop && !svc::shutdown_requested());
+  for (const auto& [id, n] : counts) pub.writer(id)->wait_for_acknowledgments({5, 0});
+  return failed ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"jointflow-replay: publish recorded jointflow samples (MCAP files from jointflow-record) on DDS"};
+  svc::add_common_options(app, o.common, true);
+  app.add_option("files", o.files, "recording(s), played in order (split parts: give them all)")->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--rate", o.rate, "speed factor: 1 = real time, 2 = twice as fast")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_flag("--fast", o.fast, "as fast as possible");
+  app.add_flag("--loop", o.loop, "start over at the end, until SIGINT");
+  app.add_option("--start", o.start_s, "skip this many seconds from the start")->check(CLI::NonNegativeNumber);
+  app.add_option("--duration", o.duration_s, "replay only this many seconds (0 = all)")->check(CLI::NonNegativeNumber);
+  app.add_option("--topic", o.topics, "replay only this topic (repeatable); default: every recorded jointflow topic "
+                                      "except jointflow/progress");
+  app.add_option("--topic-regex", o.topic_regex, "replay only topics whose whole name matches");
+  app.add_flag("--lockstep", o.lockstep, "never more than lockstep.max_in_flight IMU samples ahead of fitter+fusion");
+  app.add_option("--wait-readers", o.wait_readers, "wait for this many readers on every replayed topic first");
+  app.add_option("--wait-timeout", o.wait_timeout_s, "seconds to wait for readers")->capture_default_str();
+  app.add_flag("--restamp", o.restamp, "set publish_ns to the replay's clock (latency) instead of the recorded value");
+  JF_PARSE_CLI(app, argc, argv);
+  if (!svc::setup_logging("jointflow-replay", o.common.log_level)) {
+    std::fprintf(stderr, "jointflow-replay: unknown --log-level '%s'\n", o.common.log_level.c_str());
+    return 2;
+  }
+  svc::install_shutdown_handlers();
+  return replay(o);
+}
