@@ -177,7 +177,7 @@ std::string sweep_heatmaps_svg(const std::vector<SweepCell>& cells, const std::v
       hm.title = "Pearson r against the reference";
       hm.colorbar_label = "r (-)";
       hm.higher_is_better = true;
-      hm.value_digits = 4;
+      hm.value_digits = 5;  // r is usually 0.99x: 4 digits would hide the differences
     } else {
       hm.title = "RMSE against the reference, offset removed (deg)";
       hm.colorbar_label = "RMSE (deg)";

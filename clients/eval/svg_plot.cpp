@@ -278,7 +278,8 @@ void SvgDocument::draw_axes(const Axes& a, const Rect& area) {
   }
   for (const auto& hmk : a.hmarkers) {
     if (hmk.label.empty() || !(hmk.y >= yr.lo && hmk.y <= yr.hi)) continue;
-    text(plot.x + plot.w - 4, m.y(hmk.y) - 3, hmk.label, 10, "end");
+    // Left end: the legend sits in the top-right corner and would cover a right-aligned label.
+    text(plot.x + 4, m.y(hmk.y) - 3, hmk.label, 10, "start");
   }
   // Frame, axis labels, title.
   body_ += "<rect x=\"" + px(plot.x) + "\" y=\"" + px(plot.y) + "\" width=\"" + px(plot.w) +

@@ -52,7 +52,7 @@ struct HMarker {
   std::string color = "#999999";
   double width = 1.0;          // px
   std::string dash;
-  std::string label;           // drawn at the right end when non-empty
+  std::string label;           // drawn above the line at its left end when non-empty
 };
 
 // Legend entry for something that is not a Line (e.g. a kind of VMarker).

@@ -13,9 +13,18 @@ Result<EvalReport> evaluate(const Series& est_deg, const Series& ref_deg, const 
     p = drop_before(p, est_deg.t.front() + opt.exclude_first_s);
   }
   if (p.size() < 2) {
-    return Status::invalid("evaluate: fewer than 2 samples to compare (" + std::to_string(p.size()) +
-                           " after alignment and exclusion of the first " +
-                           std::to_string(opt.exclude_first_s) + " s)");
+    // Say which input ran out, so a user can tell "no angle yet" from "files do not overlap".
+    std::size_t finite_est = 0;
+    for (double v : est_deg.v) finite_est += std::isfinite(v) ? 1 : 0;
+    std::string why;
+    if (finite_est == 0)
+      why = "the estimate has no finite angle";
+    else if (p.size() == 0 && opt.exclude_first_s > 0)
+      why = "no finite estimate overlaps the reference after the first " + std::to_string(opt.exclude_first_s) + " s";
+    else
+      why = "fewer than 2 finite estimate samples overlap a finite reference";
+    return Status::invalid("evaluate: nothing to compare: " + why + " (" + std::to_string(finite_est) + " of " +
+                           std::to_string(est_deg.size()) + " estimate samples finite)");
   }
   r.n_used = p.size();
   r.t_first_s = p.t.front();
