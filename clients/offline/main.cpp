@@ -67,8 +67,8 @@ int run(int argc, char** argv) {
   if (z.enabled && (z.t1 < samples.front().t || z.t0 > samples.back().t)) {
     char buf[256];
     std::snprintf(buf, sizeof buf,
-                  "--zero-at %.6g:%.6g lies outside the recording (t = %.6g .. %.6g s)", z.t0,
-                  z.t1, samples.front().t, samples.back().t);
+                  "--zero-at %.6g:%.6g lies outside the recording (t = %.6g .. %.6g s)", z.t0, z.t1,
+                  samples.front().t, samples.back().t);
     return fail(kExitUsage, buf);
   }
 

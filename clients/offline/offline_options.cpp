@@ -18,8 +18,9 @@ int parse_command_line(int argc, char** argv, OfflineOptions& opt) {
       "Numbers as %.17g, 'nan' while initialising. Exit codes: 0 ok, 1 runtime failure, "
       "2 usage error or bad input.",
       "jointflow-offline"};
-  app.add_option("INPUT", opt.input, "Interchange CSV (t, gyr_t_*, acc_t_*, gyr_s_*, acc_s_*, "
-                                     "optional ref_deg); - reads stdin")
+  app.add_option("INPUT", opt.input,
+                 "Interchange CSV (t, gyr_t_*, acc_t_*, gyr_s_*, acc_s_*, "
+                 "optional ref_deg); - reads stdin")
       ->required();
   app.add_option("-o,--output", opt.output, "Angle CSV to write (default: stdout)");
   app.add_option("--params-out", opt.params_out,
@@ -100,9 +101,12 @@ bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvRe
   f.window = opt.window;
   f.order = opt.order;
   f.hop = opt.hop;
-  if (opt.flexion_sign == "auto") f.flexion_sign = 0;
-  else if (opt.flexion_sign == "+1" || opt.flexion_sign == "1") f.flexion_sign = 1;
-  else if (opt.flexion_sign == "-1") f.flexion_sign = -1;
+  if (opt.flexion_sign == "auto")
+    f.flexion_sign = 0;
+  else if (opt.flexion_sign == "+1" || opt.flexion_sign == "1")
+    f.flexion_sign = 1;
+  else if (opt.flexion_sign == "-1")
+    f.flexion_sign = -1;
   else {
     error = "--flexion-sign must be auto, +1 or -1 (got '" + opt.flexion_sign + "')";
     return false;

@@ -24,13 +24,13 @@ struct OfflineOptions {
   int window = 500;
   int order = 6;
   int hop = 0;
-  std::string zero_at;             // empty: no zero reference
+  std::string zero_at;  // empty: no zero reference
   std::string flexion_sign = "auto";
   bool no_repair = false;
   bool no_unit_check = false;
   bool quiet = false;
   bool progress = false;
-  int max_warnings = 20;           // reader warnings printed; 0 = all
+  int max_warnings = 20;  // reader warnings printed; 0 = all
 };
 
 // Parses argv. Returns -1 when the program should go on, otherwise the exit code (0 after

@@ -1,7 +1,8 @@
 #include "progress.hpp"
 
-#include <cstdio>
 #include <unistd.h>
+
+#include <cstdio>
 
 namespace jointflow::offline {
 
@@ -19,8 +20,8 @@ Progress::Progress(std::size_t total_rows, bool forced, bool quiet) : total_(tot
 
 void Progress::report(std::size_t rows_done) {
   // On a terminal one line is rewritten; in a log file each step is its own line.
-  std::fprintf(stderr, "%sjointflow-offline: %3d%% (%zu / %zu rows)%s", tty_ ? "\r" : "",
-               percent_, rows_done, total_, tty_ ? "" : "\n");
+  std::fprintf(stderr, "%sjointflow-offline: %3d%% (%zu / %zu rows)%s", tty_ ? "\r" : "", percent_,
+               rows_done, total_, tty_ ? "" : "\n");
   std::fflush(stderr);
   percent_ += 10;
   next_ = total_ * static_cast<std::size_t>(percent_) / 100;

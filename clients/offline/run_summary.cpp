@@ -9,10 +9,17 @@ void RunSummary::count(const ParamsUpdate& u, std::uint64_t previous_version) {
   if (u.kind != BoundaryKind::Window) return;
   ++windows;
   switch (u.status) {
-    case FitStatus::Fitted: ++fitted; break;
-    case FitStatus::Held: ++held; break;
-    case FitStatus::Initialising: ++initialising; break;
-    case FitStatus::SlipRefit: break;  // counted above
+    case FitStatus::Fitted:
+      ++fitted;
+      break;
+    case FitStatus::Held:
+      ++held;
+      break;
+    case FitStatus::Initialising:
+      ++initialising;
+      break;
+    case FitStatus::SlipRefit:
+      break;  // counted above
   }
 }
 

@@ -3,19 +3,19 @@
 #include <cstddef>
 #include <string>
 
-#include "jointflow/fusion.hpp"
 #include "csv_output.hpp"
+#include "jointflow/fusion.hpp"
 #include "jointflow/params_update.hpp"
 
 namespace jointflow::offline {
 
 struct RunSummary {
   std::size_t rows = 0;
-  std::size_t windows = 0;         // scheduled windows (BoundaryKind::Window)
-  std::size_t fitted = 0;          // ... of which fitted and accepted
-  std::size_t held = 0;            // ... of which held (low excitation / rejected fit)
-  std::size_t initialising = 0;    // ... of which still without parameters
-  std::size_t slip_refits = 0;     // slip refits (any boundary kind)
+  std::size_t windows = 0;       // scheduled windows (BoundaryKind::Window)
+  std::size_t fitted = 0;        // ... of which fitted and accepted
+  std::size_t held = 0;          // ... of which held (low excitation / rejected fit)
+  std::size_t initialising = 0;  // ... of which still without parameters
+  std::size_t slip_refits = 0;   // slip refits (any boundary kind)
   std::size_t initialising_rows = 0;
   std::size_t repaired = 0;
   std::size_t gaps = 0;

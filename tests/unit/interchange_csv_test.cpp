@@ -1,6 +1,8 @@
 // Tests of the interchange CSV reader/writer: every rejection names file, line and field; the
 // recovery policy (repair, gaps); unit conversion and unit plausibility checks; bit-exact
 // write -> read; speed on the bundled recordings.
+#include "jointflow/io/interchange_csv.hpp"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -12,8 +14,6 @@
 #include <random>
 #include <string>
 #include <vector>
-
-#include "jointflow/io/interchange_csv.hpp"
 
 namespace fs = std::filesystem;
 using namespace jointflow;
@@ -126,7 +126,8 @@ TEST_F(CsvTest, ColumnsByNameAnyOrderExtraColumnsWhitespace) {
   // Reverse the column order, pad names and values with spaces, add two unknown columns.
   Table u;
   u.header.clear();
-  for (auto it = t.header.rbegin(); it != t.header.rend(); ++it) u.header.push_back("  " + *it + " ");
+  for (auto it = t.header.rbegin(); it != t.header.rend(); ++it)
+    u.header.push_back("  " + *it + " ");
   u.header.insert(u.header.begin() + 3, "temperature");
   u.header.push_back("\"comment\"");
   for (const auto& r : t.rows) {
@@ -195,7 +196,8 @@ TEST_F(CsvTest, ConvertsDegPerSecAndG) {
   CsvReadOptions o;
   o.gyro_unit = GyroUnit::DegPerSec;
   o.acc_unit = AccUnit::G;
-  auto conv = read_interchange_csv(write_table(make_table(200, 1.0 / d2r, 1.0 / 9.80665), "u.csv"), o);
+  auto conv =
+      read_interchange_csv(write_table(make_table(200, 1.0 / d2r, 1.0 / 9.80665), "u.csv"), o);
   ASSERT_TRUE(si) << si.status().message();
   ASSERT_TRUE(conv) << conv.status().message();
   for (std::size_t i = 0; i < 200; ++i) {
@@ -465,7 +467,8 @@ TEST_F(CsvTest, AFewGyroSpikesAreNotAUnitError) {
 }
 
 TEST_F(CsvTest, BundledRecordingsPassTheUnitChecks) {
-  for (const char* f : {"/ring_t2_rigid_34.csv", "/openaxes_circle-100.csv", "/openaxes_circle-150.csv"}) {
+  for (const char* f :
+       {"/ring_t2_rigid_34.csv", "/openaxes_circle-100.csv", "/openaxes_circle-150.csv"}) {
     auto r = read_interchange_csv(std::string(JOINTFLOW_DATA_DIR) + f);
     EXPECT_TRUE(r) << f << ": " << r.status().message();
   }
@@ -474,7 +477,8 @@ TEST_F(CsvTest, BundledRecordingsPassTheUnitChecks) {
 // The unit checks on real motion: every bundled recording, rewritten in deg/s or in g, is
 // rejected when declared in SI and accepted with the right declaration.
 TEST_F(CsvTest, UnitMistakesDetectedOnBundledRecordings) {
-  for (const char* f : {"/ring_t2_rigid_34.csv", "/openaxes_circle-100.csv", "/openaxes_circle-150.csv"}) {
+  for (const char* f :
+       {"/ring_t2_rigid_34.csv", "/openaxes_circle-100.csv", "/openaxes_circle-150.csv"}) {
     auto si = read_interchange_csv(std::string(JOINTFLOW_DATA_DIR) + f);
     ASSERT_TRUE(si) << si.status().message();
     std::vector<ImuPairSample> deg = si->samples, g = si->samples;
@@ -509,8 +513,8 @@ TEST_F(CsvTest, UnitMistakesDetectedOnBundledRecordings) {
 
 TEST_F(CsvTest, IsolatedBadValuesAreInterpolated) {
   Table t = make_table(100);
-  t.at(10, "gyr_s_z") = "nan";  // line 12
-  t.at(20, "acc_t_x") = "";     // line 22
+  t.at(10, "gyr_s_z") = "nan";   // line 12
+  t.at(20, "acc_t_x") = "";      // line 22
   t.at(30, "acc_s_z") = "-inf";  // line 32
   // Make the neighbours of line 12 distinct so the interpolation is visible.
   t.at(9, "gyr_s_z") = "1";
@@ -520,10 +524,12 @@ TEST_F(CsvTest, IsolatedBadValuesAreInterpolated) {
   ASSERT_TRUE(r) << r.status().message();
   EXPECT_EQ(r->repaired_values, 3u);
   ASSERT_EQ(r->warnings.size(), 3u);
-  EXPECT_TRUE(contains(r->warnings[0], p + ":12: field 'gyr_s_z': 'nan' repaired")) << r->warnings[0];
+  EXPECT_TRUE(contains(r->warnings[0], p + ":12: field 'gyr_s_z': 'nan' repaired"))
+      << r->warnings[0];
   EXPECT_TRUE(contains(r->warnings[1], p + ":22: field 'acc_t_x'")) << r->warnings[1];
   EXPECT_TRUE(contains(r->warnings[1], "repaired")) << r->warnings[1];
-  EXPECT_TRUE(contains(r->warnings[2], p + ":32: field 'acc_s_z': '-inf' repaired")) << r->warnings[2];
+  EXPECT_TRUE(contains(r->warnings[2], p + ":32: field 'acc_s_z': '-inf' repaired"))
+      << r->warnings[2];
   EXPECT_NEAR(r->samples[10].gyr_s.z(), 2.0, 1e-12);
   EXPECT_NEAR(r->samples[20].acc_t.x(), 0.3, 1e-12);
   EXPECT_NEAR(r->samples[30].acc_s.z(), 9.81, 1e-12);
@@ -658,8 +664,10 @@ TEST_F(CsvTest, WriteThenReadIsBitExact) {
       EXPECT_TRUE(same(r->samples[i].gyr_s[k], s[i].gyr_s[k])) << i;
       EXPECT_TRUE(same(r->samples[i].acc_s[k], s[i].acc_s[k])) << i;
     }
-    if (std::isnan(ref[i])) EXPECT_TRUE(std::isnan(r->ref_deg[i]));
-    else EXPECT_TRUE(same(r->ref_deg[i], ref[i])) << i;
+    if (std::isnan(ref[i]))
+      EXPECT_TRUE(std::isnan(r->ref_deg[i]));
+    else
+      EXPECT_TRUE(same(r->ref_deg[i], ref[i])) << i;
   }
 }
 
@@ -673,8 +681,9 @@ TEST_F(CsvTest, WriterLayout) {
   std::getline(in, l1);
   std::getline(in, l2);
   std::getline(in, l3);
-  EXPECT_EQ(l1, "t,gyr_t_x,gyr_t_y,gyr_t_z,acc_t_x,acc_t_y,acc_t_z,gyr_s_x,gyr_s_y,gyr_s_z,"
-                "acc_s_x,acc_s_y,acc_s_z,ref_deg");
+  EXPECT_EQ(l1,
+            "t,gyr_t_x,gyr_t_y,gyr_t_z,acc_t_x,acc_t_y,acc_t_z,gyr_s_x,gyr_s_y,gyr_s_z,"
+            "acc_s_x,acc_s_y,acc_s_z,ref_deg");
   EXPECT_EQ(l2, "0,0,0,0,0,0,0,0,0,0,0,0,0,1.5");
   EXPECT_EQ(l3, "0.5,0,0,0,0,0,0,0,0,0,0,0,0,");
   // Without reference: no ref_deg column.

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,8 +14,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "jointflow/io/interchange_csv.hpp"
 #include "jointflow/pipeline.hpp"
@@ -96,10 +95,11 @@ class OfflineCli : public ::testing::Test {
       const double t = 0.01 * i;
       const double w = std::sin(3.0 * t);
       char row[512];
-      std::snprintf(row, sizeof row, "%.17g,%.17g,%.17g,0.05,%.17g,%.17g,%.17g,%.17g,%.17g,0.1,"
+      std::snprintf(row, sizeof row,
+                    "%.17g,%.17g,%.17g,0.05,%.17g,%.17g,%.17g,%.17g,%.17g,0.1,"
                     "%.17g,%.17g,%.17g",
-                    t, 0.3 * w, 1.2 * w, 0.2 * acc_scale, 0.3 * acc_scale, 9.7 * acc_scale,
-                    0.2 * w, 1.5 * w, -0.1 * acc_scale, 0.2 * acc_scale, 9.8 * acc_scale);
+                    t, 0.3 * w, 1.2 * w, 0.2 * acc_scale, 0.3 * acc_scale, 9.7 * acc_scale, 0.2 * w,
+                    1.5 * w, -0.1 * acc_scale, 0.2 * acc_scale, 9.8 * acc_scale);
       std::string s = row;
       if (line == bad_line) {
         // Replace the third field (gyr_t_y).
@@ -257,10 +257,12 @@ TEST_F(OfflineCli, RingRecordingOneRowPerInputRowAndWindowRows) {
   const std::vector<std::string> params = lines_of(slurp(path("params.csv")));
   ASSERT_GE(params.size(), 2u);
   const std::vector<std::string> header = split(params[0]);
-  for (const char* col : {"index", "t_begin", "t_end", "fit_first_sample", "fit_last_sample",
-                          "j_t_x", "j_t_y", "j_t_z", "j_s_x", "j_s_y", "j_s_z", "o_t_x", "o_t_y",
-                          "o_t_z", "o_s_x", "o_s_y", "o_s_z", "cost_j", "cost_o", "status",
-                          "version", "note"})
+  for (const char* col : {"index",           "t_begin", "t_end",  "fit_first_sample",
+                          "fit_last_sample", "j_t_x",   "j_t_y",  "j_t_z",
+                          "j_s_x",           "j_s_y",   "j_s_z",  "o_t_x",
+                          "o_t_y",           "o_t_z",   "o_s_x",  "o_s_y",
+                          "o_s_z",           "cost_j",  "cost_o", "status",
+                          "version",         "note"})
     EXPECT_NE(std::find(header.begin(), header.end(), col), header.end()) << col;
   const std::size_t kind_col = std::find(header.begin(), header.end(), "kind") - header.begin();
   ASSERT_LT(kind_col, header.size());
@@ -296,8 +298,9 @@ TEST_F(OfflineCli, ReadsStdin) {
 
 TEST_F(OfflineCli, OptionsReachTheEstimator) {
   const std::string in = write_small("in.csv");
-  RunResult r = run("'" + in + "' --window 100 --hop 50 --order 3 --params-out '" +
-                    path("p.csv") + "' -o '" + path("o.csv") + "' --zero-at 0:0.5=10 "
+  RunResult r = run("'" + in + "' --window 100 --hop 50 --order 3 --params-out '" + path("p.csv") +
+                    "' -o '" + path("o.csv") +
+                    "' --zero-at 0:0.5=10 "
                     "--flexion-sign -1 --gyro-unit rad/s --acc-unit m/s2");
   ASSERT_EQ(r.rc, 0) << r.err;
   const std::vector<std::string> params = lines_of(slurp(path("p.csv")));

@@ -43,9 +43,9 @@ Status map_header(const std::vector<std::string_view>& fields, const std::string
     std::size_t numeric = 0;
     for (std::string_view f : fields)
       if (parse_field(f).kind == FieldKind::Number) ++numeric;
-    const std::string hint =
-        numeric * 2 > fields.size() ? " (the first line looks like data: is the header missing?)"
-                                    : "";
+    const std::string hint = numeric * 2 > fields.size()
+                                 ? " (the first line looks like data: is the header missing?)"
+                                 : "";
     return Status::parse(where + ": missing required column(s): " + missing + hint +
                          " (expected header t,gyr_t_x,gyr_t_y,gyr_t_z,acc_t_x,acc_t_y,acc_t_z,"
                          "gyr_s_x,gyr_s_y,gyr_s_z,acc_s_x,acc_s_y,acc_s_z[,ref_deg])");

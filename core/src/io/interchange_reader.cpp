@@ -1,11 +1,12 @@
 // read_interchange_csv: file -> RawTable (parse, per-line validation) -> repair -> SI -> unit
 // checks -> samples. The policy itself is documented in jointflow/io/interchange_csv.hpp.
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <limits>
-#include <sys/stat.h>
 
 #include "csv_tokenizer.hpp"
 #include "interchange_columns.hpp"
@@ -90,8 +91,7 @@ class Parser {
       if (Status s = parse_row(cur.line_number(), t); !s) return s;
     }
     if (!have_header) return Status::parse(path_ + ": empty file (no header line)");
-    if (t.rows == 0)
-      return Status::data(path_ + ": no data rows after the header (line 1 is the header)");
+    if (t.rows == 0) return Status::data(path_ + ": no data rows after the header");
     return Status::ok();
   }
   std::size_t dropped() const { return dropped_; }
@@ -109,7 +109,8 @@ class Parser {
       else
         which = "; extra field(s) after '" + map_.header.back() + "'";
       return Status::parse(where(path_, line_no) + ": " + std::to_string(fields_.size()) +
-                           " fields but the header has " + std::to_string(map_.field_count) + which);
+                           " fields but the header has " + std::to_string(map_.field_count) +
+                           which);
     }
     const std::size_t row = t.rows;
     // Time: must be a finite number, strictly increasing. It cannot be repaired: every later
@@ -126,13 +127,13 @@ class Parser {
       if (row > 0) {
         const double prev = t.col[0][row - 1];
         if (p.value == prev)
-          return Status::data(at(line_no, f) + "time " + std::string(fields_[f]) + " is the same as on line " +
-                              std::to_string(t.line[row - 1]) +
+          return Status::data(at(line_no, f) + "time " + std::string(fields_[f]) +
+                              " is the same as on line " + std::to_string(t.line[row - 1]) +
                               " (duplicate t); times must strictly increase");
         if (p.value < prev)
-          return Status::data(at(line_no, f) + "time " + num(p.value) +
-                              " is earlier than " + num(prev) + " on line " +
-                              std::to_string(t.line[row - 1]) + "; times must strictly increase");
+          return Status::data(at(line_no, f) + "time " + num(p.value) + " is earlier than " +
+                              num(prev) + " on line " + std::to_string(t.line[row - 1]) +
+                              "; times must strictly increase");
       }
       t.col[0].push_back(p.value);
     }
@@ -224,16 +225,22 @@ const std::vector<std::string>& interchange_column_names() {
 }
 
 bool parse_gyro_unit(const std::string& text, GyroUnit& out) {
-  if (text == "rad/s") out = GyroUnit::RadPerSec;
-  else if (text == "deg/s") out = GyroUnit::DegPerSec;
-  else return false;
+  if (text == "rad/s")
+    out = GyroUnit::RadPerSec;
+  else if (text == "deg/s")
+    out = GyroUnit::DegPerSec;
+  else
+    return false;
   return true;
 }
 
 bool parse_acc_unit(const std::string& text, AccUnit& out) {
-  if (text == "m/s2" || text == "m/s^2") out = AccUnit::MeterPerSec2;
-  else if (text == "g") out = AccUnit::G;
-  else return false;
+  if (text == "m/s2" || text == "m/s^2")
+    out = AccUnit::MeterPerSec2;
+  else if (text == "g")
+    out = AccUnit::G;
+  else
+    return false;
   return true;
 }
 

@@ -21,8 +21,8 @@ ParsedField parse_field(std::string_view f) {
   if (res.ec == std::errc::result_out_of_range && res.ptr == last) {
     // A well-formed number beyond double's range: 1e-999 underflows to 0 (a valid reading),
     // 1e999 overflows to infinity (a missing value, like "inf").
-    const bool underflow = body.find("e-") != std::string_view::npos ||
-                           body.find("E-") != std::string_view::npos;
+    const bool underflow =
+        body.find("e-") != std::string_view::npos || body.find("E-") != std::string_view::npos;
     if (underflow) {
       r.kind = FieldKind::Number;
       r.value = 0.0;

@@ -13,7 +13,8 @@ struct ParsedField {
   double value = 0.0;  // valid when kind == Number
 };
 
-// Locale-independent (std::from_chars), accepts a leading '+', "nan", "inf", "infinity" in any case.
+// Locale-independent (std::from_chars), accepts a leading '+', "nan", "inf", "infinity" in any
+// case.
 ParsedField parse_field(std::string_view field);
 
 }  // namespace jointflow::io::detail

@@ -23,8 +23,8 @@ struct RawTable {
   std::array<std::vector<double>, kRequiredColumns> col;  // col[0] is t
   std::vector<double> ref;                                // NaN where absent
   bool has_ref = false;
-  std::vector<std::size_t> line;                          // physical line number of each row
-  std::vector<MissingValue> missing;                      // in file order
+  std::vector<std::size_t> line;      // physical line number of each row
+  std::vector<MissingValue> missing;  // in file order
 };
 
 // "path:line" / "path:lines a-b", the prefix of every message about rows.

@@ -22,8 +22,8 @@ void report_time_gaps(const RawTable& t, const std::string& path,
     const double dt = time[i] - time[i - 1];
     if (dt <= kGapFactor * med) continue;
     warnings.push_back(where(path, t.line[i]) + ": field 't': time gap of " + num(dt) +
-                       " s before this row (t " + num(time[i - 1]) + " -> " + num(time[i]) +
-                       ", " + num(dt / med) + "x the median step " + num(med) +
+                       " s before this row (t " + num(time[i - 1]) + " -> " + num(time[i]) + ", " +
+                       num(dt / med) + "x the median step " + num(med) +
                        " s); kept as is, the estimator integrates over the real dt");
   }
 }

@@ -8,7 +8,7 @@ namespace jointflow::io::detail {
 namespace {
 
 constexpr std::size_t kGyrT = 1, kAccT = 4, kGyrS = 7, kAccS = 10;  // first column of each triple
-constexpr double kMaxPlausibleGyro = 35.0;                           // rad/s
+constexpr double kMaxPlausibleGyro = 35.0;                          // rad/s
 constexpr double kGyroOutlierFraction = 0.01;
 constexpr std::size_t kMinGyroOutliers = 3;
 constexpr std::size_t kMinAccRows = 25;
@@ -48,7 +48,8 @@ Status check_acc(const RawTable& t, const std::string& path, const CsvReadOption
                         "pass --acc-unit g (CsvReadOptions::acc_unit = AccUnit::G)");
   if (opt.acc_unit == AccUnit::G && in_g > 5.0 && in_g < 20.0)
     return Status::data(at + "median |a| over the first second is " + num(med / kStandardGravity) +
-                        " g (" + num(med) + " m/s^2): the accelerometer looks like it is in m/s^2 "
+                        " g (" + num(med) +
+                        " m/s^2): the accelerometer looks like it is in m/s^2 "
                         "already; pass --acc-unit m/s2 (CsvReadOptions::acc_unit = "
                         "AccUnit::MeterPerSec2)");
   return Status::ok();
@@ -69,7 +70,8 @@ Status check_gyro(const RawTable& t, const std::string& path, std::size_t c0) {
   if (count < kMinGyroOutliers || frac < kGyroOutlierFraction) return Status::ok();
   return Status::data(where(path, t.line[first]) + ": " + triple(c0) + ": |g| exceeds " +
                       num(kMaxPlausibleGyro) + " rad/s in " + std::to_string(count) + " rows (" +
-                      num(100.0 * frac) + "%, peak " + num(peak) + ", first at this line): the "
+                      num(100.0 * frac) + "%, peak " + num(peak) +
+                      ", first at this line): the "
                       "gyroscope looks like it is in deg/s; pass --gyro-unit deg/s "
                       "(CsvReadOptions::gyro_unit = GyroUnit::DegPerSec)");
 }

@@ -71,11 +71,11 @@ struct InterchangeRecording {
   std::vector<ImuPairSample> samples;  // SI units
   std::vector<double> ref_deg;         // same length as samples; NaN where absent
   bool has_ref = false;
-  std::vector<std::string> warnings;   // "file:line: ..." for every repaired sample or gap
-  std::vector<std::size_t> lines;      // physical line number of each sample in the file
-  std::size_t repaired_values = 0;     // how many sensor values the recovery policy filled in
-  std::size_t time_gaps = 0;           // how many gap warnings were issued
-  std::size_t dropped_lines = 0;       // a cut-off last line (0 or 1)
+  std::vector<std::string> warnings;  // "file:line: ..." for every repaired sample or gap
+  std::vector<std::size_t> lines;     // physical line number of each sample in the file
+  std::size_t repaired_values = 0;    // how many sensor values the recovery policy filled in
+  std::size_t time_gaps = 0;          // how many gap warnings were issued
+  std::size_t dropped_lines = 0;      // a cut-off last line (0 or 1)
 };
 
 // path "-" reads standard input (messages then say "(stdin):line").
