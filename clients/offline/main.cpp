@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include "csv_output.hpp"
 #include "jointflow/io/interchange_csv.hpp"
 #include "jointflow/pipeline.hpp"
 #include "offline_options.hpp"
 #include "progress.hpp"
+#include "reference_check.hpp"
 #include "run_summary.hpp"
 
 namespace {
@@ -94,9 +96,12 @@ int run(int argc, char** argv) {
   // services relies on it, so a mismatch is reported as an internal error, not papered over.
   std::uint64_t expected_index = 0;
   bool order_broken = false;
+  std::vector<double> angle_deg;  // kept for the reference summary only
+  if (rec->has_ref) angle_deg.reserve(samples.size());
   auto on_angle = [&](const AngleOutput& a) {
     if (a.index != expected_index) order_broken = true;
     ++expected_index;
+    if (rec->has_ref) angle_deg.push_back(io::rad_to_deg(a.angle));
     sum.count(a);
     append_angle_row(out.buffer(), a);
     out.row_done();
@@ -129,7 +134,15 @@ int run(int argc, char** argv) {
   if (!out.commit(error)) return fail(kExitFailure, error);
   if (want_params && !params_out.commit(error)) return fail(kExitFailure, error);
   sum.total_s = seconds_since(t_start);
-  if (!opt.quiet) std::fprintf(stderr, "%s\n", sum.line(out.path()).c_str());
+  if (!opt.quiet) {
+    std::fprintf(stderr, "%s\n", sum.line(out.path()).c_str());
+    if (rec->has_ref) {
+      std::vector<double> t(samples.size());
+      for (std::size_t i = 0; i < samples.size(); ++i) t[i] = samples[i].t;
+      const std::string ref_line = reference_summary(t, angle_deg, rec->ref_deg);
+      if (!ref_line.empty()) std::fprintf(stderr, "%s\n", ref_line.c_str());
+    }
+  }
   return kExitOk;
 }
 

@@ -234,6 +234,7 @@ TEST_F(OfflineCli, RingRecordingOneRowPerInputRowAndWindowRows) {
   EXPECT_TRUE(r.out.empty());
   EXPECT_TRUE(has(r.err, std::to_string(rows) + " rows")) << r.err;
   EXPECT_TRUE(has(r.err, "samples/s")) << r.err;
+  EXPECT_TRUE(has(r.err, "vs ref_deg over")) << r.err;  // the recording has a reference
 
   const std::vector<std::string> out = lines_of(slurp(path("angles.csv")));
   ASSERT_EQ(out.size(), rows + 1);
