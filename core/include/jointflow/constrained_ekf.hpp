@@ -37,9 +37,10 @@ template <int P>
 EkfState<P> information_update(const EkfState<P>& prior, const NormalEquations<P>& ne, double q,
                                double r);
 
-// The literal Algorithm 2 correction with the N x N innovation matrix, for testing.
-// H is N x P, res = -e (N).
-template <int P>
+// The literal Algorithm 2 correction with the N x N innovation matrix, for testing and the
+// benchmark. H is N x P, res = -e (N). `Scalar` is the arithmetic the N x N algebra is done in:
+// the tests run it in long double to have a reference more accurate than the form under test.
+template <int P, typename Scalar = double>
 EkfState<P> literal_update(const EkfState<P>& prior, const Eigen::MatrixXd& H,
                            const Eigen::VectorXd& res, double q, double r);
 

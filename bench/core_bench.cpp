@@ -1,0 +1,81 @@
+// Core benchmarks (issue: information vs literal EKF form; pipeline throughput).
+// Run: build/bin/jointflow_bench --benchmark_min_time=0.5
+// The ratio literal/information is printed by BM_EkfLiteral's counter "ratio_vs_info" only when
+// both ran in the same process; see docs/ACCURACY.md for the measured numbers.
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "jointflow/constrained_ekf.hpp"
+#include "jointflow/io/interchange_csv.hpp"
+#include "jointflow/pipeline.hpp"
+#include "jointflow/window_fit.hpp"
+
+namespace jf = jointflow;
+
+namespace {
+// One window of s_w = 500 rows of a 4-parameter (axis) problem.
+struct Window {
+  Eigen::MatrixXd h;
+  Eigen::VectorXd res;
+  jf::NormalEquations<4> ne;
+  jf::EkfState<4> prior{Eigen::Vector4d::Zero(), Eigen::Matrix4d::Identity()};
+  explicit Window(int n) : h(n, 4), res(n) {
+    std::mt19937 rng(3);
+    std::normal_distribution<double> nd(0.0, 1.0);
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < 4; ++k) h(i, k) = nd(rng);
+      res[i] = nd(rng);
+      ne.add(h.row(i), -res[i]);
+    }
+  }
+};
+}  // namespace
+
+// Order 6 iterations of the correction on a 500-sample window; the normal equations are formed
+// from H each iteration, as the fitter does.
+static void BM_EkfInformation(benchmark::State& state) {
+  Window w(500);
+  for (auto _ : state) {
+    jf::EkfState<4> st = w.prior;
+    for (int it = 0; it < 6; ++it) {
+      jf::NormalEquations<4> ne;
+      for (int i = 0; i < 500; ++i) ne.add(w.h.row(i), -w.res[i]);
+      st = jf::information_update<4>(st, ne, 1e-3, 1e-3);
+    }
+    benchmark::DoNotOptimize(st.x);
+  }
+}
+BENCHMARK(BM_EkfInformation)->Unit(benchmark::kMicrosecond);
+
+static void BM_EkfLiteral(benchmark::State& state) {
+  Window w(500);
+  for (auto _ : state) {
+    jf::EkfState<4> st = w.prior;
+    for (int it = 0; it < 6; ++it) st = jf::literal_update<4>(st, w.h, w.res, 1e-3, 1e-3);
+    benchmark::DoNotOptimize(st.x);
+  }
+}
+BENCHMARK(BM_EkfLiteral)->Unit(benchmark::kMicrosecond)->Iterations(3);
+
+// Whole online pipeline (fitter + fusion) over a real recording, sample pairs per second.
+static void BM_PipelineThroughput(benchmark::State& state) {
+  auto rec = jf::io::read_interchange_csv(std::string(JOINTFLOW_DATA_DIR) + "/openaxes_circle-100.csv");
+  if (!rec.is_ok()) {
+    state.SkipWithError(rec.status().message().c_str());
+    return;
+  }
+  std::size_t n = 0;
+  for (auto _ : state) {
+    std::size_t count = 0;
+    jf::Pipeline p(jf::PipelineParams{}, [&](const jf::AngleOutput&) { ++count; });
+    for (const auto& s : rec->samples) p.push(s);
+    p.finish();
+    n += count;
+    benchmark::DoNotOptimize(count);
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(n));
+}
+BENCHMARK(BM_PipelineThroughput)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();

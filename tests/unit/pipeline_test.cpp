@@ -1,0 +1,154 @@
+// Properties of the online pipeline on simulated data with known ground truth.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "jointflow/pipeline.hpp"
+#include "jointflow/sim/simulate.hpp"
+
+namespace jf = jointflow;
+
+namespace {
+jf::sim::SimResult simulate_or_die(const jf::sim::SimParams& p) {
+  auto r = jf::sim::simulate(p);
+  EXPECT_TRUE(r.is_ok()) << r.status().message();
+  return std::move(r).value();
+}
+// Offset-removed RMSE in degrees (no sign flip: the estimator must report flexion positive).
+double rmse_deg(const jf::PipelineRun& run, const jf::sim::SimResult& s, double t_from, double t_to,
+                double* offset = nullptr, bool remove_offset = true) {
+  double m = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < run.angles.size(); ++i) {
+    const double t = s.samples[i].t;
+    if (t < t_from || t >= t_to) continue;
+    EXPECT_TRUE(std::isfinite(run.angles[i].angle)) << "t=" << t;
+    m += run.angles[i].angle * 180.0 / M_PI - s.angle_deg[i];
+    ++n;
+  }
+  m = remove_offset ? m / n : 0.0;
+  if (offset) *offset = m;
+  double se = 0.0;
+  for (std::size_t i = 0; i < run.angles.size(); ++i) {
+    const double t = s.samples[i].t;
+    if (t < t_from || t >= t_to) continue;
+    const double d = run.angles[i].angle * 180.0 / M_PI - s.angle_deg[i] - m;
+    se += d * d;
+  }
+  return std::sqrt(se / n);
+}
+}  // namespace
+
+TEST(Pipeline, OneOutputPerSampleAndOneUpdatePerBoundary) {
+  jf::sim::SimParams sp;
+  sp.duration_s = 20;
+  const auto s = simulate_or_die(sp);
+  jf::PipelineParams pp;
+  const auto run = jf::run_pipeline(pp, s.samples);
+  ASSERT_EQ(run.angles.size(), s.samples.size());
+  for (std::size_t i = 0; i < run.angles.size(); ++i) EXPECT_EQ(run.angles[i].index, i);
+  const std::size_t boundaries = s.samples.size() / static_cast<std::size_t>(pp.fitter.check_every);
+  ASSERT_EQ(run.updates.size(), boundaries);
+  std::uint64_t last_version = 0;
+  for (std::size_t b = 0; b < run.updates.size(); ++b) {
+    EXPECT_EQ(run.updates[b].boundary_index, b);
+    EXPECT_GE(run.updates[b].version, last_version);
+    last_version = run.updates[b].version;
+  }
+}
+
+TEST(Pipeline, ParamsVersionChangesOnlyAfterBoundaries) {
+  jf::sim::SimParams sp;
+  sp.duration_s = 30;
+  const auto s = simulate_or_die(sp);
+  const auto run = jf::run_pipeline(jf::PipelineParams{}, s.samples);
+  // The version an output uses is the newest one whose boundary_sample is before it.
+  std::size_t u = 0;
+  std::uint64_t v = 0;
+  for (const auto& a : run.angles) {
+    while (u < run.updates.size() && run.updates[u].boundary_sample < a.index) {
+      if (run.updates[u].has_params) v = run.updates[u].version;
+      ++u;
+    }
+    EXPECT_EQ(a.params_version, v) << "sample " << a.index;
+  }
+}
+
+TEST(Pipeline, DeterministicBitForBit) {
+  jf::sim::SimParams sp;
+  sp.duration_s = 15;
+  const auto s = simulate_or_die(sp);
+  const auto a = jf::run_pipeline(jf::PipelineParams{}, s.samples);
+  const auto b = jf::run_pipeline(jf::PipelineParams{}, s.samples);
+  ASSERT_EQ(a.angles.size(), b.angles.size());
+  for (std::size_t i = 0; i < a.angles.size(); ++i) {
+    const double x = a.angles[i].angle, y = b.angles[i].angle;
+    EXPECT_TRUE((std::isnan(x) && std::isnan(y)) || x == y);
+  }
+}
+
+TEST(Pipeline, StandingStillNeverProducesNaNOrSignFlip) {
+  jf::sim::SimParams sp;
+  sp.duration_s = 60;
+  sp.gyr_noise = 0.005;
+  sp.pauses.push_back({25.0, 12.0});  // 12 s still, longer than a window
+  const auto s = simulate_or_die(sp);
+  const auto run = jf::run_pipeline(jf::PipelineParams{}, s.samples);
+  bool saw_held = false;
+  for (const auto& u : run.updates)
+    if (u.kind == jf::BoundaryKind::Window && u.status == jf::FitStatus::Held) saw_held = true;
+  EXPECT_TRUE(saw_held);
+  EXPECT_LT(rmse_deg(run, s, 8.0, 60.0), 1.0);
+}
+
+TEST(Pipeline, RigidGaitAccuracy) {
+  // Issue target: RMSE <= 1.0 deg, r >= 0.999 on simulated gait at 100 Hz, 90 s, rigid.
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    jf::sim::SimParams sp;
+    sp.seed = seed;
+    sp.gyr_noise = 0.01;
+    sp.acc_noise = 0.05;
+    const auto s = simulate_or_die(sp);
+    const auto run = jf::run_pipeline(jf::PipelineParams{}, s.samples);
+    EXPECT_LT(rmse_deg(run, s, 8.0, 90.0), 1.0) << "seed " << seed;
+  }
+}
+
+TEST(Pipeline, ZeroReferenceGivesAbsoluteAngle) {
+  // Issue target: absolute RMSE (no offset removed) <= 1.5 deg with --zero-at on a standing phase.
+  for (std::uint64_t seed : {1u, 2u}) {
+    jf::sim::SimParams sp;
+    sp.seed = seed;
+    sp.standing_s = 4.0;
+    sp.gyr_noise = 0.01;
+    sp.acc_noise = 0.05;
+    const auto s = simulate_or_die(sp);
+    jf::PipelineParams pp;
+    pp.fitter.zero = {true, 0.5, 3.5, sp.knee_standing_deg};
+    pp.fusion.zero = pp.fitter.zero;
+    const auto run = jf::run_pipeline(pp, s.samples);
+    EXPECT_LT(rmse_deg(run, s, 8.0, 90.0, nullptr, /*remove_offset=*/false), 1.5) << "seed " << seed;
+  }
+}
+
+TEST(Pipeline, RecoversAxisAfterSlip) {
+  // The fitter must detect a 50 deg thigh slip and refit the axis to the new mounting.
+  jf::sim::SimParams sp;
+  sp.gyr_noise = 0.01;
+  sp.acc_noise = 0.05;
+  sp.slips.push_back({45.0, jf::sim::Sensor::T, 50.0, 0.2});
+  const auto s = simulate_or_die(sp);
+  const auto run = jf::run_pipeline(jf::PipelineParams{}, s.samples);
+  bool refit = false;
+  for (const auto& u : run.updates)
+    if (u.status == jf::FitStatus::SlipRefit && u.slip_sample >= 0) {
+      refit = true;
+      const double t = s.samples[u.boundary_sample].t;
+      EXPECT_GT(t, 45.0);
+      EXPECT_LT(t, 49.0);
+      const auto& truth = s.truth[u.boundary_sample];
+      const double ang = std::acos(std::min(1.0, std::abs(u.params.j_t.dot(truth.j_t)))) * 180 / M_PI;
+      EXPECT_LT(ang, 5.0);
+    }
+  EXPECT_TRUE(refit);
+}

@@ -1,0 +1,38 @@
+// Accuracy on the bundled real recordings (issue target: RMSE <= 1.5 deg, r >= 0.998 after
+// removing one constant offset, either sign, excluding the first 8 s).
+#include <gtest/gtest.h>
+
+#include "jointflow/eval/report.hpp"
+#include "jointflow/io/interchange_csv.hpp"
+#include "jointflow/pipeline.hpp"
+
+namespace jf = jointflow;
+
+class RealRecording : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RealRecording, MeetsAccuracyTarget) {
+  const std::string path = std::string(JOINTFLOW_DATA_DIR) + "/" + GetParam();
+  auto rec = jf::io::read_interchange_csv(path);
+  ASSERT_TRUE(rec.is_ok()) << rec.status().message();
+  const auto run = jf::run_pipeline(jf::PipelineParams{}, rec->samples);
+  jf::eval::Series est, ref;
+  for (std::size_t i = 0; i < run.angles.size(); ++i) {
+    est.t.push_back(rec->samples[i].t);
+    est.v.push_back(run.angles[i].angle * 180.0 / M_PI);
+    ref.t.push_back(rec->samples[i].t);
+    ref.v.push_back(rec->ref_deg[i]);
+  }
+  jf::eval::EvalOptions opt;
+  opt.exclude_first_s = 8.0;
+  opt.allow_sign_flip = true;
+  auto rep = jf::eval::evaluate(est, ref, opt);
+  ASSERT_TRUE(rep.is_ok()) << rep.status().message();
+  EXPECT_LE(rep->fit.rmse_deg, 1.5) << GetParam();
+  EXPECT_GE(rep->pearson_r, 0.998) << GetParam();
+  RecordProperty("rmse_deg", std::to_string(rep->fit.rmse_deg));
+  RecordProperty("pearson_r", std::to_string(rep->pearson_r));
+}
+
+INSTANTIATE_TEST_SUITE_P(Bundled, RealRecording,
+                         ::testing::Values("openaxes_circle-100.csv", "openaxes_circle-150.csv",
+                                           "ring_t2_rigid_34.csv"));
