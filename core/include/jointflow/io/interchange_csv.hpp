@@ -8,8 +8,10 @@
 // plus the optional ref_deg (reference joint angle, degrees). Lines are numbered from 1 (the
 // header); blank lines are skipped; LF or CRLF; numbers in C-locale notation.
 //
-// What read_interchange_csv() rejects (Status code in brackets; every message starts with
-// "file:line:" and names the field):
+// What read_interchange_csv() rejects (Status code in brackets; every message starts with the
+// file name, and every message about the contents with "file:line:" (or "file:first-last:" for
+// a range of lines) followed by the field, e.g. "rec.csv:57: field 'gyr_t_y': '12abc' is not a
+// number"):
 //   - missing file [NotFound], unreadable file [IoError]
 //   - empty file / no header [ParseError], header but no data rows [DataError]
 //   - missing required columns, all listed; a column named twice [ParseError]
@@ -44,6 +46,7 @@
 //     of one sensor -> "looks like deg/s, pass --gyro-unit deg/s".
 // The reader is fast: the whole file is read at once and fields parsed with std::from_chars.
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <string>
