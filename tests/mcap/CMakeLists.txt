@@ -8,3 +8,18 @@ foreach(src ${JF_MCAP_TESTS})
   target_compile_definitions(${name} PRIVATE JOINTFLOW_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mcap)
 endforeach()
+
+# Tools for the DDS round trip and the measurement (docs/RECORDING.md).
+add_executable(make_imu_recording tools/make_imu_recording.cpp)
+target_link_libraries(make_imu_recording PRIVATE jointflow_recording)
+add_executable(mcap_payload_diff tools/mcap_payload_diff.cpp)
+target_link_libraries(mcap_payload_diff PRIVATE jointflow_mcap)
+
+# The DDS round trip (record -> replay -> record, bit-identical; SIGKILL + recover) needs both
+# DDS programs.
+if(TARGET jointflow-record AND TARGET jointflow-replay)
+  add_test(NAME mcap_record_replay_roundtrip
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/record_replay_roundtrip.sh ${CMAKE_BINARY_DIR}/bin
+                   ${CMAKE_CURRENT_BINARY_DIR}/roundtrip 87)
+  set_tests_properties(mcap_record_replay_roundtrip PROPERTIES TIMEOUT 180 LABELS "mcap;dds" RUN_SERIAL TRUE)
+endif()

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# DDS round trip: a synthetic 4 x 1 kHz IMU recording is replayed and recorded (A), A is replayed
+# and recorded again (B); the samples of src, A and B must be bit-identical with no gap. Then a
+# recorder is killed with SIGKILL mid-stream: `info` reports the cut and `recover` makes the file
+# complete again.
+# usage: record_replay_roundtrip.sh BIN_DIR WORK_DIR DOMAIN
+set -euo pipefail
+bin=$1 work=$2 domain=$3
+rm -rf "$work" && mkdir -p "$work" && cd "$work"
+cat > cfg.pbtxt <<CFG
+sensor { id: "imu0" } sensor { id: "imu1" } sensor { id: "imu2" } sensor { id: "imu3" }
+joint { id: "a" proximal: "imu0" distal: "imu1" }
+joint { id: "b" proximal: "imu2" distal: "imu3" }
+dds { domain_id: $domain }
+mode: LIVE
+CFG
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
+  command -v fastdds >/dev/null && fastdds shm clean >/dev/null 2>&1 || true
+}
+trap cleanup EXIT
+
+record() {  # record OUT: starts a recorder in the background, waits until it is subscribed
+  "$bin/jointflow-record" --config cfg.pbtxt -o "$1" --topic jointflow/imu --log-level info 2> "$1.log" &
+  pids+=($!)
+  echo $! > "$1.pid"
+}
+stop() {  # stop OUT: SIGINT, wait for a clean close
+  local pid; pid=$(cat "$1.pid")
+  kill -INT "$pid"
+  wait "$pid"
+}
+
+"$bin/make_imu_recording" src.mcap 4 1000 4
+record a.mcap
+"$bin/jointflow-replay" --config cfg.pbtxt --topic jointflow/imu --wait-readers 1 --rate 1 src.mcap 2> replay_a.log
+sleep 1
+stop a.mcap
+"$bin/mcap_payload_diff" src.mcap a.mcap jointflow/imu
+
+record b.mcap
+"$bin/jointflow-replay" --config cfg.pbtxt --topic jointflow/imu --wait-readers 1 --rate 2 a.mcap 2> replay_b.log
+sleep 1
+stop b.mcap
+"$bin/mcap_payload_diff" a.mcap b.mcap jointflow/imu
+"$bin/jointflow-record" info b.mcap | tee info_b.txt
+grep -q "complete" info_b.txt
+! grep -E "gaps [1-9]" info_b.txt
+
+# SIGKILL mid-stream: the file is cut, readable, and recoverable.
+record k.mcap
+"$bin/jointflow-replay" --config cfg.pbtxt --topic jointflow/imu --wait-readers 1 --rate 1 src.mcap 2> replay_k.log &
+rp=$!
+pids+=($rp)
+sleep 2.5
+kill -9 "$(cat k.mcap.pid)"
+kill -INT "$rp" 2>/dev/null || true
+for _ in $(seq 1 100); do kill -0 "$rp" 2>/dev/null || break; sleep 0.2; done
+"$bin/jointflow-record" info k.mcap | tee info_k.txt
+grep -q "TRUNCATED" info_k.txt
+"$bin/jointflow-record" recover k.mcap k_fixed.mcap
+"$bin/jointflow-record" info k_fixed.mcap | tee info_kf.txt
+grep -q "complete" info_kf.txt
+echo "round trip OK"
