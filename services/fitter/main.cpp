@@ -25,6 +25,7 @@ struct FitJoint {
   bool finished = false;
   std::uint64_t last_seq = 0;
   std::uint64_t updates = 0;
+  std::uint64_t last_version = 0;
 };
 
 }  // namespace
@@ -81,6 +82,7 @@ int main(int argc, char** argv) {
     params->write(&m);
     if (boundary) boundary->write(&m);
     ++fits[k].updates;
+    fits[k].last_version = u.version;
     spdlog::debug("[params] joint={} version={} boundary={} sample={} kind={} status={}", spec.id,
                   u.version, u.boundary_index, u.boundary_sample,
                   u.kind == BoundaryKind::Window ? "window" : "check", to_string(u.status));
@@ -116,8 +118,8 @@ int main(int argc, char** argv) {
           boundary->write(&m);
         }
         progress.publish(in.spec.id, f.started ? f.last_seq + 1 : 0, true);
-        spdlog::info("joint {}: end of stream after {} samples, {} boundaries published ({} unpaired)",
-                     in.spec.id, f.fitter.samples_pushed(), f.updates, in.pairer.dropped());
+        spdlog::info("joint {}: end of stream after {} samples, {} boundaries published ({} unpaired), last version {}",
+                     in.spec.id, f.fitter.samples_pushed(), f.updates, in.pairer.dropped(), f.last_version);
       }
       all_done = all_done && f.finished;
     }

@@ -111,8 +111,13 @@ class Publisher {
 };
 
 int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, DdsNode& node,
-               svc::dds::DataWriter* w) {
+               svc::dds::DataWriter* w, int wait_readers) {
   Publisher pub(w);
+  // Live replays do not wait for anyone, unless asked: samples before matching are lost (VOLATILE).
+  if (wait_readers > 0 && !cfg.lockstep() && !wait_for_readers(w, wait_readers, static_cast<int>(cfg.consumers_wait_ms()))) {
+    spdlog::error("only {} of {} readers matched within {} ms", matched_readers(w), wait_readers, cfg.consumers_wait_ms());
+    return 4;
+  }
   std::unique_ptr<ConsumerGate> gate;
   const bool lockstep = cfg.lockstep();
   if (lockstep) {
@@ -228,6 +233,7 @@ int main(int argc, char** argv) {
   SourceOverrides so;
   double rate = -1;
   bool udp = false, exit_at_end = false;
+  int wait_readers = 0;
   unsigned udp_port = 0;
   std::string udp_address;
   app.add_option("--csv", so.csv, "Replay this interchange CSV (first joint's sensors)")->check(CLI::ExistingFile);
@@ -239,6 +245,8 @@ int main(int argc, char** argv) {
   app.add_flag("--udp", udp, "Live UDP/Protobuf input (idl/imu_packet.proto)");
   app.add_option("--udp-port", udp_port, "UDP port (default gateway.udp.port or 8400)");
   app.add_option("--udp-address", udp_address, "UDP bind address (default 127.0.0.1)");
+  app.add_option("--wait-readers", wait_readers, "Live replay: first wait for this many jointflow/imu readers")
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("--exit-at-end", exit_at_end, "UDP: exit once every sensor sent end_of_stream");
   JF_PARSE_CLI(app, argc, argv);
   if (!setup_logging("gateway", co.log_level)) return 2;
@@ -284,7 +292,7 @@ int main(int argc, char** argv) {
     const unsigned port = udp_port ? udp_port : g.udp().port() ? g.udp().port() : 8400;
     rc = run_udp(*cfg, addr, port, exit_at_end, w);
   } else {
-    rc = run_replay(*cfg, tab, rate >= 0 ? rate : g.rate(), *node, w);
+    rc = run_replay(*cfg, tab, rate >= 0 ? rate : g.rate(), *node, w, wait_readers);
   }
   spdlog::info("shutting down{}", signal_received() ? " (signal)" : "");
   node.reset();

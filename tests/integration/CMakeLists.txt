@@ -1,0 +1,17 @@
+# Multi-process tests: the real executables on loopback, one DDS domain per test (41-47).
+if(NOT JOINTFLOW_BUILD_DDS)
+  return()
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(JF_IT_TESTS lockstep_recording lockstep_simulated two_joints_shared_sensor fitter_killed
+                late_fusion udp_emulator bad_input)
+foreach(t ${JF_IT_TESTS})
+  add_test(NAME integration.${t}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/jointflow_it.py ${t})
+  set_tests_properties(integration.${t} PROPERTIES
+    LABELS integration
+    TIMEOUT 180
+    # Each test owns its domain; these can run in parallel but share 2 cores, keep them serial.
+    RUN_SERIAL TRUE
+    ENVIRONMENT "JF_BIN_DIR=${CMAKE_BINARY_DIR}/bin;JF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endforeach()

@@ -1,0 +1,195 @@
+"""Process harness for the multi-process integration tests: starts the real executables on
+loopback (deploy/jointflow-qos.xml, participant profile jointflow_localhost: SHM + UDP on
+127.0.0.1 only), each test on its own DDS domain, with timeouts on everything, and checks that
+no Fast DDS shared-memory segment is left behind."""
+import csv
+import glob
+import os
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+BIN = os.environ.get("JF_BIN_DIR", "")
+SRC = os.environ.get("JF_SOURCE_DIR", os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
+DATA = os.path.join(SRC, "data")
+QOS = os.path.join(SRC, "deploy", "jointflow-qos.xml")
+
+
+class TestFailure(Exception):
+    pass
+
+
+def check(cond, msg):
+    if not cond:
+        raise TestFailure(msg)
+
+
+def shm_segments():
+    return set(glob.glob("/dev/shm/fastrtps_*")) | set(glob.glob("/dev/shm/sem.fastrtps_*"))
+
+
+class Proc:
+    """One executable with its log file; stopped by SIGINT (clean) or SIGKILL."""
+
+    def __init__(self, work, name, args):
+        self.name = name
+        self.log_path = os.path.join(work, name + ".log")
+        self.log = open(self.log_path, "w")
+        self.p = subprocess.Popen([os.path.join(BIN, args[0])] + args[1:], stdout=self.log,
+                                  stderr=subprocess.STDOUT, cwd=work)
+
+    def text(self):
+        self.log.flush()
+        with open(self.log_path) as f:
+            return f.read()
+
+    def wait_log(self, pattern, timeout=30.0):
+        """Waits for a regex in the log; returns the match."""
+        end = time.time() + timeout
+        rx = re.compile(pattern)
+        while time.time() < end:
+            m = rx.search(self.text())
+            if m:
+                return m
+            if self.p.poll() is not None:
+                m = rx.search(self.text())
+                if m:
+                    return m
+                raise TestFailure(f"{self.name} exited ({self.p.returncode}) before logging /{pattern}/:\n{self.text()[-3000:]}")
+            time.sleep(0.05)
+        raise TestFailure(f"{self.name}: no /{pattern}/ within {timeout} s:\n{self.text()[-3000:]}")
+
+    def wait_exit(self, timeout=60.0):
+        try:
+            return self.p.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.p.kill()
+            self.p.wait()
+            raise TestFailure(f"{self.name} did not exit within {timeout} s:\n{self.text()[-3000:]}")
+
+    def stop(self, timeout=15.0):
+        if self.p.poll() is None:
+            self.p.send_signal(signal.SIGINT)
+        return self.wait_exit(timeout)
+
+    def kill(self):
+        if self.p.poll() is None:
+            self.p.kill()
+            self.p.wait()
+
+
+class Run:
+    """A test's temp dir, processes and cleanup."""
+
+    def __init__(self, name, domain):
+        self.name = name
+        self.domain = domain
+        self.work = tempfile.mkdtemp(prefix=f"jf-{name}-")
+        self.procs = []
+        self.shm_before = shm_segments()
+        self.killed = False
+
+    def start(self, name, *args):
+        p = Proc(self.work, name, list(args))
+        self.procs.append(p)
+        return p
+
+    def path(self, f):
+        return os.path.join(self.work, f)
+
+    def config(self, mode="LOCKSTEP", sensors=("thigh", "shank"), joints=(("knee", "thigh", "shank"),),
+               gateway="", extra=""):
+        text = "".join(f'sensor {{ id: "{s}" }}\n' for s in sensors)
+        text += "".join(f'joint {{ id: "{j}" proximal: "{p}" distal: "{d}" }}\n' for j, p, d in joints)
+        text += (f'dds {{ domain_id: {self.domain} profiles_file: "{QOS}" '
+                 f'participant_profile: "jointflow_localhost" }}\n')
+        text += f"mode: {mode}\n"
+        text += f"gateway {{ {gateway} }}\n" + extra
+        path = self.path("jointflow.pbtxt")
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
+    def finish(self, ok):
+        for p in self.procs:
+            if p.p.poll() is None:
+                p.stop()
+        if self.killed:  # SIGKILL leaves segments by design; remove them as an operator would
+            subprocess.run(["fastdds", "shm", "clean"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=30)
+        if not self.killed:
+            time.sleep(0.2)
+            left = shm_segments() - self.shm_before
+            check(not left, f"shared-memory segments left behind: {sorted(left)}")
+        if not ok:
+            for p in self.procs:
+                print(f"----- {p.name} log -----\n{p.text()[-4000:]}")
+
+
+def read_angles(path):
+    with open(path) as f:
+        return list(csv.reader(f))
+
+
+def offline(run, csv_in, out_name):
+    out = run.path(out_name)
+    r = subprocess.run([os.path.join(BIN, "jointflow-offline"), csv_in, "-o", out, "-q"], timeout=300,
+                       capture_output=True, text=True)
+    check(r.returncode == 0, f"jointflow-offline failed: {r.stderr}")
+    return out
+
+
+def same_file(a, b):
+    with open(a, "rb") as fa, open(b, "rb") as fb:
+        da, db = fa.read(), fb.read()
+    if da == db:
+        return True
+    la, lb = da.decode().splitlines(), db.decode().splitlines()
+    for i, (x, y) in enumerate(zip(la, lb)):
+        if x != y:
+            print(f"first difference at line {i + 1}:\n  services: {x}\n  offline:  {y}")
+            break
+    print(f"lines: {len(la)} vs {len(lb)}")
+    return False
+
+
+def versions_change_only_at_boundaries(rows, check_every=25):
+    """Row i (0-based data row) may carry a new params_version only if i % check_every == 0, i.e.
+    right after the boundary that ended at sample i-1."""
+    prev = None
+    for i, r in enumerate(rows[1:]):
+        v = r[4]
+        if prev is not None and v != prev and i % check_every != 0:
+            return f"params_version changed {prev}->{v} at sample {i}, not after a boundary"
+        prev = v
+    return None
+
+
+def main(tests):
+    name = sys.argv[1] if len(sys.argv) > 1 else ""
+    if name not in tests:
+        print("usage: jointflow_it.py TEST  (" + ", ".join(tests) + ")")
+        return 2
+    fn, domain = tests[name]
+    run = Run(name, domain)
+    ok = False
+    t0 = time.time()
+    try:
+        fn(run)
+        ok = True
+    except TestFailure as e:
+        print(f"FAIL {name}: {e}")
+    finally:
+        if not ok:
+            for p in run.procs:
+                p.kill()
+            run.killed = True
+        try:
+            run.finish(ok)
+        except TestFailure as e:
+            print(f"FAIL {name}: {e}")
+            ok = False
+    print(f"{'PASS' if ok else 'FAIL'} {name} ({time.time() - t0:.1f} s)")
+    return 0 if ok else 1

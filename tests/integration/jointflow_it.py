@@ -1,0 +1,221 @@
+#!/usr/bin/env python3
+"""jointflow multi-process integration tests (issue 3, section 5). One test per ctest entry:
+    jointflow_it.py <test>
+Env: JF_BIN_DIR (built executables), JF_SOURCE_DIR (repo)."""
+import os
+import re
+import socket
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from harness import (BIN, DATA, check, main, offline, read_angles, same_file,  # noqa: E402
+                     versions_change_only_at_boundaries)
+
+REC = os.path.join(DATA, "openaxes_circle-100.csv")
+
+
+def lockstep_pipeline(run, csv_sources, joints, sensors):
+    """Starts fitter + fusion (lockstep, --exit-at-end) and the gateway; returns the processes."""
+    gw = " ".join(f'csv {{ path: "{p}" t_sensor: "{t}" s_sensor: "{s}" }}' for p, t, s in csv_sources)
+    cfg = run.config("LOCKSTEP", sensors=sensors, joints=joints, gateway=gw)
+    fitter = run.start("fitter", "jointflow-fitter", "-c", cfg, "--exit-at-end")
+    fusion = run.start("fusion", "jointflow-fusion", "-c", cfg, "--exit-at-end",
+                       "--angles-out", run.path("angles-{joint}.csv"))
+    fitter.wait_log("ready")
+    fusion.wait_log("ready")
+    gateway = run.start("gateway", "jointflow-gateway", "-c", cfg)
+    for p in (gateway, fitter, fusion):
+        check(p.wait_exit(240) == 0, f"{p.name} failed:\n{p.text()[-2000:]}")
+    return gateway, fitter, fusion
+
+
+def check_lockstep_joint(run, fitter, fusion, joint, csv_in):
+    rows = read_angles(run.path(f"angles-{joint}.csv"))
+    n = len(rows) - 1
+    ref = offline(run, csv_in, f"offline-{joint}.csv")
+    check(len(read_angles(ref)) - 1 == n, f"{joint}: {n} angles, offline has {len(read_angles(ref)) - 1}")
+    # Every sample delivered and an angle published for it.
+    m = re.search(rf"joint {joint}: end of stream, (\d+) angles published \((\d+) unpaired", fusion.text())
+    check(m and int(m.group(1)) == n and m.group(2) == "0", f"{joint}: fusion did not publish every angle")
+    # Every boundary (each window and each check between) has its parameters published.
+    m = re.search(rf"joint {joint}: end of stream after (\d+) samples, (\d+) boundaries published", fitter.text())
+    check(m and int(m.group(1)) == n and int(m.group(2)) == n // 25,
+          f"{joint}: expected {n // 25} boundaries, fitter says {m.groups() if m else None}")
+    err = versions_change_only_at_boundaries(rows)
+    check(err is None, f"{joint}: {err}")
+    check(same_file(run.path(f"angles-{joint}.csv"), ref), f"{joint}: lockstep output differs from jointflow-offline")
+    versions = {r[4] for r in rows[1:]}
+    check(len(versions) > 2, f"{joint}: parameters never changed ({versions})")
+
+
+def t_lockstep_recording(run):
+    _, fitter, fusion = lockstep_pipeline(run, [(REC, "thigh", "shank")], [("knee", "thigh", "shank")],
+                                          ("thigh", "shank"))
+    check_lockstep_joint(run, fitter, fusion, "knee", REC)
+
+
+def t_lockstep_simulated(run):
+    sim_csv = run.path("sim.csv")
+    r = subprocess.run([os.path.join(BIN, "jointflow-sim"), "--out", sim_csv, "--duration", "60", "--rate", "100",
+                        "--seed", "3"], capture_output=True, text=True, timeout=120)
+    check(r.returncode == 0, f"jointflow-sim failed: {r.stderr}")
+    _, fitter, fusion = lockstep_pipeline(run, [(sim_csv, "thigh", "shank")], [("knee", "thigh", "shank")],
+                                          ("thigh", "shank"))
+    check_lockstep_joint(run, fitter, fusion, "knee", sim_csv)
+
+
+def t_two_joints_shared_sensor(run):
+    # knee = (thigh, shank) from one recording; ankle = (shank, foot): its T columns are the knee's
+    # S columns (the same shank sensor), its S columns come from a second recording.
+    a = open(REC).read().splitlines()
+    b = open(os.path.join(DATA, "openaxes_circle-150.csv")).read().splitlines()
+    n = min(len(a), len(b))
+    hdr = a[0].split(",")
+    ti = [hdr.index(c) for c in ("gyr_t_x", "gyr_t_y", "gyr_t_z", "acc_t_x", "acc_t_y", "acc_t_z")]
+    si = [hdr.index(c) for c in ("gyr_s_x", "gyr_s_y", "gyr_s_z", "acc_s_x", "acc_s_y", "acc_s_z")]
+    hb = b[0].split(",")
+    sbi = [hb.index(hdr[i]) for i in si]
+    knee, ankle = [a[0]], [a[0]]
+    for k in range(1, n):
+        ra, rb = a[k].split(","), b[k].split(",")
+        knee.append(a[k])
+        row = list(ra)
+        for dst, src in zip(ti, si):
+            row[dst] = ra[src]
+        for dst, src in zip(si, sbi):
+            row[dst] = rb[src]
+        ankle.append(",".join(row))
+    kp, ap = run.path("knee.csv"), run.path("ankle.csv")
+    open(kp, "w").write("\n".join(knee) + "\n")
+    open(ap, "w").write("\n".join(ankle) + "\n")
+    _, fitter, fusion = lockstep_pipeline(
+        run, [(kp, "thigh", "shank"), (ap, "", "foot")],
+        [("knee", "thigh", "shank"), ("ankle", "shank", "foot")], ("thigh", "shank", "foot"))
+    check_lockstep_joint(run, fitter, fusion, "knee", kp)
+    check_lockstep_joint(run, fitter, fusion, "ankle", ap)
+
+
+def t_fitter_killed(run):
+    # Live mode, simulator in 4x real time (60 s -> 15 s). SIGKILL the fitter mid-run, restart it.
+    cfg = run.config("LIVE", gateway="source: SOURCE_SIM rate: 4 sim { duration_s: 60 rate_hz: 100 }")
+    fitter = run.start("fitter", "jointflow-fitter", "-c", cfg)
+    fusion = run.start("fusion", "jointflow-fusion", "-c", cfg, "--exit-at-end", "--angles-out", run.path("angles.csv"))
+    fitter.wait_log("ready")
+    fusion.wait_log("ready")
+    gateway = run.start("gateway", "jointflow-gateway", "-c", cfg, "--wait-readers", "2")
+    fitter.wait_log(r"\[params\] joint=knee version=2", 30)
+    time.sleep(0.5)
+    run.killed = True
+    fitter.kill()
+    t_kill = time.time()
+    time.sleep(3.0)
+    fitter2 = run.start("fitter2", "jointflow-fitter", "-c", cfg)
+    fitter2.wait_log(r"\[params\] joint=knee version=1", 30)
+    check(gateway.wait_exit(60) == 0, "gateway failed")
+    check(fusion.wait_exit(30) == 0, "fusion failed")
+    fitter2.stop()
+    rows = read_angles(run.path("angles.csv"))[1:]
+    check(len(rows) == 6000, f"expected 6000 angles, got {len(rows)}")
+    status = [r[5] for r in rows]
+    first_stale = status.index("stale") if "stale" in status else -1
+    check(first_stale > 0, "fusion never marked its angles stale while the fitter was down")
+    check(all(r[1] != "nan" for r in rows[first_stale:]), "angles stopped flowing while the fitter was down")
+    v_before = int(rows[first_stale][4])
+    after = [i for i in range(first_stale, len(rows)) if status[i] == "tracking" and int(rows[i][4]) > v_before]
+    check(after, "fusion never adopted the restarted fitter's parameters")
+    check(all(status[i] != "stale" for i in range(after[0], len(rows))), "still stale after adopting new parameters")
+    check(re.search(r"adopting parameters of a new fitter session", fusion.text()), "no new-session adoption logged")
+    err = versions_change_only_at_boundaries([[]] + rows)
+    check(err is None, err)
+    print(f"stale from sample {first_stale}, restarted fitter's parameters from sample {after[0]} "
+          f"(version {rows[after[0]][4]}); fitter down for 3 s")
+
+
+def t_late_fusion(run):
+    # Gateway + fitter run a short simulation to its end; a fusion started afterwards must get
+    # the last parameters at once (TRANSIENT_LOCAL, KEEP_LAST 1 per joint).
+    cfg = run.config("LIVE", gateway="source: SOURCE_SIM rate: 10 sim { duration_s: 30 rate_hz: 100 }")
+    fitter = run.start("fitter", "jointflow-fitter", "-c", cfg)
+    fitter.wait_log("ready")
+    gateway = run.start("gateway", "jointflow-gateway", "-c", cfg, "--wait-readers", "1")
+    check(gateway.wait_exit(60) == 0, "gateway failed")
+    m = fitter.wait_log(r"joint knee: end of stream after \d+ samples, \d+ boundaries published .* last version (\d+)", 20)
+    last = m.group(1)
+    t0 = time.time()
+    fusion = run.start("fusion", "jointflow-fusion", "-c", cfg)
+    m = fusion.wait_log(r"\[received\] joint=knee session=\w+ version=(\d+) boundary=\d+ status=\w+ has_params=1", 10)
+    dt = time.time() - t0
+    check(m.group(1) == last, f"late fusion got version {m.group(1)}, the fitter's last is {last}")
+    check(dt < 5.0, f"late fusion needed {dt:.1f} s")
+    print(f"late fusion received version {last} {dt:.2f} s after start")
+    fusion.stop()
+    fitter.stop()
+
+
+def free_udp_port():
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+def t_udp_emulator(run):
+    port = free_udp_port()
+    cfg = run.config("LIVE", gateway=f'source: SOURCE_UDP udp {{ bind_address: "127.0.0.1" port: {port} }}')
+    fitter = run.start("fitter", "jointflow-fitter", "-c", cfg, "--exit-at-end")
+    fusion = run.start("fusion", "jointflow-fusion", "-c", cfg, "--exit-at-end", "--angles-out", run.path("angles.csv"))
+    gateway = run.start("gateway", "jointflow-gateway", "-c", cfg, "--exit-at-end")
+    for p in (fitter, fusion):
+        p.wait_log("ready")
+    gateway.wait_log("listening for IMU packets")
+    time.sleep(1.0)  # DDS matching between the services (no sample is lost before: UDP waits in the socket)
+    emu = run.start("emulator", "jointflow-imu-emulator", "-c", cfg, "--csv", REC, "--rate", "20",
+                    "--port", str(port), "--malformed", "25")
+    check(emu.wait_exit(120) == 0, "emulator failed")
+    m = emu.wait_log(r"\[emulator-stats\] datagrams=(\d+) readings=(\d+) malformed=(\d+)")
+    sent_readings, sent_bad = int(m.group(2)), int(m.group(3))
+    check(gateway.wait_exit(30) == 0, "gateway failed (or crashed on malformed input)")
+    g = gateway.wait_log(r"\[udp-stats\] datagrams=(\d+) readings=(\d+) malformed=(\d+) published=(\d+)")
+    check(int(g.group(2)) == sent_readings, f"gateway got {g.group(2)} readings, emulator sent {sent_readings}")
+    check(int(g.group(3)) == sent_bad, f"gateway counted {g.group(3)} malformed, emulator sent {sent_bad}")
+    check(int(g.group(4)) == sent_readings, "gateway did not publish every reading")
+    check(fusion.wait_exit(30) == 0 and fitter.wait_exit(30) == 0, "fitter/fusion failed")
+    rows = read_angles(run.path("angles.csv"))[1:]
+    n = len(open(REC).read().splitlines()) - 1
+    check(len(rows) == n, f"{len(rows)} angles for {n} samples")
+    check(sum(r[1] != "nan" for r in rows) > n // 2, "no angles from the UDP input")
+    print(f"{sent_readings} readings, {sent_bad} malformed dropped, {len(rows)} angles")
+
+
+def t_bad_input(run):
+    exe = os.path.join(BIN, "jointflow-fitter")
+    r = subprocess.run([exe, "--help"], capture_output=True, text=True, timeout=20)
+    check(r.returncode == 0 and "--config" in r.stdout, "--help failed")
+    r = subprocess.run([exe, "--no-such-option"], capture_output=True, text=True, timeout=20)
+    check(r.returncode != 0, "bad option accepted")
+    bad = run.path("bad.pbtxt")
+    open(bad, "w").write('sensor { id: "a" }\nsensor { id: "b" }\njoint { id: "k" proximal: "a"\n  distal: "c" }\n')
+    for exe_name in ("jointflow-gateway", "jointflow-fitter", "jointflow-fusion"):
+        r = subprocess.run([os.path.join(BIN, exe_name), "-c", bad], capture_output=True, text=True, timeout=20)
+        check(r.returncode == 2, f"{exe_name}: exit {r.returncode} on a bad config")
+        check(f"{bad}:4:3: joint[0].distal: unknown sensor 'c'" in r.stderr, f"{exe_name}: message {r.stderr!r}")
+    open(bad, "w").write('sensor { id: "a" }\nsensor { idd: "b" }\n')
+    r = subprocess.run([exe, "-c", bad], capture_output=True, text=True, timeout=20)
+    check(r.returncode == 2 and f"{bad}:2:" in r.stderr and "idd" in r.stderr, f"syntax error message {r.stderr!r}")
+
+
+TESTS = {
+    "lockstep_recording": (t_lockstep_recording, 41),
+    "lockstep_simulated": (t_lockstep_simulated, 42),
+    "two_joints_shared_sensor": (t_two_joints_shared_sensor, 43),
+    "fitter_killed": (t_fitter_killed, 44),
+    "late_fusion": (t_late_fusion, 45),
+    "udp_emulator": (t_udp_emulator, 46),
+    "bad_input": (t_bad_input, 47),
+}
+
+if __name__ == "__main__":
+    sys.exit(main(TESTS))
