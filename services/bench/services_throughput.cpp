@@ -1,0 +1,166 @@
+// services_throughput: the 3-service benchmark (issue 3, section 7). Starts jointflow-gateway,
+// -fitter and -fusion on loopback with J joints (2J sensors) replayed in real time at R Hz, listens
+// to jointflow/angle and reports loss and the gateway-publish -> angle-publish latency (both
+// stamps are CLOCK_MONOTONIC on this host, written into ImuSample/JointAngle by the services).
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <spdlog/spdlog.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include "jointflow/svc/config.hpp"
+#include "jointflow/svc/dds.hpp"
+#include "jointflow/svc/process.hpp"
+#include "jointflowPubSubTypes.h"
+
+using namespace jointflow;
+using namespace jointflow::svc;
+namespace fs = std::filesystem;
+
+namespace {
+pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::freopen(log.c_str(), "w", stderr);
+    std::freopen(log.c_str(), "a", stdout);
+    std::vector<char*> av;
+    for (const auto& a : args) av.push_back(const_cast<char*>(a.c_str()));
+    av.push_back(nullptr);
+    execv(av[0], av.data());
+    _exit(127);
+  }
+  return pid;
+}
+int stop(pid_t pid) {
+  if (pid <= 0) return -1;
+  kill(pid, SIGINT);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+double pct(std::vector<double>& v, double p) {
+  if (v.empty()) return 0;
+  const auto k = static_cast<std::size_t>(p * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"services_throughput: loss and latency of gateway -> fitter/fusion -> angle over DDS"};
+  int joints = 4, domain = 60;
+  double rate = 1000, duration = 20;
+  std::string bin = fs::absolute(fs::path(argv[0])).parent_path().string();
+  std::string qos = JF_DEFAULT_QOS, log_level = "warn";
+  app.add_option("--joints", joints, "Joints (2 sensors each)")->capture_default_str()->check(CLI::Range(1, 16));
+  app.add_option("--rate-hz", rate, "Sample rate of every sensor, Hz")->capture_default_str();
+  app.add_option("--duration", duration, "Seconds of data, replayed in real time")->capture_default_str();
+  app.add_option("--domain", domain, "DDS domain")->capture_default_str();
+  app.add_option("--bin-dir", bin, "Directory of the jointflow executables")->capture_default_str();
+  app.add_option("--qos", qos, "Fast DDS XML profiles")->capture_default_str();
+  app.add_option("--log-level", log_level, "Log level")->capture_default_str();
+  JF_PARSE_CLI(app, argc, argv);
+  setup_logging("bench", log_level);
+  install_shutdown_handlers();
+
+  const fs::path work = fs::temp_directory_path() / ("jf-bench-" + std::to_string(getpid()));
+  fs::create_directories(work);
+  const std::string sim_csv = (work / "sim.csv").string();
+  {
+    const pid_t p = spawn({bin + "/jointflow-sim", "--out", sim_csv, "--rate", std::to_string(rate), "--duration",
+                           std::to_string(duration)}, (work / "sim.log").string());
+    int st = 0;
+    waitpid(p, &st, 0);
+    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+      spdlog::error("jointflow-sim failed (see {})", (work / "sim.log").string());
+      return 1;
+    }
+  }
+  const std::string cfg_path = (work / "bench.pbtxt").string();
+  {
+    std::ofstream c(cfg_path);
+    for (int j = 0; j < joints; ++j) c << "sensor { id: \"p" << j << "\" }\nsensor { id: \"d" << j << "\" }\n";
+    for (int j = 0; j < joints; ++j) c << "joint { id: \"j" << j << "\" proximal: \"p" << j << "\" distal: \"d" << j << "\" }\n";
+    c << "dds { domain_id: " << domain << " profiles_file: \"" << qos << "\" participant_profile: \"jointflow_localhost\" }\n";
+    c << "mode: LIVE\ngateway { source: SOURCE_CSV rate: 1\n";
+    for (int j = 0; j < joints; ++j)
+      c << "  csv { path: \"" << sim_csv << "\" t_sensor: \"p" << j << "\" s_sensor: \"d" << j << "\" }\n";
+    c << "}\n";
+  }
+  auto cfg = load_config(cfg_path);
+  if (!cfg) {
+    spdlog::error("{}", cfg.status().message());
+    return 1;
+  }
+  std::size_t rows = 0;
+  {
+    std::ifstream f(sim_csv);
+    std::string line;
+    while (std::getline(f, line)) ++rows;
+    rows -= 1;
+  }
+  auto node_r = DdsNode::create(*cfg, -1, "services_throughput");
+  if (!node_r) return 1;
+  auto node = std::move(node_r).value();
+  auto* reader = node->reader(TopicId::Angle);
+  const pid_t fitter = spawn({bin + "/jointflow-fitter", "-c", cfg_path, "--log-level", log_level}, (work / "fitter.log").string());
+  const pid_t fusion = spawn({bin + "/jointflow-fusion", "-c", cfg_path, "--log-level", log_level}, (work / "fusion.log").string());
+  if (!wait_for_writers(reader, 1, 20000)) {
+    spdlog::error("fusion did not appear");
+    stop(fitter);
+    stop(fusion);
+    return 1;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const pid_t gateway = spawn({bin + "/jointflow-gateway", "-c", cfg_path, "--wait-readers", "2", "--log-level", log_level},
+                              (work / "gateway.log").string());
+  std::map<std::string, std::uint64_t> count;
+  std::vector<double> lat_us;
+  lat_us.reserve(rows * static_cast<std::size_t>(joints));
+  msg::JointAngle a;
+  svc::dds::SampleInfo info;
+  bool gw_done = false;
+  auto last_rx = std::chrono::steady_clock::now();
+  const auto t_start = last_rx;
+  while (!shutdown_requested()) {
+    reader->wait_for_unread_message({0, 100'000'000});
+    while (reader->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      ++count[a.joint_id()];
+      lat_us.push_back(static_cast<double>(a.publish_ns() - a.source_publish_ns()) * 1e-3);
+      last_rx = std::chrono::steady_clock::now();
+    }
+    if (!gw_done) {
+      int st = 0;
+      if (waitpid(gateway, &st, WNOHANG) == gateway) gw_done = true;
+    }
+    if (gw_done && std::chrono::steady_clock::now() - last_rx > std::chrono::seconds(2)) break;
+  }
+  const double elapsed = std::chrono::duration<double>(last_rx - t_start).count();
+  stop(fitter);
+  stop(fusion);
+  if (!gw_done) stop(gateway);
+  std::uint64_t total = 0;
+  for (auto& [j, n] : count) total += n;
+  const std::uint64_t expected = rows * static_cast<std::uint64_t>(joints);
+  std::vector<double> l = lat_us;
+  std::printf("services_throughput: %d joints = %d sensors x %.0f Hz (%.0f IMU samples/s), %.0f s of data\n", joints,
+              2 * joints, rate, 2 * joints * rate, duration);
+  std::printf("  angles: %llu of %llu received (loss %llu = %.4f %%), %.1f s wall\n",
+              static_cast<unsigned long long>(total), static_cast<unsigned long long>(expected),
+              static_cast<unsigned long long>(expected - std::min(total, expected)),
+              expected ? 100.0 * static_cast<double>(expected - std::min(total, expected)) / static_cast<double>(expected) : 0.0,
+              elapsed);
+  std::printf("  latency gateway publish -> angle publish: median %.0f us, p99 %.0f us, p99.9 %.0f us, max %.0f us\n",
+              pct(l, 0.5), pct(l, 0.99), pct(l, 0.999), l.empty() ? 0.0 : *std::max_element(l.begin(), l.end()));
+  node.reset();
+  fs::remove_all(work);
+  return total == expected ? 0 : 1;
+}
