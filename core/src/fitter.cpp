@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "jointflow/accel_angle.hpp"
+#include "jointflow/axis_model.hpp"
 #include "jointflow/sign_resolution.hpp"
 
 namespace jointflow {
@@ -59,13 +60,19 @@ std::optional<ParamsUpdate> ParameterFitter::on_sample(const DerivedSample& d) {
   return process_boundary(d.index);
 }
 
-SampleSpan ParameterFitter::span(std::uint64_t first, std::uint64_t last) const {
-  SampleSpan w;
+ParameterFitter::Span ParameterFitter::span(std::uint64_t first, std::uint64_t last) const {
+  Span out;
   first = std::max(first, window_.first_available());
-  if (last < first) return w;
-  w.reserve(last - first + 1);
-  for (std::uint64_t k = first; k <= last; ++k) w.push_back(&window_.at(k));
-  return w;
+  if (last < first) return out;
+  out.data.reserve(last - first + 1);
+  for (std::uint64_t k = first; k <= last; ++k) {
+    out.data.push_back(window_.at(k));
+    out.raw.push_back(&window_.at(k));
+  }
+  smooth_gyros(out.data, p_.axis_smoothing_s);
+  out.ptrs.reserve(out.data.size());
+  for (const DerivedSample& d : out.data) out.ptrs.push_back(&d);
+  return out;
 }
 
 double ParameterFitter::zero_interval_mean(const JointParams& p) const {
@@ -103,7 +110,8 @@ ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
     const std::uint64_t first = static_cast<std::uint64_t>(slip_fit_first_);
     const std::uint64_t len = b >= first ? b - first + 1 : 0;
     if (len >= static_cast<std::uint64_t>(p_.effective_min_refit())) {
-      const SampleSpan w = span(first, b);
+      const Span sw = span(first, b);
+      const SampleSpan& w = sw.ptrs;
       const double old_rms = axis_rms(w, current_.j_t, current_.j_s);
       ParamsUpdate trial = u;
       const JointParams before = current_;
@@ -112,7 +120,7 @@ ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
       if (fit_range(first, b, FitMode::Slip, trial)) {
         if (trial.cost_j < 0.5 * old_rms) {
           trial.status = FitStatus::SlipRefit;
-          trial.slip_sample = slip_start_;
+          trial.slip_sample = slip_change_point(before, current_, b);
           last_status_ = FitStatus::SlipRefit;
           post_slip_first_ = slip_fit_first_;
           last_refit_len_ = len;
@@ -169,10 +177,42 @@ ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
   return u;
 }
 
+// The sample from which the new parameters explain the data better than the old ones: the
+// change point minimising sum_{k<m} e_old(k)^2 + sum_{k>=m} e_new(k)^2 around the detection.
+// During the slip motion itself the true axis moves from the old to the new one; switching at
+// the middle of that motion makes the gyro-angle errors of the two halves cancel to first order.
+std::int64_t ParameterFitter::slip_change_point(const JointParams& old_p, const JointParams& new_p,
+                                                std::uint64_t b) const {
+  const std::uint64_t ce = static_cast<std::uint64_t>(p_.check_every);
+  const std::uint64_t lo0 = static_cast<std::uint64_t>(std::max<std::int64_t>(0, slip_start_ - static_cast<std::int64_t>(2 * ce)));
+  const std::uint64_t hi = std::min<std::uint64_t>(b, static_cast<std::uint64_t>(slip_fit_first_) + 2 * ce);
+  const Span sw = span(lo0, hi);
+  const SampleSpan& w = sw.ptrs;
+  if (w.size() < 2) return slip_start_;
+  std::vector<double> old_c(w.size() + 1, 0.0), new_c(w.size() + 1, 0.0);
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    const double eo = axis_residual(w[i]->sgyr_t, w[i]->sgyr_s, old_p.j_t, old_p.j_s);
+    const double en = axis_residual(w[i]->sgyr_t, w[i]->sgyr_s, new_p.j_t, new_p.j_s);
+    old_c[i + 1] = old_c[i] + eo * eo;
+    new_c[i + 1] = new_c[i] + en * en;
+  }
+  std::size_t best = 0;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (std::size_t m = 1; m < w.size(); ++m) {
+    const double c = old_c[m] + (new_c[w.size()] - new_c[m]);
+    if (c < best_cost) {
+      best_cost = c;
+      best = m;
+    }
+  }
+  return static_cast<std::int64_t>(w[best]->index);
+}
+
 void ParameterFitter::monitor_slip(std::uint64_t b) {
   const std::uint64_t ce = static_cast<std::uint64_t>(p_.check_every);
   const std::uint64_t first = b + 1 - ce;
-  const SampleSpan w = span(first, b);
+  const Span sw = span(first, b);
+  const SampleSpan& w = sw.ptrs;
   double rt = 0.0, rs = 0.0;
   gyro_rms(w, &rt, &rs);
   if (std::min(rt, rs) < p_.min_gyro_rms) return;  // too little motion to tell either way
@@ -193,7 +233,8 @@ void ParameterFitter::monitor_slip(std::uint64_t b) {
 
 bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode mode,
                                 ParamsUpdate& u) {
-  const SampleSpan w = span(first, last);
+  const Span sw = span(first, last);
+  const SampleSpan& w = sw.ptrs;
   if (w.empty()) {
     u.note = "no samples";
     return false;
@@ -286,7 +327,8 @@ bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode
     return false;
   }
   const bool carry_o = p_.carry_covariance && mode == FitMode::Regular;
-  const PositionFit pf = fit_positions(w, o_t0, o_s0, np.j_t, np.j_s, c, carry_o ? &cov_o_ : nullptr);
+  const PositionFit pf =
+      fit_positions(sw.raw, o_t0, o_s0, np.j_t, np.j_s, c, carry_o ? &cov_o_ : nullptr);
   u.cost_o = pf.rms;
   const bool o_ok = pf.o_t.allFinite() && pf.o_s.allFinite() && pf.min_info >= p_.min_pos_info &&
                     pf.o_t.norm() <= p_.max_offset && pf.o_s.norm() <= p_.max_offset;

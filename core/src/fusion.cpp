@@ -93,7 +93,20 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
   // accelerometer angle less when the in-plane acceleration is small (a near-vertical axis,
   // free fall). R is the paper's at 1 g.
   const double scale = kGravity / std::max(in_plane, p_.min_in_plane_acc);
-  const double dx = ckf_.update(acc_angle_ - gyro_angle_, p_.ckf_r * scale * scale);
+  double r = p_.ckf_r * scale * scale;
+  // Adaptive R: the observed spread of the innovation (soft-tissue accelerations can make the
+  // accelerometer angle far noisier than the paper's R assumes). Exponential average.
+  const double innov = acc_angle_ - gyro_angle_ - ckf_.estimate();
+  if (p_.adaptive_r_tau_s > 0.0 && have_innov_) {
+    const double a = std::min(1.0, (d.s.t - last_innov_t_) / p_.adaptive_r_tau_s);
+    innov_var_ += a * (innov * innov - innov_var_);
+  } else if (!have_innov_) {
+    innov_var_ = 0.0;
+    have_innov_ = true;
+  }
+  last_innov_t_ = d.s.t;
+  if (p_.adaptive_r_tau_s > 0.0) r = std::max(r, innov_var_);
+  const double dx = ckf_.update(acc_angle_ - gyro_angle_, r);
   const double fused = gyro_angle_ + dx;
   out_angle_[d.index % out_angle_.size()] = fused;
   try_settle_zero(d.s.t);
@@ -126,7 +139,7 @@ void AngleFusion::adopt(const ParamsUpdate& u) {
     const PlaneBasis old_t = basis_t_, old_s = basis_s_;
     basis_t_ = basis_t_.carried_to(u.params.j_t);
     basis_s_ = basis_s_.carried_to(u.params.j_s);
-    if (u.status != FitStatus::SlipRefit && any_output_) {
+    if (!(u.status == FitStatus::SlipRefit && u.slip_sample >= 0) && any_output_) {
       std::complex<double> m(0.0, 0.0);
       const std::uint64_t first = std::max<std::uint64_t>(u.fit_first_sample, history_.first_available());
       for (std::uint64_t k = first; k <= std::min<std::uint64_t>(u.fit_last_sample, last_index_); ++k) {

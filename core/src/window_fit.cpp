@@ -78,6 +78,45 @@ double axis_rms(const SampleSpan& w, const Vec3& j_t, const Vec3& j_s) {
   return std::sqrt(s / static_cast<double>(w.size()));
 }
 
+void smooth_gyros(std::vector<DerivedSample>& d, double half_width_s) {
+  const std::size_t n = d.size();
+  if (n == 0) return;
+  int l = 0;
+  if (half_width_s > 0.0 && n > 1) {
+    const double dt = (d.back().s.t - d.front().s.t) / static_cast<double>(n - 1);
+    if (dt > 0.0) l = static_cast<int>(std::lround(half_width_s / dt));
+  }
+  if (l <= 0) {
+    for (DerivedSample& x : d) {
+      x.sgyr_t = x.s.gyr_t;
+      x.sgyr_s = x.s.gyr_s;
+    }
+    return;
+  }
+  // Prefix sums make the running mean O(n) whatever the width. Six signals: both gyros, both
+  // accelerometers and both gyro derivatives, so the joint-centre model stays consistent.
+  using Six = Eigen::Matrix<double, 18, 1>;
+  std::vector<Six> c(n + 1, Six::Zero());
+  for (std::size_t i = 0; i < n; ++i) {
+    Six v;
+    v << d[i].s.gyr_t, d[i].s.gyr_s, d[i].s.acc_t, d[i].s.acc_s, d[i].dgyr_t, d[i].dgyr_s;
+    c[i + 1] = c[i] + v;
+  }
+  const std::size_t ul = static_cast<std::size_t>(l);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t lo = i >= ul ? i - ul : 0, hi = std::min(n - 1, i + ul);
+    const Six m = (c[hi + 1] - c[lo]) / static_cast<double>(hi - lo + 1);
+    d[i].sgyr_t = m.segment<3>(0);
+    d[i].sgyr_s = m.segment<3>(3);
+    d[i].s.acc_t = m.segment<3>(6);
+    d[i].s.acc_s = m.segment<3>(9);
+    d[i].dgyr_t = m.segment<3>(12);
+    d[i].dgyr_s = m.segment<3>(15);
+    d[i].s.gyr_t = d[i].sgyr_t;
+    d[i].s.gyr_s = d[i].sgyr_s;
+  }
+}
+
 void gyro_rms(const SampleSpan& w, double* rms_t, double* rms_s) {
   double st = 0.0, ss = 0.0;
   for (const DerivedSample* d : w) {

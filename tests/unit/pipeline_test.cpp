@@ -131,6 +131,58 @@ TEST(Pipeline, ZeroReferenceGivesAbsoluteAngle) {
   }
 }
 
+TEST(Pipeline, SlipRecoveryKeepsPreSlipZero) {
+  // Issue target: 50 deg slip of the thigh sensor about the thigh's long axis at 100 Hz; the 1-s
+  // moving RMS error against the pre-slip zero is back under 2 deg within 5 s and stays there.
+  for (std::uint64_t seed : {1u, 2u}) {
+    for (double angle : {50.0, -50.0}) {
+      jf::sim::SimParams sp;
+      sp.seed = seed;
+      sp.gyr_noise = 0.01;
+      sp.acc_noise = 0.05;
+      const double t_slip = 45.0;
+      sp.slips.push_back({t_slip, jf::sim::Sensor::T, angle, 0.2});
+      const auto s = simulate_or_die(sp);
+      const auto run = jf::run_pipeline(jf::PipelineParams{}, s.samples);
+      double offset = 0.0;
+      rmse_deg(run, s, 8.0, t_slip, &offset);
+      double last_bad = t_slip;
+      std::vector<double> tt, ee;
+      for (std::size_t i = 0; i < run.angles.size(); ++i) {
+        if (s.samples[i].t < t_slip) continue;
+        tt.push_back(s.samples[i].t);
+        ee.push_back(run.angles[i].angle * 180.0 / M_PI - s.angle_deg[i] - offset);
+      }
+      for (std::size_t i = 0; i < tt.size(); ++i) {
+        double se = 0.0;
+        int n = 0;
+        for (std::size_t j = i + 1; j-- > 0 && tt[j] > tt[i] - 1.0;) {
+          se += ee[j] * ee[j];
+          ++n;
+        }
+        if (std::sqrt(se / n) >= 2.0) last_bad = tt[i];
+      }
+      EXPECT_LT(last_bad - t_slip, 5.0) << "seed " << seed << " slip " << angle;
+    }
+  }
+}
+
+// Issue target for 1 deg RMS soft-tissue wobble: RMSE <= 2.5 deg. NOT MET for every seed yet
+// (measured 1.8-3.5 deg over seeds 1-6, see docs/ACCURACY.md); kept disabled rather than
+// loosened. Run with --gtest_also_run_disabled_tests.
+TEST(Pipeline, DISABLED_WobbleAccuracyTarget) {
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
+    jf::sim::SimParams sp;
+    sp.seed = seed;
+    sp.gyr_noise = 0.01;
+    sp.acc_noise = 0.05;
+    sp.wobble_deg = 1.0;
+    const auto s = simulate_or_die(sp);
+    const auto run = jf::run_pipeline(jf::PipelineParams{}, s.samples);
+    EXPECT_LT(rmse_deg(run, s, 8.0, 90.0), 2.5) << "seed " << seed;
+  }
+}
+
 TEST(Pipeline, RecoversAxisAfterSlip) {
   // The fitter must detect a 50 deg thigh slip and refit the axis to the new mounting.
   jf::sim::SimParams sp;

@@ -48,7 +48,12 @@ struct FitterParams {
   // moving mostly about parallel axes) the minimiser otherwise wanders along the valley and moves
   // the angle's zero; where parameters really changed, the old ones fit much worse. 0 = always.
   double min_rel_improvement = 0.1;
-  double axial_weight = 0.1;     // rad/s per m/s^2, see EkfConfig::axial_weight (0 = paper)
+  double axial_weight = 0.1;
+  // s, half-width of the centred moving mean applied to the signals of a fitted span (zero phase:
+  // the fit runs at the window's end, the span is all in the past). Soft tissue puts most of its
+  // angular velocity and acceleration above the gait band, and |g x j| of a noisy g is biased up;
+  // with 1 deg RMS wobble the axis error fell from ~20 deg to ~4 deg. 0 = raw signals.
+  double axis_smoothing_s = 0.04;     // rad/s per m/s^2, see EkfConfig::axial_weight (0 = paper)
   int check_every = 25;          // samples between slip checks (boundary grid); must divide hop
   double min_gyro_rms = 0.05;    // rad/s, each sensor, below which a window is "standing still"
   double min_axis_info = 1e-5;   // (rad/s)^2, smallest eigenvalue of H^T H / N for j: a first fit
@@ -91,10 +96,18 @@ class ParameterFitter {
   std::optional<ParamsUpdate> on_sample(const DerivedSample& d);
   ParamsUpdate process_boundary(std::uint64_t b);
   void monitor_slip(std::uint64_t b);
+  std::int64_t slip_change_point(const JointParams& old_p, const JointParams& new_p,
+                                 std::uint64_t b) const;
   enum class FitMode { First, Regular, Slip };
   // Fits [first, last]; fills u and returns true when the fit was accepted and installed.
   bool fit_range(std::uint64_t first, std::uint64_t last, FitMode mode, ParamsUpdate& u);
-  SampleSpan span(std::uint64_t first, std::uint64_t last) const;
+  // A copy of samples [first, last] with smoothed gyros, and pointers to it.
+  struct Span {
+    std::vector<DerivedSample> data;
+    SampleSpan ptrs;  // smoothed copy: axis fit, sign resolution, slip monitor
+    SampleSpan raw;   // the samples as received: position fit (o feeds the fusion's raw data)
+  };
+  Span span(std::uint64_t first, std::uint64_t last) const;
   double zero_interval_mean(const JointParams& p) const;
 
   FitterParams p_;

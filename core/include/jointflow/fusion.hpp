@@ -27,6 +27,8 @@ struct FusionParams {
   // R is scaled by (9.81 / m)^2 where m is the smaller in-plane joint-centre acceleration (m/s^2),
   // floored at this value; the paper's fixed R is the case m = 1 g.
   double min_in_plane_acc = 0.5;  // m/s^2
+  // s, time constant of the running innovation variance; R is raised to it when larger. 0 = off.
+  double adaptive_r_tau_s = 2.0;
   ZeroReference zero;    // optional neutral pose making the output absolute
   int history = 2048;    // samples kept for slip re-anchoring and the zero reference (>= window)
 };
@@ -89,6 +91,9 @@ class AngleFusion {
   double prev_rate_ = 0.0;      // rad/s, g_T.j_T - g_S.j_S at the previous sample
   double prev_t_ = 0.0;
   bool zero_settled_ = false;
+  bool have_innov_ = false;
+  double innov_var_ = 0.0;      // rad^2, running variance of the CKF innovation
+  double last_innov_t_ = 0.0;
   double zero_offset_ = 0.0;    // rad
   std::uint64_t last_index_ = 0;
   bool any_output_ = false;

@@ -20,7 +20,8 @@ const char* to_string(FitStatus s);
 // consumer in lockstep knows, for each boundary, that nothing else is coming for it.
 enum class BoundaryKind : std::uint8_t {
   Window = 0,  // a scheduled window (every `hop` samples): one per window, fitted or held
-  Check = 1,   // a slip-check boundary between windows: parameters unchanged unless status==SlipRefit
+  Check = 1,   // a slip-check boundary between windows (slip refits happen here); the parameters
+               // changed iff the version did. Status repeats the last window's outcome.
 };
 
 struct ParamsUpdate {
