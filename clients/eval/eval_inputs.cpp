@@ -70,6 +70,7 @@ Result<std::vector<ParamsRow>> load_params(const std::string& path) {
   const auto osx = col("o_s_x"), osy = col("o_s_y"), osz = col("o_s_z");
   const auto cj = col("cost_j"), co = col("cost_o"), ver = col("version");
   auto status = t->strings("status");
+  auto kind = t->strings("kind");
   auto note = t->strings("note");
   std::vector<ParamsRow> rows;
   for (std::size_t k = 0; k < t->rows.size(); ++k) {
@@ -89,6 +90,7 @@ Result<std::vector<ParamsRow>> load_params(const std::string& path) {
     r.cost_j = cj[k];
     r.cost_o = co[k];
     r.status = k < status.size() ? status[k] : "";
+    r.kind = k < kind.size() ? kind[k] : "";
     r.version = ver[k];
     r.note = k < note.size() ? note[k] : "";
     rows.push_back(r);

@@ -41,6 +41,7 @@ struct ParamsRow {
   double cost_j = 0;                  // rad/s, RMS of e_j
   double cost_o = 0;                  // m/s^2, RMS of e_o
   std::string status;                 // "fitted", "held", "slip_refit", "initialising", ...
+  std::string kind;                   // "window" / "check" when the file has a kind column, else ""
   double version = 0;
   std::string note;
 };

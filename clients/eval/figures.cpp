@@ -29,7 +29,9 @@ bool contains(const std::string& s, const char* what) { return s.find(what) != s
 void add_boundaries(const TimelineInput& in, plot::Axes& a) {
   bool any_fit = false, any_held = false, any_slip = false;
   std::vector<const ParamsRow*> rows;
-  for (const auto& r : in.params) rows.push_back(&r);
+  // Slip-check boundaries (kind "check") only matter when they carried a slip refit.
+  for (const auto& r : in.params)
+    if (r.kind != "check" || contains(r.status, "slip")) rows.push_back(&r);
   // Hundreds of check boundaries would hide the data: then keep only parameter changes.
   if (rows.size() > 150) {
     std::vector<const ParamsRow*> kept;
