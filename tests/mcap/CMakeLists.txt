@@ -23,3 +23,12 @@ if(TARGET jointflow-record AND TARGET jointflow-replay)
                    ${CMAKE_CURRENT_BINARY_DIR}/roundtrip 87)
   set_tests_properties(mcap_record_replay_roundtrip PROPERTIES TIMEOUT 180 LABELS "mcap;dds" RUN_SERIAL TRUE)
 endif()
+
+# Lockstep replay equals jointflow-offline on the exported CSV (needs the three services).
+if(TARGET jointflow-record AND TARGET jointflow-replay AND TARGET jointflow-gateway AND TARGET jointflow-fitter
+   AND TARGET jointflow-fusion AND TARGET jointflow-offline)
+  add_test(NAME mcap_lockstep_replay_equals_offline
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_replay_offline.sh ${CMAKE_BINARY_DIR}/bin
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lockstep 89)
+  set_tests_properties(mcap_lockstep_replay_equals_offline PROPERTIES TIMEOUT 600 LABELS "mcap;dds" RUN_SERIAL TRUE)
+endif()

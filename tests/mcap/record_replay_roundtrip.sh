@@ -5,7 +5,7 @@
 # complete again.
 # usage: record_replay_roundtrip.sh BIN_DIR WORK_DIR DOMAIN
 set -euo pipefail
-bin=$1 work=$2 domain=$3
+bin=$(cd "$1" && pwd) work=$2 domain=$3
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
 cat > cfg.pbtxt <<CFG
 sensor { id: "imu0" } sensor { id: "imu1" } sensor { id: "imu2" } sensor { id: "imu3" }

@@ -173,7 +173,8 @@ class TopicRecorder : public dds::DataReaderListener {
   }
   void account(const recording::JointAngle& a) { check(a.joint_id(), a.index()); }
   void account(const recording::JointParameters& p) {
-    if (id_ == svc::TopicId::Boundary) check(p.joint_id() + "#" + std::to_string(p.session()), p.boundary_index());
+    // The end-of-stream boundary repeats the last boundary_index: it is a marker, not a boundary.
+    if (id_ == svc::TopicId::Boundary && !p.end_of_stream()) check(p.joint_id() + "#" + std::to_string(p.session()), p.boundary_index());
   }
   void account(const recording::Progress&) {}
 
@@ -266,6 +267,10 @@ int run_record(const RecordOptions& opt) {
     spdlog::error("{}", err);
     return 2;
   }
+  // Declared before the participant so that they outlive it: Fast DDS may still be inside a
+  // listener callback while the participant is being deleted.
+  Queue queue(opt.queue_limit);
+  std::vector<std::unique_ptr<TopicRecorder>> listeners;
   auto node = svc::DdsNode::create(*cfg, opt.common.domain, "jointflow-record");
   if (!node) {
     spdlog::error("{}", node.status().message());
@@ -303,8 +308,6 @@ int run_record(const RecordOptions& opt) {
   }
   recording::RecordingWriter& w = **rec;
 
-  Queue queue(opt.queue_limit);
-  std::vector<std::unique_ptr<TopicRecorder>> listeners;
   for (auto [id, r] : readers) {
     auto ch = w.channel(svc::topic_name(id));
     if (!ch) {
@@ -378,6 +381,7 @@ int run_record(const RecordOptions& opt) {
     return 1;
   }
   for (const auto& p : w.paths()) spdlog::info("wrote {}", p);
+  node->reset();  // delete the participant while the listeners still exist
   if (total_missing || total_lost || queue.dropped())
     spdlog::warn("the recording is incomplete: {} missing, {} lost, {} dropped", total_missing, total_lost,
                  queue.dropped());

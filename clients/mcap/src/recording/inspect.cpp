@@ -102,7 +102,8 @@ Result<RecordingInfo> inspect(const std::string& path) {
       JointParameters jp;
       if (!jp.ParseFromArray(p, n)) { ++info.undecodable; return; }
       // KEEP_LAST 1 on the params topic skips boundaries by design: only the boundary topic counts.
-      if (topic == kTopicBoundary) count_seq(key_info(topic, jp.joint_id()), jp.boundary_index());
+      if (topic == kTopicBoundary && jp.end_of_stream()) ++key_info(topic, jp.joint_id()).messages;
+      else if (topic == kTopicBoundary) count_seq(key_info(topic, jp.joint_id()), jp.boundary_index());
       else ++key_info(topic, jp.joint_id()).messages;
     } else if (c.schema_name == "jointflow.recording.RecorderEvent") {
       RecorderEvent e;

@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# Lockstep through a recording: the bundled OpenAXES CSV runs through gateway -> fitter -> fusion
+# in lockstep (paced at 10x real time: the recorder is not one of the consumers the gateway waits
+# for, so an unpaced run on a loaded machine can outrun it) while jointflow-record records every
+# topic. Then
+#   1. export --csv of the recording gives jointflow-offline the same input as the original CSV
+#      (same angles, cmp), and export --angles equals the fusion service's own angle CSV;
+#   2. jointflow-replay --lockstep of the recorded IMU samples into a fresh fitter + fusion gives
+#      those same angles, bit for bit.
+# usage: lockstep_replay_offline.sh BIN_DIR SOURCE_DIR WORK_DIR DOMAIN
+set -euo pipefail
+bin=$(cd "$1" && pwd) src=$(cd "$2" && pwd) work=$3 domain=$4
+rm -rf "$work" && mkdir -p "$work" && cd "$work"
+cat > cfg.pbtxt <<CFG
+sensor { id: "proximal" } sensor { id: "distal" }
+joint { id: "joint" proximal: "proximal" distal: "distal" }
+dds { domain_id: $domain profiles_file: "$src/deploy/jointflow-qos.xml" participant_profile: "jointflow_localhost" }
+mode: LOCKSTEP
+gateway { source: SOURCE_CSV rate: 10 csv { path: "$src/data/openaxes_circle-100.csv" t_sensor: "proximal" s_sensor: "distal" } }
+CFG
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
+  command -v fastdds >/dev/null && fastdds shm clean >/dev/null 2>&1 || true
+}
+trap cleanup EXIT
+start() {  # start NAME CMD...: background, log to NAME.log
+  local name=$1; shift
+  "$@" > "$name.log" 2>&1 &
+  pids+=($!)
+  echo $! > "$name.pid"
+}
+wait_log() {  # wait_log NAME PATTERN
+  for _ in $(seq 1 300); do grep -q "$2" "$1.log" 2>/dev/null && return 0; sleep 0.1; done
+  echo "timeout waiting for '$2' in $1.log"; cat "$1.log"; return 1
+}
+wait_exit() {  # wait_exit NAME: the process must exit 0 within 240 s
+  local pid; pid=$(cat "$1.pid")
+  for _ in $(seq 1 2400); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+  wait "$pid" || { echo "$1 failed"; tail -20 "$1.log"; return 1; }
+}
+
+start rec "$bin/jointflow-record" -c cfg.pbtxt -o live.mcap
+wait_log rec "recording"
+start fitter "$bin/jointflow-fitter" -c cfg.pbtxt --exit-at-end
+start fusion "$bin/jointflow-fusion" -c cfg.pbtxt --exit-at-end --angles-out "live-{joint}.csv"
+wait_log fitter ready
+wait_log fusion ready
+sleep 1  # let the recorder match the gateway's writer before the first sample
+start gateway "$bin/jointflow-gateway" -c cfg.pbtxt
+wait_exit gateway
+wait_exit fitter
+wait_exit fusion
+sleep 1
+kill -INT "$(cat rec.pid)"
+wait_exit rec
+"$bin/jointflow-record" info live.mcap | tee info.txt
+! grep -E "gaps [1-9]" info.txt
+
+"$bin/jointflow-record" export live.mcap --csv export.csv --joint joint --angles "recorded-{joint}.csv"
+"$bin/jointflow-offline" export.csv -o offline.csv -q
+# The export is the input, exactly: offline on it equals offline on the original CSV.
+"$bin/jointflow-offline" "$src/data/openaxes_circle-100.csv" -o offline_orig.csv -q
+cmp offline.csv offline_orig.csv
+# The recording holds the live angles exactly (their equality to offline is the services' own test).
+cmp recorded-joint.csv live-joint.csv
+echo "export == input; recorded angles == the fusion's own CSV"
+
+start fitter2 "$bin/jointflow-fitter" -c cfg.pbtxt --exit-at-end
+start fusion2 "$bin/jointflow-fusion" -c cfg.pbtxt --exit-at-end --angles-out "replay-{joint}.csv"
+wait_log fitter2 ready
+wait_log fusion2 ready
+start replay "$bin/jointflow-replay" -c cfg.pbtxt --lockstep --fast --topic jointflow/imu live.mcap
+wait_exit replay
+wait_exit fitter2
+wait_exit fusion2
+cmp replay-joint.csv offline.csv
+echo "lockstep replay angles == jointflow-offline on the exported CSV ($(($(wc -l < offline.csv) - 1)) angles)"
