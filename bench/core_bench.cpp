@@ -9,6 +9,7 @@
 #include "jointflow/constrained_ekf.hpp"
 #include "jointflow/io/interchange_csv.hpp"
 #include "jointflow/pipeline.hpp"
+#include "jointflow/sim/simulate.hpp"
 #include "jointflow/window_fit.hpp"
 
 namespace jf = jointflow;
@@ -77,5 +78,30 @@ static void BM_PipelineThroughput(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<int64_t>(n));
 }
 BENCHMARK(BM_PipelineThroughput)->Unit(benchmark::kMillisecond);
+
+// The same over 10 minutes of simulated gait at 100 Hz: the one-off multi-start of the first fit
+// is amortised as it is in a long session.
+static void BM_PipelineThroughputLongGait(benchmark::State& state) {
+  jf::sim::SimParams sp;
+  sp.duration_s = 600;
+  sp.gyr_noise = 0.01;
+  sp.acc_noise = 0.05;
+  auto sim = jf::sim::simulate(sp);
+  if (!sim.is_ok()) {
+    state.SkipWithError(sim.status().message().c_str());
+    return;
+  }
+  std::size_t n = 0;
+  for (auto _ : state) {
+    std::size_t count = 0;
+    jf::Pipeline p(jf::PipelineParams{}, [&](const jf::AngleOutput&) { ++count; });
+    for (const auto& s : sim->samples) p.push(s);
+    p.finish();
+    n += count;
+    benchmark::DoNotOptimize(count);
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(n));
+}
+BENCHMARK(BM_PipelineThroughputLongGait)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -7,7 +7,7 @@ PKGS=(cmake g++ make pkg-config
       libeigen3-dev libgtest-dev libbenchmark-dev
       libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
       libprotobuf-dev protobuf-compiler libspdlog-dev libfmt-dev libcli11-dev
-      libcpp-httplib-dev nodejs npm chromium openssl iproute2 procps)
+      libcpp-httplib-dev zlib1g-dev nodejs npm chromium openssl iproute2 procps)
 # shellcheck disable=SC2206
 PKGS+=(${JOINTFLOW_EXTRA_PKGS:-})
 missing=()

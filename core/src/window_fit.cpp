@@ -185,7 +185,7 @@ Vec3 principal_gyro_axis(const SampleSpan& w, bool proximal) {
 AxisFit fit_axes_multistart(const SampleSpan& w, int grid, const EkfConfig& c) {
   // Screen the starts on a subsample (cheap), then refine the best few on the whole window.
   SampleSpan sub;
-  const std::size_t stride = std::max<std::size_t>(1, w.size() / 100);
+  const std::size_t stride = std::max<std::size_t>(1, w.size() / 60);
   for (std::size_t i = 0; i < w.size(); i += stride) sub.push_back(w[i]);
   std::vector<std::pair<Vec3, Vec3>> starts;
   starts.emplace_back(principal_gyro_axis(w, true), principal_gyro_axis(w, false));
@@ -193,7 +193,7 @@ AxisFit fit_axes_multistart(const SampleSpan& w, int grid, const EkfConfig& c) {
   for (const Vec3& a : dirs)
     for (const Vec3& b : dirs) starts.emplace_back(a, b);
   EkfConfig screen = c;
-  screen.order = std::max(c.order, 8);
+  screen.order = 5;
   std::vector<std::pair<double, AxisFit>> screened;
   screened.reserve(starts.size());
   for (const auto& s : starts) {
@@ -204,8 +204,10 @@ AxisFit fit_axes_multistart(const SampleSpan& w, int grid, const EkfConfig& c) {
             [](const auto& a, const auto& b) { return a.first < b.first; });
   AxisFit best;
   double best_rms = std::numeric_limits<double>::infinity();
+  EkfConfig refine = c;
+  refine.order = std::max(c.order, 8);
   for (std::size_t i = 0; i < std::min<std::size_t>(4, screened.size()); ++i) {
-    AxisFit f = fit_axes(w, screened[i].second.j_t, screened[i].second.j_s, screen);
+    AxisFit f = fit_axes(w, screened[i].second.j_t, screened[i].second.j_s, refine);
     if (f.rms < best_rms) {
       best_rms = f.rms;
       best = f;
