@@ -20,6 +20,7 @@ cleanup() {
   command -v fastdds >/dev/null && fastdds shm clean >/dev/null 2>&1 || true
 }
 trap cleanup EXIT
+trap 'echo "FAILED at line $LINENO"; tail -n 3 ./*.log' ERR
 
 record() {  # record OUT: starts a recorder in the background, waits until it is subscribed
   "$bin/jointflow-record" --config cfg.pbtxt -o "$1" --topic jointflow/imu --log-level info 2> "$1.log" &
