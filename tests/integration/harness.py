@@ -27,8 +27,15 @@ def check(cond, msg):
         raise TestFailure(msg)
 
 
-def shm_segments():
-    return set(glob.glob("/dev/shm/fastrtps_*")) | set(glob.glob("/dev/shm/sem.fastrtps_*"))
+def shm_segments(domain=None):
+    """Fast DDS port segments (fastrtps_port<P>) of one domain: P in [7400 + 250 d, 7400 + 250 (d + 1)).
+    Other engineers' processes share /dev/shm, so only our domain's ports are attributable to us."""
+    out = set()
+    for f in glob.glob("/dev/shm/fastrtps_port*") + glob.glob("/dev/shm/sem.fastrtps_port*"):
+        m = re.search(r"fastrtps_port(\d+)", f)
+        if m and (domain is None or 7400 + 250 * domain <= int(m.group(1)) < 7400 + 250 * (domain + 1)):
+            out.add(f)
+    return out
 
 
 class Proc:
@@ -89,7 +96,7 @@ class Run:
         self.domain = domain
         self.work = tempfile.mkdtemp(prefix=f"jf-{name}-")
         self.procs = []
-        self.shm_before = shm_segments()
+        self.shm_before = shm_segments(domain)
         self.killed = False
 
     def start(self, name, *args):
@@ -121,7 +128,7 @@ class Run:
             subprocess.run(["fastdds", "shm", "clean"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=30)
         if not self.killed:
             time.sleep(0.2)
-            left = shm_segments() - self.shm_before
+            left = shm_segments(self.domain) - self.shm_before
             check(not left, f"shared-memory segments left behind: {sorted(left)}")
         if not ok:
             for p in self.procs:
