@@ -56,8 +56,10 @@ struct FitterParams {
   double axis_smoothing_s = 0.04;     // rad/s per m/s^2, see EkfConfig::axial_weight (0 = paper)
   int check_every = 25;          // samples between slip checks (boundary grid); must divide hop
   double min_gyro_rms = 0.05;    // rad/s, each sensor, below which a window is "standing still"
-  double min_axis_info = 1e-5;   // (rad/s)^2, smallest eigenvalue of H^T H / N for j: a first fit
-                                 // or slip refit below it is not informative (one-axis motion)
+  double min_axis_info = 1e-8;   // (rad/s)^2, smallest eigenvalue of H^T H / N for j: a first fit
+                                 // or slip refit below it is not informative (one-axis motion).
+                                 // Measured: OpenAXES robot windows 7e-8..6e-5 (and fit well),
+                                 // simulated gait 0.5..1.5, thigh-still knee swings ~0.5.
   double max_rel_cost_j = 0.35;  // accept a j fit only if RMS(e_j) / RMS(|g|) is below this
   double min_pos_info = 1e-3;    // smallest non-flat eigenvalue of H^T H / N for o, else o is held
   double max_offset = 1.0;       // m, |o_i| bound (paper: o in [-1, 1])
