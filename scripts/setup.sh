@@ -1,25 +1,38 @@
 #!/usr/bin/env bash
 # Installs the Debian packages jointflow needs, skipping those already present (idempotent).
-# Usage: scripts/setup.sh            (build deps only)
-#        JOINTFLOW_EXTRA_PKGS="chromium" scripts/setup.sh
+# Required packages must install; optional ones (only some tests use them, and those tests skip
+# with a message when their tool is absent) are attempted and reported.
+# Node.js/npm come with the machine image (the npm-based MCAP reader test uses them); Debian's
+# npm package conflicts with that Node.js, so it is not installed here.
 set -euo pipefail
-PKGS=(cmake g++ make pkg-config
+REQUIRED=(cmake g++ make pkg-config
       libeigen3-dev libgtest-dev libbenchmark-dev
       libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
-      libprotobuf-dev protobuf-compiler libspdlog-dev libfmt-dev libcli11-dev
-      libcpp-httplib-dev zlib1g-dev nodejs npm chromium openssl iproute2 procps)
-# shellcheck disable=SC2206
-PKGS+=(${JOINTFLOW_EXTRA_PKGS:-})
-missing=()
-for p in "${PKGS[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "setup: all ${#PKGS[@]} packages present"
-  exit 0
-fi
-echo "setup: installing ${missing[*]}"
+      libprotobuf-dev protobuf-compiler libspdlog-dev libfmt-dev libcli11-dev zlib1g-dev
+      python3 procps)
+OPTIONAL=(chromium)
+
+missing_of() {
+  local p
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || echo "$p"
+  done
+}
 SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 export DEBIAN_FRONTEND=noninteractive
+mapfile -t req < <(missing_of "${REQUIRED[@]}")
+mapfile -t opt < <(missing_of "${OPTIONAL[@]}")
+if [ ${#req[@]} -eq 0 ] && [ ${#opt[@]} -eq 0 ]; then
+  echo "setup: all packages present"
+  exit 0
+fi
 $SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if [ ${#req[@]} -gt 0 ]; then
+  echo "setup: installing ${req[*]}"
+  $SUDO apt-get install -y -qq --no-install-recommends "${req[@]}"
+fi
+if [ ${#opt[@]} -gt 0 ]; then
+  echo "setup: installing optional ${opt[*]}"
+  $SUDO apt-get install -y -qq --no-install-recommends "${opt[@]}" ||
+    echo "setup: WARNING: optional packages ${opt[*]} could not be installed; their tests will skip"
+fi
