@@ -1,7 +1,7 @@
 // Core benchmarks (issue: information vs literal EKF form; pipeline throughput).
-// Run: build/bin/jointflow_bench --benchmark_min_time=0.5
-// The ratio literal/information is printed by BM_EkfLiteral's counter "ratio_vs_info" only when
-// both ran in the same process; see docs/ACCURACY.md for the measured numbers.
+// Run: build/bin/jointflow_bench
+// The literal/information ratio is BM_EkfLiteral's time over BM_EkfInformation's, from one run;
+// measured numbers are in docs/ACCURACY.md.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -59,28 +59,34 @@ static void BM_EkfLiteral(benchmark::State& state) {
 }
 BENCHMARK(BM_EkfLiteral)->Unit(benchmark::kMicrosecond)->Iterations(3);
 
-// Whole online pipeline (fitter + fusion) over a real recording, sample pairs per second.
-static void BM_PipelineThroughput(benchmark::State& state) {
-  auto rec = jf::io::read_interchange_csv(std::string(JOINTFLOW_DATA_DIR) + "/openaxes_circle-100.csv");
-  if (!rec.is_ok()) {
-    state.SkipWithError(rec.status().message().c_str());
-    return;
-  }
+namespace {
+// Pipeline (fitter + fusion) over a whole stream per iteration; items = sample pairs.
+void run_throughput(benchmark::State& state, const std::vector<jf::ImuPairSample>& samples) {
   std::size_t n = 0;
   for (auto _ : state) {
     std::size_t count = 0;
     jf::Pipeline p(jf::PipelineParams{}, [&](const jf::AngleOutput&) { ++count; });
-    for (const auto& s : rec->samples) p.push(s);
+    for (const auto& s : samples) p.push(s);
     p.finish();
     n += count;
     benchmark::DoNotOptimize(count);
   }
   state.SetItemsProcessed(static_cast<int64_t>(n));
 }
+}  // namespace
+
+// A real recording (47 s): includes the one-off multi-start of the first fit.
+static void BM_PipelineThroughput(benchmark::State& state) {
+  auto rec = jf::io::read_interchange_csv(std::string(JOINTFLOW_DATA_DIR) + "/openaxes_circle-100.csv");
+  if (!rec.is_ok()) {
+    state.SkipWithError(rec.status().message().c_str());
+    return;
+  }
+  run_throughput(state, rec->samples);
+}
 BENCHMARK(BM_PipelineThroughput)->Unit(benchmark::kMillisecond);
 
-// The same over 10 minutes of simulated gait at 100 Hz: the one-off multi-start of the first fit
-// is amortised as it is in a long session.
+// 10 minutes of simulated gait at 100 Hz: the multi-start is amortised as in a long session.
 static void BM_PipelineThroughputLongGait(benchmark::State& state) {
   jf::sim::SimParams sp;
   sp.duration_s = 600;
@@ -91,16 +97,7 @@ static void BM_PipelineThroughputLongGait(benchmark::State& state) {
     state.SkipWithError(sim.status().message().c_str());
     return;
   }
-  std::size_t n = 0;
-  for (auto _ : state) {
-    std::size_t count = 0;
-    jf::Pipeline p(jf::PipelineParams{}, [&](const jf::AngleOutput&) { ++count; });
-    for (const auto& s : sim->samples) p.push(s);
-    p.finish();
-    n += count;
-    benchmark::DoNotOptimize(count);
-  }
-  state.SetItemsProcessed(static_cast<int64_t>(n));
+  run_throughput(state, sim->samples);
 }
 BENCHMARK(BM_PipelineThroughputLongGait)->Unit(benchmark::kMillisecond);
 
