@@ -1,6 +1,10 @@
-// Compares the payloads of one topic in two recordings, sample by sample in recorded order
-// (timestamps differ between a recording and the re-recording of its replay; payloads must not).
+// Compares the payloads of one topic in two recordings (timestamps differ between a recording and
+// the re-recording of its replay; payloads must not). DDS keeps the order of each instance (key)
+// but not the interleaving of different keys, so the payloads are compared as sorted multisets:
+// every sample bit-identical, none lost, none duplicated. Per-key order and gaps are checked by
+// `jointflow-record info` (sequence numbers) in the test script.
 // usage: mcap_payload_diff A.mcap B.mcap TOPIC    exit 0 = identical, 1 = different
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -41,11 +45,19 @@ int main(int argc, char** argv) {
     std::printf("DIFFERENT: %zu vs %zu messages on %s\n", a->size(), b->size(), argv[3]);
     return 1;
   }
+  std::size_t reordered = 0;
   for (std::size_t i = 0; i < a->size(); ++i)
-    if ((*a)[i] != (*b)[i]) {
-      std::printf("DIFFERENT: message %zu of %zu on %s\n", i, a->size(), argv[3]);
-      return 1;
-    }
-  std::printf("IDENTICAL: %zu messages on %s\n", a->size(), argv[3]);
+    if ((*a)[i] != (*b)[i]) ++reordered;
+  if (reordered > 0) {
+    std::sort(a->begin(), a->end());
+    std::sort(b->begin(), b->end());
+    for (std::size_t i = 0; i < a->size(); ++i)
+      if ((*a)[i] != (*b)[i]) {
+        std::printf("DIFFERENT: sorted message %zu of %zu on %s\n", i, a->size(), argv[3]);
+        return 1;
+      }
+  }
+  std::printf("IDENTICAL: %zu messages on %s (%zu interleaved differently across keys)\n",
+              a->size(), argv[3], reordered);
   return 0;
 }
