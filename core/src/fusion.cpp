@@ -86,6 +86,10 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
     gyro_angle_ = 0.0;
     acc_angle_ = raw + acc_offset_;
     have_prev_ = true;
+    // The paper starts the filter at x0 = 0, i.e. the output at the arbitrary gyro-angle zero,
+    // and lets it converge (a 10 deg transient on the RING recording). Start at the first
+    // accelerometer angle instead; P0 still lets the next measurements correct it.
+    ckf_.set_estimate(acc_angle_ - gyro_angle_);
   }
   prev_rate_ = rate;
   prev_t_ = d.s.t;
