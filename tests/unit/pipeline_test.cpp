@@ -14,6 +14,14 @@ jf::sim::SimResult simulate_or_die(const jf::sim::SimParams& p) {
   EXPECT_TRUE(r.is_ok()) << r.status().message();
   return std::move(r).value();
 }
+// The simulated gait every accuracy test uses: 100 Hz, 90 s, random mounting, realistic noise.
+jf::sim::SimParams noisy_gait(std::uint64_t seed) {
+  jf::sim::SimParams sp;
+  sp.seed = seed;
+  sp.gyr_noise = 0.01;  // rad/s
+  sp.acc_noise = 0.05;  // m/s^2
+  return sp;
+}
 // Offset-removed RMSE in degrees (no sign flip: the estimator must report flexion positive).
 double rmse_deg(const jf::PipelineRun& run, const jf::sim::SimResult& s, double t_from, double t_to,
                 double* offset = nullptr, bool remove_offset = true) {
@@ -104,10 +112,7 @@ TEST(Pipeline, StandingStillNeverProducesNaNOrSignFlip) {
 TEST(Pipeline, RigidGaitAccuracy) {
   // Issue target: RMSE <= 1.0 deg, r >= 0.999 on simulated gait at 100 Hz, 90 s, rigid.
   for (std::uint64_t seed : {1u, 2u, 3u}) {
-    jf::sim::SimParams sp;
-    sp.seed = seed;
-    sp.gyr_noise = 0.01;
-    sp.acc_noise = 0.05;
+    jf::sim::SimParams sp = noisy_gait(seed);
     const auto s = simulate_or_die(sp);
     const auto run = jf::run_pipeline(jf::PipelineParams{}, s.samples);
     EXPECT_LT(rmse_deg(run, s, 8.0, 90.0), 1.0) << "seed " << seed;
@@ -136,10 +141,7 @@ TEST(Pipeline, SlipRecoveryKeepsPreSlipZero) {
   // moving RMS error against the pre-slip zero is back under 2 deg within 5 s and stays there.
   for (std::uint64_t seed : {1u, 2u}) {
     for (double angle : {50.0, -50.0}) {
-      jf::sim::SimParams sp;
-      sp.seed = seed;
-      sp.gyr_noise = 0.01;
-      sp.acc_noise = 0.05;
+      jf::sim::SimParams sp = noisy_gait(seed);
       const double t_slip = 45.0;
       sp.slips.push_back({t_slip, jf::sim::Sensor::T, angle, 0.2});
       const auto s = simulate_or_die(sp);
@@ -172,10 +174,7 @@ TEST(Pipeline, SlipRecoveryKeepsPreSlipZero) {
 // loosened. Run with --gtest_also_run_disabled_tests.
 TEST(Pipeline, DISABLED_WobbleAccuracyTarget) {
   for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
-    jf::sim::SimParams sp;
-    sp.seed = seed;
-    sp.gyr_noise = 0.01;
-    sp.acc_noise = 0.05;
+    jf::sim::SimParams sp = noisy_gait(seed);
     sp.wobble_deg = 1.0;
     const auto s = simulate_or_die(sp);
     const auto run = jf::run_pipeline(jf::PipelineParams{}, s.samples);
@@ -185,9 +184,7 @@ TEST(Pipeline, DISABLED_WobbleAccuracyTarget) {
 
 TEST(Pipeline, RecoversAxisAfterSlip) {
   // The fitter must detect a 50 deg thigh slip and refit the axis to the new mounting.
-  jf::sim::SimParams sp;
-  sp.gyr_noise = 0.01;
-  sp.acc_noise = 0.05;
+  jf::sim::SimParams sp = noisy_gait(1);
   sp.slips.push_back({45.0, jf::sim::Sensor::T, 50.0, 0.2});
   const auto s = simulate_or_die(sp);
   const auto run = jf::run_pipeline(jf::PipelineParams{}, s.samples);
