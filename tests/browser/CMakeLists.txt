@@ -17,3 +17,16 @@ if(TARGET jointflow-eval)
                    $<TARGET_FILE:jf_png_check> ${CMAKE_CURRENT_BINARY_DIR}/eval_plots)
   set_tests_properties(browser_eval_plots PROPERTIES SKIP_RETURN_CODE 77 LABELS browser TIMEOUT 600)
 endif()
+
+# Live web view (jointflow-webview): fitter + fusion + web view + a simulated gateway on DDS domain
+# 52, the page driven in headless Chromium over the DevTools pipe (cdp_observe.cjs, Node built-ins).
+# Skips (77) when chromium or node is absent, or uPlot cannot be installed (registry unreachable).
+if(TARGET jointflow-webview AND TARGET jointflow-gateway AND TARGET jointflow-fitter AND TARGET jointflow-fusion)
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/webview-test.pbtxt.in ${CMAKE_CURRENT_BINARY_DIR}/webview-test.pbtxt @ONLY)
+  add_test(NAME browser_webview_live
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/webview_browser_test.sh ${CMAKE_BINARY_DIR}/bin
+                   ${CMAKE_CURRENT_BINARY_DIR}/webview-test.pbtxt $<TARGET_FILE:jf_png_check>
+                   ${CMAKE_CURRENT_BINARY_DIR}/webview ${CMAKE_SOURCE_DIR} ${JOINTFLOW_WEBVIEW_DEPS})
+  set_tests_properties(browser_webview_live PROPERTIES SKIP_RETURN_CODE 77 LABELS "browser;integration"
+                       TIMEOUT 180 RUN_SERIAL TRUE)
+endif()
