@@ -12,7 +12,9 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
+#include <sstream>
 #include <thread>
 
 #include "jointflow/svc/config.hpp"
@@ -44,6 +46,21 @@ int stop(pid_t pid) {
   int st = 0;
   waitpid(pid, &st, 0);
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+// CPU seconds (user + system) a live child has used so far, from /proc/PID/stat fields 14-15.
+double cpu_seconds(pid_t pid) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
+  std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const auto rp = all.rfind(')');  // the command name may contain spaces
+  if (rp == std::string::npos) return 0;
+  std::istringstream in(all.substr(rp + 2));
+  std::string tok;
+  unsigned long long ut = 0, st = 0;
+  for (int field = 3; field <= 15 && in >> tok; ++field) {
+    if (field == 14) ut = std::stoull(tok);
+    if (field == 15) st = std::stoull(tok);
+  }
+  return static_cast<double>(ut + st) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 double pct(std::vector<double>& v, double p) {
   if (v.empty()) return 0;
@@ -122,35 +139,44 @@ int main(int argc, char** argv) {
   const pid_t gateway = spawn({bin + "/jointflow-gateway", "-c", cfg_path, "--wait-readers", "2", "--log-level", log_level},
                               (work / "gateway.log").string());
   std::map<std::string, std::uint64_t> count;
-  std::vector<double> lat_us;
+  std::vector<double> lat_us, proc_us;  // from the sample's own publish / from the look-ahead's
   lat_us.reserve(rows * static_cast<std::size_t>(joints));
+  proc_us.reserve(rows * static_cast<std::size_t>(joints));
+  double gw_cpu = 0;
   msg::JointAngle a;
   svc::dds::SampleInfo info;
   bool gw_done = false;
   auto last_rx = std::chrono::steady_clock::now();
   const auto t_start = last_rx;
+  auto first_rx = last_rx;
   while (!shutdown_requested()) {
     reader->wait_for_unread_message({0, 100'000'000});
     while (reader->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       ++count[a.joint_id()];
       lat_us.push_back(static_cast<double>(a.publish_ns() - a.source_publish_ns()) * 1e-3);
+      proc_us.push_back(static_cast<double>(a.publish_ns() - a.input_publish_ns()) * 1e-3);
+      if (count.size() == 1 && count.begin()->second == 1) first_rx = std::chrono::steady_clock::now();
       last_rx = std::chrono::steady_clock::now();
     }
     if (!gw_done) {
+      const double c = cpu_seconds(gateway);  // sampled while alive: a reaped child has no /proc entry
       int st = 0;
       if (waitpid(gateway, &st, WNOHANG) == gateway) gw_done = true;
+      else gw_cpu = c;
     }
     if (gw_done && std::chrono::steady_clock::now() - last_rx > std::chrono::seconds(2)) break;
   }
   const double elapsed = std::chrono::duration<double>(last_rx - t_start).count();
+  const double streaming = std::chrono::duration<double>(last_rx - first_rx).count();
+  const double fitter_cpu = cpu_seconds(fitter), fusion_cpu = cpu_seconds(fusion);
   stop(fitter);
   stop(fusion);
   if (!gw_done) stop(gateway);
   std::uint64_t total = 0;
   for (auto& [j, n] : count) total += n;
   const std::uint64_t expected = rows * static_cast<std::uint64_t>(joints);
-  std::vector<double> l = lat_us;
+  std::vector<double> l = lat_us, q = proc_us;
   std::printf("services_throughput: %d joints = %d sensors x %.0f Hz (%.0f IMU samples/s), %.0f s of data\n", joints,
               2 * joints, rate, 2 * joints * rate, duration);
   std::printf("  angles: %llu of %llu received (loss %llu = %.4f %%), %.1f s wall\n",
@@ -158,9 +184,23 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(expected - std::min(total, expected)),
               expected ? 100.0 * static_cast<double>(expected - std::min(total, expected)) / static_cast<double>(expected) : 0.0,
               elapsed);
-  std::printf("  latency gateway publish -> angle publish: median %.0f us, p99 %.0f us, p99.9 %.0f us, max %.0f us\n",
+  std::printf("  streaming: first to last angle %.2f s for %.2f s of data (%.3f x real time)\n", streaming,
+              static_cast<double>(rows - 1) / rate, streaming / (static_cast<double>(rows - 1) / rate));
+  std::printf("  latency, publish of the sample's own pair -> angle publish (includes the 2-sample look-ahead, "
+              "%.0f us):\n    median %.0f us, p99 %.0f us, p99.9 %.0f us, max %.0f us\n", 2e6 / rate,
               pct(l, 0.5), pct(l, 0.99), pct(l, 0.999), l.empty() ? 0.0 : *std::max_element(l.begin(), l.end()));
+  std::printf("  latency, publish of the look-ahead pair that released the angle -> angle publish (processing):\n"
+              "    median %.0f us, p99 %.0f us, p99.9 %.0f us, max %.0f us\n",
+              pct(q, 0.5), pct(q, 0.99), pct(q, 0.999), q.empty() ? 0.0 : *std::max_element(q.begin(), q.end()));
+  std::printf("  CPU (user+system) over %.1f s of streaming: gateway %.2f s (%.0f %%), fitter %.2f s (%.0f %%), "
+              "fusion %.2f s (%.0f %%) of one core\n", streaming, gw_cpu, 100 * gw_cpu / std::max(streaming, 1e-9),
+              fitter_cpu, 100 * fitter_cpu / std::max(streaming, 1e-9), fusion_cpu,
+              100 * fusion_cpu / std::max(streaming, 1e-9));
   node.reset();
-  fs::remove_all(work);
-  return total == expected ? 0 : 1;
+  if (total == expected) {
+    fs::remove_all(work);
+    return 0;
+  }
+  std::printf("  loss: the services' logs are kept in %s\n", work.string().c_str());
+  return 1;
 }

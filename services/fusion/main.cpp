@@ -46,6 +46,7 @@ struct FusionJoint {
   bool finished = false;
   std::uint64_t outputs = 0;
   std::uint64_t last_seq = 0;
+  std::int64_t input_publish_ns = 0;  // gateway publish of the newest pushed pair (it releases the output)
   // lockstep
   std::deque<msg::JointParameters> boundaries;  // received, not yet adopted
   bool boundary_eos = false;
@@ -99,6 +100,7 @@ class FusionService {
         }
         j.last_seq = p->seq;
         j.meta.push_back({p->seq, p->timestamp_ns, p->publish_ns});
+        j.input_publish_ns = p->publish_ns;
         if (auto out = j.fusion.push(p->s)) after_output(k, *out);
         progress_->processed(in.spec.id, p->seq);
         if (shutdown_requested()) break;
@@ -138,6 +140,7 @@ class FusionService {
     angle_msg_.seq(mt.seq);
     angle_msg_.timestamp_ns(mt.timestamp_ns);
     angle_msg_.source_publish_ns(mt.publish_ns);
+    angle_msg_.input_publish_ns(j.input_publish_ns);
     angle_msg_.publish_ns(monotonic_ns());
     angle_->write(&angle_msg_);
     ++j.outputs;

@@ -207,6 +207,35 @@ def t_bad_input(run):
     check(r.returncode == 2 and f"{bad}:2:" in r.stderr and "idd" in r.stderr, f"syntax error message {r.stderr!r}")
 
 
+def t_fast_replay_shutdown(run):
+    # Live mode, 8 sensors x 1 kHz replayed as fast as possible: the services fall behind, so the
+    # gateway's reliable writer still holds thousands of unacknowledged samples when its stream
+    # ends. Every process must still exit promptly and cleanly (this once took minutes: see
+    # DdsNode::~DdsNode). Loss is allowed here (live mode, KEEP_LAST history); lockstep is the
+    # mode without loss.
+    sim_csv = run.path("sim.csv")
+    r = subprocess.run([os.path.join(BIN, "jointflow-sim"), "--out", sim_csv, "--duration", "10", "--rate", "1000"],
+                       capture_output=True, text=True, timeout=120)
+    check(r.returncode == 0, f"jointflow-sim failed: {r.stderr}")
+    sensors = [f"{k}{j}" for j in range(4) for k in ("p", "d")]
+    joints = [(f"j{j}", f"p{j}", f"d{j}") for j in range(4)]
+    gw = "rate: 0 " + " ".join(f'csv {{ path: "{sim_csv}" t_sensor: "p{j}" s_sensor: "d{j}" }}' for j in range(4))
+    cfg = run.config("LIVE", sensors=sensors, joints=joints, gateway="source: SOURCE_CSV " + gw)
+    fitter = run.start("fitter", "jointflow-fitter", "-c", cfg)
+    fusion = run.start("fusion", "jointflow-fusion", "-c", cfg)
+    fitter.wait_log("ready")
+    fusion.wait_log("ready")
+    gateway = run.start("gateway", "jointflow-gateway", "-c", cfg, "--wait-readers", "2", "--log-level", "info")
+    gateway.wait_log(r"published 80000 samples", 120)
+    gateway.wait_log("shutting down", 30)
+    t0 = time.time()
+    check(gateway.wait_exit(20) == 0, "gateway failed")
+    dt_gw = time.time() - t0
+    t1 = time.time()
+    check(fitter.stop(20) == 0 and fusion.stop(20) == 0, "fitter/fusion did not stop cleanly on SIGINT")
+    print(f"gateway exited {dt_gw:.2f} s after 'shutting down'; fitter+fusion stopped in {time.time() - t1:.2f} s")
+
+
 TESTS = {
     "lockstep_recording": (t_lockstep_recording, 41),
     "lockstep_simulated": (t_lockstep_simulated, 42),
@@ -215,6 +244,7 @@ TESTS = {
     "late_fusion": (t_late_fusion, 45),
     "udp_emulator": (t_udp_emulator, 46),
     "bad_input": (t_bad_input, 47),
+    "fast_replay_shutdown": (t_fast_replay_shutdown, 48),
 }
 
 if __name__ == "__main__":

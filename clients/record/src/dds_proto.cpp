@@ -108,6 +108,7 @@ void to_proto(const msg::JointAngle& d, recording::JointAngle& p) {
   p.set_status(d.status());
   p.set_source_publish_ns(d.source_publish_ns());
   p.set_publish_ns(d.publish_ns());
+  p.set_input_publish_ns(d.input_publish_ns());
 }
 
 void from_proto(const recording::JointAngle& p, msg::JointAngle& d) {
@@ -123,6 +124,7 @@ void from_proto(const recording::JointAngle& p, msg::JointAngle& d) {
   d.status(static_cast<uint8_t>(p.status()));
   d.source_publish_ns(p.source_publish_ns());
   d.publish_ns(p.publish_ns());
+  d.input_publish_ns(p.input_publish_ns());
 }
 
 void to_proto(const msg::Progress& d, recording::Progress& p) {

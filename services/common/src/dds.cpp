@@ -110,6 +110,17 @@ Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int do
 
 DdsNode::~DdsNode() {
   if (participant_) {
+    // Empty every writer's history first. Deleting a reliable writer that still holds thousands of
+    // unacknowledged samples releases them one by one under a lock that the heartbeat event keeps
+    // taking (it scans the history for gaps on every 20 ms heartbeat): with a matched reader far
+    // behind, measured >85 s (not finished) to exit after 160,000 samples at --rate 0. Clearing in
+    // one call takes milliseconds. Nothing is lost that deleting the writer would have kept: the
+    // callers have already waited for acknowledgments, bounded.
+    for (auto* w : writers_) {
+      std::size_t removed = 0;
+      w->clear_history(&removed);
+      if (removed) spdlog::debug("DDS: cleared {} samples from the {} history at exit", removed, w->get_topic()->get_name());
+    }
     participant_->delete_contained_entities();
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
@@ -134,6 +145,7 @@ dds::DataWriter* DdsNode::writer(TopicId t) {
   }
   auto* w = pub_->create_datawriter(topic(t), q);
   if (!w) spdlog::error("cannot create writer on {}", info(t).name);
+  else writers_.push_back(w);
   return w;
 }
 

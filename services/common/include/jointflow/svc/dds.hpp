@@ -9,6 +9,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <memory>
+#include <vector>
 #include <string>
 
 #include "jointflow/svc/config.hpp"
@@ -46,6 +47,7 @@ class DdsNode {
   dds::Publisher* pub_ = nullptr;
   dds::Subscriber* sub_ = nullptr;
   dds::Topic* topics_[5] = {};
+  std::vector<dds::DataWriter*> writers_;  // emptied before deletion, see ~DdsNode
 };
 
 // Waits until `w` is matched with at least `n` readers; false on timeout or shutdown.
