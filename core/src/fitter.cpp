@@ -35,39 +35,38 @@ bool finite(const JointParams& p) {
 }  // namespace
 
 ParameterFitter::ParameterFitter(const FitterParams& params)
-    : p_(sanitised(params)),
-      window_(static_cast<std::size_t>(p_.window + 4 * p_.check_every + 16)) {}
+    : p_(sanitised(params)), s_(static_cast<std::size_t>(p_.window + 4 * p_.check_every + 16)) {}
 
 std::optional<ParamsUpdate> ParameterFitter::push(const ImuPairSample& s) {
-  ++pushed_;
-  const std::optional<DerivedSample> d = delay_.push(s);
+  ++s_.pushed;
+  const std::optional<DerivedSample> d = s_.delay.push(s);
   if (!d) return std::nullopt;
   return on_sample(*d);
 }
 
 std::vector<ParamsUpdate> ParameterFitter::finish() {
   std::vector<ParamsUpdate> out;
-  for (const DerivedSample& d : delay_.finish())
+  for (const DerivedSample& d : s_.delay.finish())
     if (auto u = on_sample(d)) out.push_back(*u);
   return out;
 }
 
 std::optional<ParamsUpdate> ParameterFitter::on_sample(const DerivedSample& d) {
-  window_.append(d);
-  if (p_.zero.enabled && d.s.t >= p_.zero.t0 && d.s.t <= p_.zero.t1 && zero_samples_.size() < 20000)
-    zero_samples_.push_back(d);
+  s_.window.append(d);
+  if (p_.zero.enabled && d.s.t >= p_.zero.t0 && d.s.t <= p_.zero.t1 && s_.zero_samples.size() < 20000)
+    s_.zero_samples.push_back(d);
   if ((d.index + 1) % static_cast<std::uint64_t>(p_.check_every) != 0) return std::nullopt;
   return process_boundary(d.index);
 }
 
 ParameterFitter::Span ParameterFitter::span(std::uint64_t first, std::uint64_t last) const {
   Span out;
-  first = std::max(first, window_.first_available());
+  first = std::max(first, s_.window.first_available());
   if (last < first) return out;
   out.data.reserve(last - first + 1);
   for (std::uint64_t k = first; k <= last; ++k) {
-    out.data.push_back(window_.at(k));
-    out.raw.push_back(&window_.at(k));
+    out.data.push_back(s_.window.at(k));
+    out.raw.push_back(&s_.window.at(k));
   }
   smooth_gyros(out.data, p_.axis_smoothing_s);
   out.ptrs.reserve(out.data.size());
@@ -76,9 +75,9 @@ ParameterFitter::Span ParameterFitter::span(std::uint64_t first, std::uint64_t l
 }
 
 double ParameterFitter::zero_interval_mean(const JointParams& p) const {
-  if (zero_samples_.empty()) return std::numeric_limits<double>::quiet_NaN();
+  if (s_.zero_samples.empty()) return std::numeric_limits<double>::quiet_NaN();
   SampleSpan w;
-  for (const DerivedSample& d : zero_samples_) w.push_back(&d);
+  for (const DerivedSample& d : s_.zero_samples) w.push_back(&d);
   const AngleSeries a = angle_series(w, p, PlaneBasis::initial(p.j_t), PlaneBasis::initial(p.j_s));
   return std::accumulate(a.acc.begin(), a.acc.end(), 0.0) / static_cast<double>(a.acc.size());
 }
@@ -88,72 +87,72 @@ ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
   const std::uint64_t hop = static_cast<std::uint64_t>(p_.effective_hop());
   const std::uint64_t window = static_cast<std::uint64_t>(p_.window);
   const bool is_window = (b + 1) % hop == 0;
-  if (is_window) ++window_count_;
+  if (is_window) ++s_.window_count;
 
   ParamsUpdate u;
   u.boundary_index = (b + 1) / ce - 1;
   u.boundary_sample = b;
-  u.window_index = window_count_ > 0 ? window_count_ - 1 : 0;
+  u.window_index = s_.window_count > 0 ? s_.window_count - 1 : 0;
   u.kind = is_window ? BoundaryKind::Window : BoundaryKind::Check;
   auto fill_current = [&] {
-    u.has_params = has_params_;
-    u.params = current_;
-    u.version = version_;
-    u.status = last_status_;
+    u.has_params = s_.has_params;
+    u.params = s_.current;
+    u.version = s_.version;
+    u.status = s_.last_status;
   };
   fill_current();
 
-  if (has_params_ && p_.slip_detection) monitor_slip(b);
+  if (s_.has_params && p_.slip_detection) monitor_slip(b);
 
   // 1. A detected slip: refit on post-slip data as soon as there is enough of it.
-  if (slip_start_ >= 0) {
-    const std::uint64_t first = static_cast<std::uint64_t>(slip_fit_first_);
+  if (s_.slip.start >= 0) {
+    const std::uint64_t first = static_cast<std::uint64_t>(s_.slip.fit_first);
     const std::uint64_t len = b >= first ? b - first + 1 : 0;
     if (len >= static_cast<std::uint64_t>(p_.effective_min_refit())) {
       const Span sw = span(first, b);
       const SampleSpan& w = sw.ptrs;
-      const double old_rms = axis_rms(w, current_.j_t, current_.j_s);
+      const double old_rms = axis_rms(w, s_.current.j_t, s_.current.j_s);
       ParamsUpdate trial = u;
-      const JointParams before = current_;
-      const std::uint64_t before_version = version_;
-      const double before_baseline = baseline_cost_j_;
+      const JointParams before = s_.current;
+      const std::uint64_t before_version = s_.version;
+      const double before_baseline = s_.baseline_cost_j;
       if (fit_range(first, b, FitMode::Slip, trial)) {
         if (trial.cost_j < 0.5 * old_rms) {
           trial.status = FitStatus::SlipRefit;
-          trial.slip_sample = slip_change_point(before, current_, b);
-          last_status_ = FitStatus::SlipRefit;
-          post_slip_first_ = slip_fit_first_;
-          last_refit_len_ = len;
-          slip_start_ = -1;
-          elevated_run_ = 0;
+          trial.slip_sample = slip_change_point(before, s_.current, b);
+          s_.last_status = FitStatus::SlipRefit;
+          s_.slip.post_slip_first = s_.slip.fit_first;
+          s_.slip.last_refit_len = len;
+          s_.slip.start = -1;
+          s_.slip.elevated_run = 0;
           return trial;
         }
         // Not better than the old parameters: it was no slip. Undo.
-        current_ = before;
-        version_ = before_version;
-        baseline_cost_j_ = before_baseline;
-        slip_start_ = -1;
-        elevated_run_ = 0;
+        s_.current = before;
+        s_.version = before_version;
+        s_.baseline_cost_j = before_baseline;
+        s_.slip.start = -1;
+        s_.slip.elevated_run = 0;
       } else if (len >= window) {
-        slip_start_ = -1;  // never found usable post-slip data: give up on this detection
-        elevated_run_ = 0;
+        s_.slip.start = -1;  // never found usable post-slip data: give up on this detection
+        s_.slip.elevated_run = 0;
       }
       fill_current();
     }
   }
 
   // 2. After a slip refit, refit on the growing post-slip data (doubling) until a full window.
-  if (!is_window && slip_start_ < 0 && post_slip_first_ >= 0 && last_refit_len_ > 0) {
-    const std::uint64_t first = static_cast<std::uint64_t>(post_slip_first_);
+  if (!is_window && s_.slip.start < 0 && s_.slip.post_slip_first >= 0 && s_.slip.last_refit_len > 0) {
+    const std::uint64_t first = static_cast<std::uint64_t>(s_.slip.post_slip_first);
     const std::uint64_t len = b - first + 1;
     if (len >= window) {
-      last_refit_len_ = 0;
-    } else if (len >= 2 * last_refit_len_) {
+      s_.slip.last_refit_len = 0;
+    } else if (len >= 2 * s_.slip.last_refit_len) {
       ParamsUpdate trial = u;
       if (fit_range(first, b, FitMode::Regular, trial)) {
         trial.status = FitStatus::SlipRefit;
-        last_status_ = FitStatus::SlipRefit;
-        last_refit_len_ = len;
+        s_.last_status = FitStatus::SlipRefit;
+        s_.slip.last_refit_len = len;
         return trial;
       }
     }
@@ -163,17 +162,17 @@ ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
 
   // 3. The scheduled window: the last s_w samples (never reaching back before a slip).
   std::uint64_t first = b + 1 >= window ? b + 1 - window : 0;
-  if (post_slip_first_ >= 0) first = std::max(first, static_cast<std::uint64_t>(post_slip_first_));
-  if (slip_start_ >= 0) {
-    u.status = has_params_ ? FitStatus::Held : FitStatus::Initialising;
+  if (s_.slip.post_slip_first >= 0) first = std::max(first, static_cast<std::uint64_t>(s_.slip.post_slip_first));
+  if (s_.slip.start >= 0) {
+    u.status = s_.has_params ? FitStatus::Held : FitStatus::Initialising;
     u.note = "slip suspected: waiting for post-slip data";
-    last_status_ = u.status;
+    s_.last_status = u.status;
     return u;
   }
-  const FitMode mode = has_params_ ? FitMode::Regular : FitMode::First;
-  u.status = has_params_ ? FitStatus::Held : FitStatus::Initialising;  // unless the fit says so
+  const FitMode mode = s_.has_params ? FitMode::Regular : FitMode::First;
+  u.status = s_.has_params ? FitStatus::Held : FitStatus::Initialising;  // unless the fit says so
   fit_range(first, b, mode, u);
-  last_status_ = u.status;
+  s_.last_status = u.status;
   return u;
 }
 
@@ -184,11 +183,11 @@ ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
 std::int64_t ParameterFitter::slip_change_point(const JointParams& old_p, const JointParams& new_p,
                                                 std::uint64_t b) const {
   const std::uint64_t ce = static_cast<std::uint64_t>(p_.check_every);
-  const std::uint64_t lo0 = static_cast<std::uint64_t>(std::max<std::int64_t>(0, slip_start_ - static_cast<std::int64_t>(2 * ce)));
-  const std::uint64_t hi = std::min<std::uint64_t>(b, static_cast<std::uint64_t>(slip_fit_first_) + 2 * ce);
+  const std::uint64_t lo0 = static_cast<std::uint64_t>(std::max<std::int64_t>(0, s_.slip.start - static_cast<std::int64_t>(2 * ce)));
+  const std::uint64_t hi = std::min<std::uint64_t>(b, static_cast<std::uint64_t>(s_.slip.fit_first) + 2 * ce);
   const Span sw = span(lo0, hi);
   const SampleSpan& w = sw.ptrs;
-  if (w.size() < 2) return slip_start_;
+  if (w.size() < 2) return s_.slip.start;
   std::vector<double> old_c(w.size() + 1, 0.0), new_c(w.size() + 1, 0.0);
   for (std::size_t i = 0; i < w.size(); ++i) {
     const double eo = axis_residual(w[i]->sgyr_t, w[i]->sgyr_s, old_p.j_t, old_p.j_s);
@@ -216,18 +215,18 @@ void ParameterFitter::monitor_slip(std::uint64_t b) {
   double rt = 0.0, rs = 0.0;
   gyro_rms(w, &rt, &rs);
   if (std::min(rt, rs) < p_.min_gyro_rms) return;  // too little motion to tell either way
-  const double rms = axis_rms(w, current_.j_t, current_.j_s);
-  const bool elevated = rms > std::max(p_.slip_ratio * baseline_cost_j_, p_.slip_floor);
+  const double rms = axis_rms(w, s_.current.j_t, s_.current.j_s);
+  const bool elevated = rms > std::max(p_.slip_ratio * s_.baseline_cost_j, p_.slip_floor);
   if (!elevated) {
-    elevated_run_ = 0;
+    s_.slip.elevated_run = 0;
     return;
   }
-  if (elevated_run_ == 0) elevated_first_ = static_cast<std::int64_t>(first);
-  ++elevated_run_;
-  if (elevated_run_ >= p_.slip_blocks && slip_start_ < 0) {
-    slip_start_ = elevated_first_;
+  if (s_.slip.elevated_run == 0) s_.slip.elevated_first = static_cast<std::int64_t>(first);
+  ++s_.slip.elevated_run;
+  if (s_.slip.elevated_run >= p_.slip_blocks && s_.slip.start < 0) {
+    s_.slip.start = s_.slip.elevated_first;
     // Skip the first elevated block: it holds the slip motion itself.
-    slip_fit_first_ = elevated_first_ + static_cast<std::int64_t>(ce);
+    s_.slip.fit_first = s_.slip.elevated_first + static_cast<std::int64_t>(ce);
   }
 }
 
@@ -243,7 +242,7 @@ bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode
   u.fit_last_sample = w.back()->index;
   u.t_begin = w.front()->s.t;
   u.t_end = w.back()->s.t;
-  if (has_params_) u.cost_j = axis_rms(w, current_.j_t, current_.j_s);
+  if (s_.has_params) u.cost_j = axis_rms(w, s_.current.j_t, s_.current.j_s);
   double rt = 0.0, rs = 0.0;
   gyro_rms(w, &rt, &rs);
   if (std::min(rt, rs) < p_.min_gyro_rms) {
@@ -256,9 +255,9 @@ bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode
     af = fit_axes_multistart(w, p_.multistart_grid, c);
   } else {
     const bool regular = mode == FitMode::Regular;
-    af = fit_axes(w, current_.j_t, current_.j_s, c,
-                  p_.carry_covariance && regular ? &cov_j_ : nullptr, regular ? &current_.o_t : nullptr,
-                  regular ? &current_.o_s : nullptr);
+    af = fit_axes(w, s_.current.j_t, s_.current.j_s, c,
+                  p_.carry_covariance && regular ? &s_.cov_j : nullptr, regular ? &s_.current.o_t : nullptr,
+                  regular ? &s_.current.o_s : nullptr);
     if (mode == FitMode::Slip && af.rms > p_.max_rel_cost_j * af.rms_gyro)
       af = fit_axes_multistart(w, p_.multistart_grid, c);
   }
@@ -283,13 +282,13 @@ bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode
   JointParams np;
   np.j_t = af.j_t;
   np.j_s = af.j_s;
-  const Vec3 o_t0 = has_params_ ? current_.o_t : Vec3::Zero();
-  const Vec3 o_s0 = has_params_ ? current_.o_s : Vec3::Zero();
+  const Vec3 o_t0 = s_.has_params ? s_.current.o_t : Vec3::Zero();
+  const Vec3 o_s0 = s_.has_params ? s_.current.o_s : Vec3::Zero();
 
   if (mode == FitMode::Regular) {
     // Continuity: e_j cannot tell j from -j; keep each axis on the side of the previous one.
-    if (np.j_t.dot(current_.j_t) < 0.0) np.j_t = -np.j_t;
-    if (np.j_s.dot(current_.j_s) < 0.0) np.j_s = -np.j_s;
+    if (np.j_t.dot(s_.current.j_t) < 0.0) np.j_t = -np.j_t;
+    if (np.j_s.dot(s_.current.j_s) < 0.0) np.j_s = -np.j_s;
   } else {
     // Relative sign from the data (needs positions for the joint-centre accelerations).
     const PositionFit prelim = fit_positions(w, o_t0, o_s0, np.j_t, np.j_s, c);
@@ -298,7 +297,7 @@ bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode
     if (resolve_relative_sign(w, np).sign < 0) np.j_s = -np.j_s;
     int global = +1;
     if (mode == FitMode::Slip) {
-      global = np.j_t.dot(current_.j_t) + np.j_s.dot(current_.j_s) >= 0.0 ? +1 : -1;
+      global = np.j_t.dot(s_.current.j_t) + np.j_s.dot(s_.current.j_s) >= 0.0 ? +1 : -1;
     } else if (p_.flexion_sign == 0) {
       global = flexion_sign_heuristic(w, np, zero_interval_mean(np));
     } else {
@@ -328,14 +327,14 @@ bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode
   }
   const bool carry_o = p_.carry_covariance && mode == FitMode::Regular;
   const PositionFit pf =
-      fit_positions(sw.raw, o_t0, o_s0, np.j_t, np.j_s, c, carry_o ? &cov_o_ : nullptr);
+      fit_positions(sw.raw, o_t0, o_s0, np.j_t, np.j_s, c, carry_o ? &s_.cov_o : nullptr);
   u.cost_o = pf.rms;
   const bool o_ok = pf.o_t.allFinite() && pf.o_s.allFinite() && pf.min_info >= p_.min_pos_info &&
                     pf.o_t.norm() <= p_.max_offset && pf.o_s.norm() <= p_.max_offset;
   if (o_ok) {
     np.o_t = pf.o_t;
     np.o_s = pf.o_s;
-    cov_o_ = pf.cov;
+    s_.cov_o = pf.cov;
   } else {
     np.o_t = o_t0;
     np.o_s = o_s0;
@@ -346,17 +345,17 @@ bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode
     u.note = "fit produced non-finite parameters";
     return false;
   }
-  current_ = np;
+  s_.current = np;
   // Sign flips of the axes change the spherical angles; a fresh start of the covariance is the
   // honest choice after the first fit and after a slip.
-  cov_j_ = mode == FitMode::Regular ? af.cov : Eigen::Matrix4d(p_.ekf_p0 * Eigen::Matrix4d::Identity());
-  if (mode != FitMode::Regular && !o_ok) cov_o_ = p_.ekf_p0 * Eigen::Matrix<double, 6, 6>::Identity();
-  has_params_ = true;
-  ++version_;
-  baseline_cost_j_ = af.rms;
+  s_.cov_j = mode == FitMode::Regular ? af.cov : Eigen::Matrix4d(p_.ekf_p0 * Eigen::Matrix4d::Identity());
+  if (mode != FitMode::Regular && !o_ok) s_.cov_o = p_.ekf_p0 * Eigen::Matrix<double, 6, 6>::Identity();
+  s_.has_params = true;
+  ++s_.version;
+  s_.baseline_cost_j = af.rms;
   u.has_params = true;
   u.params = np;
-  u.version = version_;
+  u.version = s_.version;
   u.cost_j = af.rms;
   u.status = FitStatus::Fitted;
   return true;

@@ -12,6 +12,7 @@
 #include <optional>
 #include <vector>
 
+#include "jointflow/fitter_state.hpp"
 #include "jointflow/params_update.hpp"
 #include "jointflow/sample_window.hpp"
 #include "jointflow/types.hpp"
@@ -92,7 +93,9 @@ class ParameterFitter {
   std::vector<ParamsUpdate> finish();
 
   const FitterParams& params() const { return p_; }
-  std::uint64_t samples_pushed() const { return pushed_; }
+  std::uint64_t samples_pushed() const { return s_.pushed; }
+  // Everything the fitter has changed since construction (buffers, estimate, slip detection).
+  const FitterState& state() const { return s_; }
 
  private:
   std::optional<ParamsUpdate> on_sample(const DerivedSample& d);
@@ -113,25 +116,7 @@ class ParameterFitter {
   double zero_interval_mean(const JointParams& p) const;
 
   FitterParams p_;
-  DerivativeDelayLine delay_;
-  SampleWindow window_;
-  std::vector<DerivedSample> zero_samples_;  // samples inside the zero-reference interval
-  std::uint64_t pushed_ = 0;
-  std::uint64_t window_count_ = 0;
-  std::uint64_t version_ = 0;
-  bool has_params_ = false;
-  JointParams current_;
-  Eigen::Matrix4d cov_j_ = Eigen::Matrix4d::Identity();            // posterior of Psi_j
-  Eigen::Matrix<double, 6, 6> cov_o_ = Eigen::Matrix<double, 6, 6>::Identity();  // of Psi_o
-  FitStatus last_status_ = FitStatus::Initialising;
-  double baseline_cost_j_ = 0.0;     // RMS e_j of the last accepted fit, rad/s
-  // Slip state
-  int elevated_run_ = 0;              // consecutive check blocks with an elevated e_j
-  std::int64_t elevated_first_ = -1;  // first sample of the run's first block
-  std::int64_t slip_start_ = -1;      // detected slip start, awaiting enough post-slip data
-  std::int64_t slip_fit_first_ = -1;  // first sample the slip refit may use
-  std::int64_t post_slip_first_ = -1; // windows never reach back before this sample
-  std::uint64_t last_refit_len_ = 0;  // length of the last post-slip refit (growing schedule)
+  FitterState s_;
 };
 
 }  // namespace jointflow

@@ -13,6 +13,7 @@
 
 #include "jointflow/complementary_filter.hpp"
 #include "jointflow/fitter.hpp"
+#include "jointflow/fusion_state.hpp"
 #include "jointflow/gyro_derivative.hpp"
 #include "jointflow/params_update.hpp"
 #include "jointflow/plane_basis.hpp"
@@ -63,8 +64,10 @@ class AngleFusion {
   std::optional<AngleOutput> finish_next();
   // Install the update of the boundary that ended at the last sample output.
   void adopt(const ParamsUpdate& u);
-  void mark_stale(bool stale) { stale_ = stale; }
-  std::uint64_t params_version() const { return version_; }
+  void mark_stale(bool stale) { s_.stale = stale; }
+  std::uint64_t params_version() const { return s_.version; }
+  // Everything the fusion has changed since construction (buffers, parameters in use, filter).
+  const FusionState& state() const { return s_; }
 
  private:
   AngleOutput process(const DerivedSample& d);
@@ -74,32 +77,7 @@ class AngleFusion {
   void try_settle_zero(double t_now);
 
   FusionParams p_;
-  DerivativeDelayLine delay_;
-  SampleWindow history_;
-  std::vector<double> out_angle_;   // ring of past output angles (rad, before zero offset)
-  bool has_params_ = false;
-  JointParams jp_;
-  PlaneBasis basis_t_, basis_s_;
-  std::uint64_t version_ = 0;
-  FitStatus fit_status_ = FitStatus::Initialising;
-  bool stale_ = false;
-  ComplementaryFilter ckf_;
-  double gyro_angle_ = 0.0;     // rad
-  double acc_angle_ = 0.0;      // rad, unwrapped, including acc_offset_
-  double acc_offset_ = 0.0;     // rad, added to the raw accelerometer angle (slip re-anchoring)
-  bool have_prev_ = false;      // a previous sample exists for the trapezoid rule
-  double prev_rate_ = 0.0;      // rad/s, g_T.j_T - g_S.j_S at the previous sample
-  double prev_t_ = 0.0;
-  bool zero_settled_ = false;
-  bool have_innov_ = false;
-  double innov_var_ = 0.0;      // rad^2, running variance of the CKF innovation
-  double last_innov_t_ = 0.0;
-  double zero_offset_ = 0.0;    // rad
-  std::uint64_t last_index_ = 0;
-  bool any_output_ = false;
-  std::vector<DerivedSample> pending_tail_;  // finish_next() state
-  std::size_t tail_pos_ = 0;
-  bool tail_taken_ = false;
+  FusionState s_;
 };
 
 }  // namespace jointflow

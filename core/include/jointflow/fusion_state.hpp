@@ -1,0 +1,60 @@
+#pragma once
+// FusionState: everything AngleFusion changes while it runs, kept apart from its tunables
+// (FusionParams). Angles in rad, times in s, sample indices 0-based.
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "jointflow/complementary_filter.hpp"
+#include "jointflow/gyro_derivative.hpp"
+#include "jointflow/params_update.hpp"
+#include "jointflow/plane_basis.hpp"
+#include "jointflow/sample_window.hpp"
+#include "jointflow/types.hpp"
+
+namespace jointflow {
+
+struct FusionState {
+  FusionState(std::size_t history_capacity, double ckf_q, double ckf_r, double ckf_p0)
+      : history(history_capacity),
+        out_angle(history_capacity, std::numeric_limits<double>::quiet_NaN()),
+        ckf(ckf_q, ckf_r, ckf_p0) {}
+
+  // --- Sample buffers ---
+  DerivativeDelayLine delay;        // 2-sample look-ahead of the gyro derivative
+  SampleWindow history;             // past samples: slip re-anchoring, zero reference
+  std::vector<double> out_angle;    // rad, ring of past output angles (before the zero offset)
+
+  // --- Parameters in use (changed only by adopt()) ---
+  bool has_params = false;
+  JointParams current;              // j (unit), o (m)
+  PlaneBasis basis_t, basis_s;      // accelerometer-angle planes, carried across refits
+  std::uint64_t version = 0;
+  FitStatus fit_status = FitStatus::Initialising;
+  bool stale = false;               // set by the services when the fitter has gone quiet
+
+  // --- Filter ---
+  ComplementaryFilter ckf;          // error state dAlpha and its variance
+  double gyro_angle = 0.0;          // rad, trapezoid integral of the relative rate
+  double acc_angle = 0.0;           // rad, unwrapped, including acc_offset
+  double acc_offset = 0.0;          // rad, added to the raw accelerometer angle (slip re-anchoring)
+  bool have_prev = false;           // a previous sample exists for the trapezoid rule
+  double prev_rate = 0.0;           // rad/s, g_T.j_T - g_S.j_S at the previous sample
+  double prev_t = 0.0;              // s
+  bool have_innov = false;
+  double innov_var = 0.0;           // rad^2, running variance of the CKF innovation
+  double last_innov_t = 0.0;        // s
+
+  // --- Zero reference ---
+  bool zero_settled = false;
+  double zero_offset = 0.0;         // rad, added to every output once settled
+
+  // --- Output bookkeeping ---
+  std::uint64_t last_index = 0;     // index of the last output
+  bool any_output = false;
+  std::vector<DerivedSample> pending_tail;  // finish_next(): the delay line's remaining samples
+  std::size_t tail_pos = 0;
+  bool tail_taken = false;
+};
+
+}  // namespace jointflow
