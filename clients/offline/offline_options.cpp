@@ -36,6 +36,10 @@ int parse_command_line(int argc, char** argv, OfflineOptions& opt) {
   app.add_option("--order", opt.order, "EKF iterations per window (>= 1)")->capture_default_str();
   app.add_option("--hop", opt.hop, "Samples between scheduled fits (0 = window)")
       ->capture_default_str();
+  app.add_option("--acc-smoothing", opt.acc_smoothing_s,
+                 "Seconds of accelerometer data averaged (gyro-compensated) for each accelerometer "
+                 "angle the filter uses; 0 = single samples, as in the paper")
+      ->capture_default_str();
   app.add_option("--zero-at", opt.zero_at,
                  "T0:T1[=DEG] the joint is at DEG degrees (default 0) between T0 and T1 s; "
                  "makes the angle absolute");
@@ -120,6 +124,11 @@ bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvRe
   // The fusion keeps a history for slip re-anchoring and the zero reference that must cover a
   // window; only grown when needed so default runs match the services' default configuration.
   pipeline.fusion.history = std::max(pipeline.fusion.history, opt.window);
+  pipeline.fusion.acc_smoothing_s = opt.acc_smoothing_s;
+  if (Status s = validate(pipeline.fusion); !s) {
+    error = "invalid parameters: --acc-smoothing: " + s.message();
+    return false;
+  }
   // Whatever the estimator itself refuses, with its own explanation.
   if (Status s = validate(f); !s) {
     error = "invalid parameters: " + s.message();

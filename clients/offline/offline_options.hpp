@@ -24,6 +24,7 @@ struct OfflineOptions {
   int window = 500;
   int order = 6;
   int hop = 0;
+  double acc_smoothing_s = 0.3;  // s, FusionParams::acc_smoothing_s
   std::string zero_at;  // empty: no zero reference
   std::string flexion_sign = "auto";
   bool no_repair = false;

@@ -9,6 +9,16 @@
 namespace jointflow {
 
 namespace {
+// Rotation by the small rotation vector v (rad): one gyro step, |v| = |w| dt, a few 0.01 rad.
+// Second-order series of exp(v/2) (error ~|v|^3/48, 1e-6 rad a step); the caller normalises.
+// No sin/cos: this runs twice per sample on the throughput path.
+Eigen::Quaterniond rotation_increment(const Vec3& v) {
+  const Vec3 h = 0.5 * v;
+  return Eigen::Quaterniond(1.0 - 0.5 * h.squaredNorm(), h.x(), h.y(), h.z());
+}
+}  // namespace
+
+namespace {
 constexpr double kGravity = 9.81;  // m/s^2
 }  // namespace
 
@@ -21,6 +31,16 @@ const char* to_string(AngleStatus s) {
     case AngleStatus::Stale: return "stale";
   }
   return "unknown";
+}
+
+Status validate(const FusionParams& p) {
+  if (!(p.ckf_q > 0 && p.ckf_r > 0 && p.ckf_p0 > 0)) return Status::invalid("complementary filter q, r, p0 must be > 0");
+  if (!(p.min_in_plane_acc > 0)) return Status::invalid("min_in_plane_acc must be > 0 m/s^2");
+  if (!(p.adaptive_r_tau_s >= 0)) return Status::invalid("adaptive_r_tau_s must be >= 0 s");
+  if (!(p.acc_smoothing_s >= 0 && p.acc_smoothing_s <= 5.0))
+    return Status::invalid("acc_smoothing_s must be in [0, 5] s (got " + std::to_string(p.acc_smoothing_s) + ")");
+  if (p.history < 64) return Status::invalid("history must be >= 64 samples");
+  return Status::ok();
 }
 
 AngleFusion::AngleFusion(const FusionParams& params)
@@ -52,14 +72,6 @@ double AngleFusion::accel_angle(const DerivedSample& d) const {
   return jointflow::accel_angle(d, s_.current, s_.basis_t, s_.basis_s);
 }
 
-double AngleFusion::accel_angle_with_magnitude(const DerivedSample& d, double* in_plane) const {
-  const Vec3 at = joint_centre_acceleration(d.s.acc_t, d.s.gyr_t, d.dgyr_t, s_.current.o_t);
-  const Vec3 as = joint_centre_acceleration(d.s.acc_s, d.s.gyr_s, d.dgyr_s, s_.current.o_s);
-  const Eigen::Vector2d ut = s_.basis_t.project(at), us = s_.basis_s.project(as);
-  *in_plane = std::min(ut.norm(), us.norm());
-  return signed_plane_angle(ut, us);
-}
-
 AngleOutput AngleFusion::process(const DerivedSample& d) {
   s_.history.append(d);
   AngleOutput o;
@@ -72,8 +84,11 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
     return o;
   }
   const double rate = relative_rate(d.s, s_.current);
-  double in_plane = 0.0;  // m/s^2, the smaller in-plane joint-centre acceleration
-  const double raw = accel_angle_with_magnitude(d, &in_plane);
+  const Vec3 at = joint_centre_acceleration(d.s.acc_t, d.s.gyr_t, d.dgyr_t, s_.current.o_t);
+  const Vec3 as = joint_centre_acceleration(d.s.acc_s, d.s.gyr_s, d.dgyr_s, s_.current.o_s);
+  const Eigen::Vector2d ut = s_.basis_t.project(at), us = s_.basis_s.project(as);
+  double in_plane = std::min(ut.norm(), us.norm());  // m/s^2, the smaller in-plane acceleration
+  const double raw = signed_plane_angle(ut, us);
   if (s_.have_prev) {
     s_.gyro_angle += 0.5 * (rate + s_.prev_rate) * (d.s.t - s_.prev_t);  // trapezoid (trap 6)
     // Unwrap next to the current estimate, not next to the previous accelerometer angle: when the
@@ -91,24 +106,37 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
   }
   s_.prev_rate = rate;
   s_.prev_t = d.s.t;
-  // The angle of a vector of length m measured with noise s has noise s/m: trust the
-  // accelerometer angle less when the in-plane acceleration is small (a near-vertical axis,
-  // free fall). R is the paper's at 1 g.
-  const double scale = kGravity / std::max(in_plane, p_.min_in_plane_acc);
-  double r = p_.ckf_r * scale * scale;
-  // Adaptive R: the observed spread of the innovation (soft-tissue accelerations can make the
-  // accelerometer angle far noisier than the paper's R assumes). Exponential average.
-  const double innov = s_.acc_angle - s_.gyro_angle - s_.ckf.estimate();
-  if (p_.adaptive_r_tau_s > 0.0 && s_.have_innov) {
-    const double a = std::min(1.0, (d.s.t - s_.last_innov_t) / p_.adaptive_r_tau_s);
-    s_.innov_var += a * (innov * innov - s_.innov_var);
-  } else if (!s_.have_innov) {
-    s_.innov_var = 0.0;
-    s_.have_innov = true;
+  // The filter's measurement: the accelerometer angle and the gyro angle at the same instant,
+  // either this sample (smooth_len 1) or the centre of the smoothing span.
+  double z_acc = s_.acc_angle, z_gyro = s_.gyro_angle;
+  bool have_meas = true;
+  if (s_.smooth_len > 1) {
+    smooth_push(d, at, as, s_.gyro_angle);
+    have_meas = smoothed_measurement(&z_acc, &z_gyro, &in_plane);
   }
-  s_.last_innov_t = d.s.t;
-  if (p_.adaptive_r_tau_s > 0.0) r = std::max(r, s_.innov_var);
-  const double dx = s_.ckf.update(s_.acc_angle - s_.gyro_angle, r);
+  double dx = s_.ckf.estimate();
+  if (have_meas) {
+    // The angle of a vector of length m measured with noise s has noise s/m: trust the
+    // accelerometer angle less when the in-plane acceleration is small (a near-vertical axis,
+    // free fall). R is the paper's at 1 g.
+    const double scale = kGravity / std::max(in_plane, p_.min_in_plane_acc);
+    double r = p_.ckf_r * scale * scale;
+    // Adaptive R: the observed spread of the innovation (soft-tissue accelerations can make the
+    // accelerometer angle far noisier than the paper's R assumes). Exponential average.
+    const double innov = z_acc - z_gyro - s_.ckf.estimate();
+    if (p_.adaptive_r_tau_s > 0.0 && s_.have_innov) {
+      const double a = std::min(1.0, (d.s.t - s_.last_innov_t) / p_.adaptive_r_tau_s);
+      s_.innov_var += a * (innov * innov - s_.innov_var);
+    } else if (!s_.have_innov) {
+      s_.innov_var = 0.0;
+      s_.have_innov = true;
+    }
+    s_.last_innov_t = d.s.t;
+    if (p_.adaptive_r_tau_s > 0.0) r = std::max(r, s_.innov_var);
+    dx = s_.ckf.update(z_acc - z_gyro, r);
+  } else {
+    dx = s_.ckf.predict();
+  }
   const double fused = s_.gyro_angle + dx;
   s_.out_angle[d.index % s_.out_angle.size()] = fused;
   try_settle_zero(d.s.t);
@@ -152,9 +180,16 @@ void AngleFusion::adopt(const ParamsUpdate& u) {
       if (std::abs(m) > 0.0) s_.acc_offset += std::arg(m);
     }
   }
+  const bool first = !s_.has_params;
   s_.current = u.params;
   s_.has_params = true;
   s_.version = u.version;
+  if (first) {
+    s_.smooth_len = smoothing_length();
+    if (s_.smooth_len > 1) smooth_prefill();
+  } else if (s_.smooth_len > 1) {
+    smooth_recompute();  // the buffered accelerations depend on o
+  }
   if (u.status == FitStatus::SlipRefit && u.slip_sample >= 0)
     reanchor_after_slip(u.slip_sample, u.fit_first_sample);
 }
@@ -197,6 +232,127 @@ void AngleFusion::reanchor_after_slip(std::int64_t slip_sample, std::uint64_t fi
   s_.acc_angle = unwrap_near(raw_prev + offset, g);
   s_.acc_offset += s_.acc_angle - (raw_prev + offset);  // keep the unwrapped branch
   s_.ckf.set_estimate(0.0);
+  // The buffered gyro angles belong to the old integration: refill the smoothing span from here.
+  if (s_.smooth_len > 1) {
+    s_.smooth_count = 0;
+    s_.sum_at.setZero();
+    s_.sum_as.setZero();
+  }
+}
+
+// Appends one sample to the smoothing span: its orientation since the span's reset (gyro
+// integration, midpoint rate) and its joint-centre accelerations turned into the reset frames.
+void AngleFusion::smooth_push(const DerivedSample& d, const Vec3& at, const Vec3& as, double gyro_angle) {
+  const std::size_t len = s_.smooth_len;
+  if (s_.smooth_count > 0) {
+    const double dt = d.s.t - s_.prev_smooth_t;
+    s_.qt = (s_.qt * rotation_increment(0.5 * (d.s.gyr_t + s_.prev_gyr_t) * dt)).normalized();
+    s_.qs = (s_.qs * rotation_increment(0.5 * (d.s.gyr_s + s_.prev_gyr_s) * dt)).normalized();
+  } else {
+    s_.qt.setIdentity();
+    s_.qs.setIdentity();
+    s_.sum_at.setZero();
+    s_.sum_as.setZero();
+  }
+  s_.prev_gyr_t = d.s.gyr_t;
+  s_.prev_gyr_s = d.s.gyr_s;
+  s_.prev_smooth_t = d.s.t;
+  FusionState::SmoothEntry& slot = s_.smooth_ring[s_.smooth_count % len];
+  if (s_.smooth_count >= len) {
+    s_.sum_at -= slot.at;
+    s_.sum_as -= slot.as;
+  }
+  slot.index = d.index;
+  slot.at = s_.qt * at;
+  slot.as = s_.qs * as;
+  slot.qt = s_.qt;
+  slot.qs = s_.qs;
+  slot.gyro_angle = gyro_angle;
+  s_.sum_at += slot.at;
+  s_.sum_as += slot.as;
+  ++s_.smooth_count;
+}
+
+// The accelerometer angle of the mean span vectors and the gyro angle, both at the span's centre
+// sample; false until the span is full.
+bool AngleFusion::smoothed_measurement(double* z_acc, double* z_gyro, double* in_plane) {
+  const std::size_t len = s_.smooth_len;
+  if (s_.smooth_count < len) return false;
+  const auto& centre = s_.smooth_ring[(s_.smooth_count - 1 - len / 2) % len];
+  const double n = static_cast<double>(len);
+  const Eigen::Vector2d mt = s_.basis_t.project(centre.qt.conjugate() * s_.sum_at / n);
+  const Eigen::Vector2d ms = s_.basis_s.project(centre.qs.conjugate() * s_.sum_as / n);
+  *in_plane = std::min(mt.norm(), ms.norm());
+  *z_gyro = centre.gyro_angle;
+  *z_acc = unwrap_near(signed_plane_angle(mt, ms) + s_.acc_offset, *z_gyro + s_.ckf.estimate());
+  // The filter starts at the first single-sample angle (process()); restart it at the first
+  // smoothed one, which is what it tracks from then on.
+  if (!s_.smooth_started) {
+    s_.ckf.set_estimate(*z_acc - *z_gyro);
+    s_.smooth_started = true;
+  }
+  return true;
+}
+
+// First parameters: fill the span with the len - 1 buffered samples up to this boundary, with the
+// gyro angle integrated through them, so the next sample completes it and the filter has a
+// smoothed measurement at once.
+void AngleFusion::smooth_prefill() {
+  const std::size_t len = s_.smooth_len;
+  s_.smooth_ring.assign(len, FusionState::SmoothEntry{});
+  s_.smooth_count = 0;
+  if (!s_.any_output) return;
+  const std::uint64_t avail = s_.history.first_available();
+  const std::uint64_t first = s_.last_index + 2 >= avail + len ? s_.last_index + 2 - len : avail;
+  double g = 0.0, prev_rate = 0.0, prev_t = 0.0;
+  for (std::uint64_t k = first; k <= s_.last_index; ++k) {
+    const DerivedSample& d = s_.history.at(k);
+    const double rate = relative_rate(d.s, s_.current);
+    if (k > first) g += 0.5 * (rate + prev_rate) * (d.s.t - prev_t);
+    prev_rate = rate;
+    prev_t = d.s.t;
+    smooth_push(d, joint_centre_acceleration(d.s.acc_t, d.s.gyr_t, d.dgyr_t, s_.current.o_t),
+                joint_centre_acceleration(d.s.acc_s, d.s.gyr_s, d.dgyr_s, s_.current.o_s), g);
+  }
+  if (s_.smooth_count == 0) return;
+  // Continue the gyro angle from the prefilled samples.
+  s_.gyro_angle = g;
+  s_.prev_rate = prev_rate;
+  s_.prev_t = prev_t;
+  s_.have_prev = true;
+  // The span is full with the next sample, whose smoothed measurement restarts the filter; until
+  // then the single-sample angle of the last buffered sample is the reference for unwrapping.
+  s_.ckf.set_estimate(accel_angle(s_.history.at(s_.last_index)) + s_.acc_offset - g);
+}
+
+// New o: recompute the buffered joint-centre accelerations (the orientations and gyro angles do
+// not depend on the parameters in use; the basis is applied when the mean is taken).
+void AngleFusion::smooth_recompute() {
+  const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(s_.smooth_count, s_.smooth_len));
+  s_.sum_at.setZero();
+  s_.sum_as.setZero();
+  for (std::size_t i = 0; i < n; ++i) {
+    FusionState::SmoothEntry& e = s_.smooth_ring[i];
+    if (e.index < s_.history.first_available()) continue;
+    const DerivedSample& d = s_.history.at(e.index);
+    e.at = e.qt * joint_centre_acceleration(d.s.acc_t, d.s.gyr_t, d.dgyr_t, s_.current.o_t);
+    e.as = e.qs * joint_centre_acceleration(d.s.acc_s, d.s.gyr_s, d.dgyr_s, s_.current.o_s);
+    s_.sum_at += e.at;
+    s_.sum_as += e.as;
+  }
+}
+
+// Samples in the accelerometer mean: acc_smoothing_s at the sample interval seen so far, odd so
+// the span has a centre sample; 1 when smoothing is off or the interval is unknown.
+std::size_t AngleFusion::smoothing_length() const {
+  if (!(p_.acc_smoothing_s > 0.0) || !s_.any_output) return 1;
+  const std::uint64_t first = s_.history.first_available();
+  if (s_.last_index <= first) return 1;
+  const double dt = (s_.history.at(s_.last_index).s.t - s_.history.at(first).s.t) /
+                    static_cast<double>(s_.last_index - first);
+  if (!(dt > 0.0)) return 1;
+  const auto half = static_cast<std::size_t>(std::lround(0.5 * p_.acc_smoothing_s / dt));
+  return std::min<std::size_t>(2 * half + 1, s_.history.capacity() / 2 | 1);
 }
 
 void AngleFusion::try_settle_zero(double t_now) {

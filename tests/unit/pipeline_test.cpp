@@ -169,11 +169,11 @@ TEST(Pipeline, SlipRecoveryKeepsPreSlipZero) {
   }
 }
 
-// Issue target for 1 deg RMS soft-tissue wobble: RMSE <= 2.5 deg. NOT MET for every seed yet
-// (measured 1.8-3.5 deg over seeds 1-6, see docs/ACCURACY.md); kept disabled rather than
-// loosened. Run with --gtest_also_run_disabled_tests.
-TEST(Pipeline, DISABLED_WobbleAccuracyTarget) {
-  for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
+// Issue target for 1 deg RMS soft-tissue wobble: RMSE <= 2.5 deg. About 1.4 deg of it is the
+// wobble's own rotation about j, which no estimator can separate from the joint's (sqrt(2) x 1 deg).
+// Seeds 7-8 were never looked at while the accelerometer smoothing was chosen.
+TEST(Pipeline, WobbleAccuracyTarget) {
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u}) {
     jf::sim::SimParams sp = noisy_gait(seed);
     sp.wobble_deg = 1.0;
     const auto s = simulate_or_die(sp);

@@ -16,6 +16,11 @@ class ComplementaryFilter {
     p_ = (1.0 - k) * p_;
     return x_;
   }
+  // Predict only (no measurement this step): the variance grows by Q.
+  double predict() {
+    p_ += q_;
+    return x_;
+  }
   double estimate() const { return x_; }
   double variance() const { return p_; }
   void set_estimate(double x) { x_ = x; }

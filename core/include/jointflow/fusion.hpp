@@ -30,9 +30,23 @@ struct FusionParams {
   double min_in_plane_acc = 0.5;  // m/s^2
   // s, time constant of the running innovation variance; R is raised to it when larger. 0 = off.
   double adaptive_r_tau_s = 2.0;
+  // s, length of the centred moving mean of the in-plane joint-centre accelerations from which the
+  // complementary filter's accelerometer angle is taken; the filter then compares it with the gyro
+  // angle at the centre of that span (a delay of half the span, harmless for the slowly varying
+  // correction it estimates). Soft-tissue wobble (3-15 Hz) makes single-sample accelerometer
+  // angles useless (tens of degrees RMS at 1 deg wobble); the mean removes most of it before the
+  // nonlinear angle is taken. Each sample's vector is first turned into the centre sample's frame
+  // with the gyro (see FusionState::SmoothEntry), so rigid motion gives no lag or curvature error.
+  // Measured (docs/ACCURACY.md): 1 deg wobble 1.8-3.5 -> 1.6-2.0 deg RMSE; rigid and real
+  // recordings within +-0.02 deg. 0 = one sample (the paper). The angle_acc output stays the
+  // single-sample angle.
+  double acc_smoothing_s = 0.3;
   ZeroReference zero;    // optional neutral pose making the output absolute
   int history = 2048;    // samples kept for slip re-anchoring and the zero reference (>= window)
 };
+
+// Checks a parameter set; the CLIs and the config loader report its message.
+Status validate(const FusionParams& p);
 
 enum class AngleStatus : std::uint8_t {
   Initialising = 0,  // no parameters yet: angle fields are NaN
@@ -72,9 +86,13 @@ class AngleFusion {
  private:
   AngleOutput process(const DerivedSample& d);
   double accel_angle(const DerivedSample& d) const;  // raw signed angle in the current basis
-  double accel_angle_with_magnitude(const DerivedSample& d, double* in_plane) const;
   void reanchor_after_slip(std::int64_t slip_sample, std::uint64_t fit_first);
   void try_settle_zero(double t_now);
+  std::size_t smoothing_length() const;
+  void smooth_push(const DerivedSample& d, const Vec3& at, const Vec3& as, double gyro_angle);
+  bool smoothed_measurement(double* z_acc, double* z_gyro, double* in_plane);
+  void smooth_prefill();
+  void smooth_recompute();
 
   FusionParams p_;
   FusionState s_;

@@ -1,6 +1,9 @@
 #pragma once
 // FusionState: everything AngleFusion changes while it runs, kept apart from its tunables
 // (FusionParams). Angles in rad, times in s, sample indices 0-based.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <complex>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -44,6 +47,27 @@ struct FusionState {
   bool have_innov = false;
   double innov_var = 0.0;           // rad^2, running variance of the CKF innovation
   double last_innov_t = 0.0;        // s
+
+  // --- Accelerometer smoothing (FusionParams::acc_smoothing_s) ---
+  // Each sample's joint-centre acceleration is stored in a frame that does not turn with its
+  // sensor (the sensor's orientation since the ring's reset, integrated from its gyro); the mean,
+  // turned back by the centre sample's orientation, is the mean vector in the centre sample's
+  // frame, which both sensors see as the same physical vector: their plane angle is the joint
+  // angle at the centre sample, without the lag/curvature error of a plain mean.
+  struct SmoothEntry {
+    std::uint64_t index = 0;        // sample index (for recomputing it from the history)
+    Vec3 at = Vec3::Zero(), as = Vec3::Zero();  // m/s^2, in the reset frames of T and S
+    Eigen::Quaterniond qt = Eigen::Quaterniond::Identity(), qs = Eigen::Quaterniond::Identity();
+    double gyro_angle = 0.0;        // rad, the gyro angle at that sample
+  };
+  std::vector<SmoothEntry> smooth_ring;  // the last smooth_len samples (ring)
+  std::size_t smooth_len = 1;       // samples in the mean (odd); set at the first adoption
+  std::uint64_t smooth_count = 0;   // samples pushed into the ring since its last reset
+  Vec3 sum_at = Vec3::Zero(), sum_as = Vec3::Zero();  // sums over the ring
+  Eigen::Quaterniond qt = Eigen::Quaterniond::Identity(), qs = Eigen::Quaterniond::Identity();
+  Vec3 prev_gyr_t = Vec3::Zero(), prev_gyr_s = Vec3::Zero();  // rad/s, previous sample's gyros
+  double prev_smooth_t = 0.0;       // s, time of the previous sample in the ring
+  bool smooth_started = false;      // the first smoothed measurement has (re)started the filter
 
   // --- Zero reference ---
   bool zero_settled = false;

@@ -86,6 +86,9 @@ void apply(const config::FusionConfig& c, FusionParams& f) {
   if (c.has_ckf_r()) f.ckf_r = c.ckf_r();
   if (c.has_ckf_p0()) f.ckf_p0 = c.ckf_p0();
   if (c.has_history()) f.history = c.history();
+  if (c.has_acc_smoothing_s()) f.acc_smoothing_s = c.acc_smoothing_s();
+  if (c.has_adaptive_r_tau_s()) f.adaptive_r_tau_s = c.adaptive_r_tau_s();
+  if (c.has_min_in_plane_acc()) f.min_in_plane_acc = c.min_in_plane_acc();
 }
 
 // The core's own validation, so the services accept exactly what jointflow-offline accepts.
@@ -181,6 +184,11 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
       const bool own = j.has_fitter();
       return Status::invalid((own ? loc.at(t, j, "fitter") : loc.at(&tree, c, "fitter")) + ": " +
                              (own ? jn + ".fitter." : std::string("fitter.")) + bad);
+    }
+    if (const Status fs = validate(spec.params.fusion); !fs) {
+      const bool own = j.has_fusion();
+      return Status::invalid((own ? loc.at(t, j, "fusion") : loc.at(&tree, c, "fusion")) + ": " +
+                             (own ? jn + ".fusion." : std::string("fusion.")) + fs.message());
     }
     if (spec.params.fusion.history < spec.params.fitter.window)
       return Status::invalid(loc.at(&tree, c, "fusion") + ": fusion.history: must be >= window (" +
