@@ -1,5 +1,7 @@
 #include "jointflow/svc/dds.hpp"
 
+#include <chrono>
+
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -110,13 +112,20 @@ Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int do
 
 DdsNode::~DdsNode() {
   if (participant_) {
-    // Empty every writer's history first. Deleting a reliable writer that still holds thousands of
-    // unacknowledged samples releases them one by one under a lock that the heartbeat event keeps
-    // taking (it scans the history for gaps on every 20 ms heartbeat): with a matched reader far
-    // behind, measured >85 s (not finished) to exit after 160,000 samples at --rate 0. Clearing in
-    // one call takes milliseconds. Nothing is lost that deleting the writer would have kept: the
-    // callers have already waited for acknowledgments, bounded.
+    // First give every writer a bounded chance to deliver what it holds (3 s in all), then empty
+    // its history. Deleting a reliable writer that still holds thousands of unacknowledged samples
+    // releases them one by one under a lock that the heartbeat event keeps taking (it scans the
+    // history for gaps on every 20 ms heartbeat): with a matched reader far behind, measured >85 s
+    // (not finished) to exit after 160,000 samples at --rate 0; clearing takes milliseconds.
+    // Waiting first matters: that slow deletion used to give late readers time to repair their
+    // last samples, and a process that exits right after its last write (fusion --exit-at-end)
+    // must still deliver them.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
     for (auto* w : writers_) {
+      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - std::chrono::steady_clock::now());
+      if (left.count() > 0)
+        w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<int32_t>(left.count() / 1000000000),
+                                                                   static_cast<uint32_t>(left.count() % 1000000000)));
       std::size_t removed = 0;
       w->clear_history(&removed);
       if (removed) spdlog::debug("DDS: cleared {} samples from the {} history at exit", removed, w->get_topic()->get_name());
