@@ -80,6 +80,12 @@ int run(int argc, char** argv) {
                  "no window will be fitted and every angle will be nan\n",
                  samples.size(), params.fitter.window);
 
+  if (!opt.quiet && samples.size() > 1 && samples.back().t > samples.front().t) {
+    const double rate = static_cast<double>(samples.size() - 1) / (samples.back().t - samples.front().t);
+    const std::string advice = window_duration_advice(params.fitter.window, rate);
+    if (!advice.empty()) std::fprintf(stderr, "jointflow-offline: warning: --%s\n", advice.c_str());
+  }
+
   CsvOutput out;
   if (!out.open(opt.output, error)) return fail(kExitFailure, error);
   CsvOutput params_out;

@@ -1,6 +1,7 @@
 #include "jointflow/fitter.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 
@@ -18,8 +19,22 @@ Status validate(const FitterParams& p) {
   if (p.check_every < 1) return Status::invalid("check_every must be >= 1");
   if (!(p.ekf_q > 0 && p.ekf_r > 0 && p.ekf_p0 > 0)) return Status::invalid("EKF q, r, p0 must be > 0");
   if (p.flexion_sign < -1 || p.flexion_sign > 1) return Status::invalid("flexion_sign must be -1, 0 or +1");
+  if (!(p.slip_settle_s >= 0.0 && p.slip_settle_s <= 5.0)) return Status::invalid("slip_settle_s must be in [0, 5] s");
   if (p.zero.enabled && !(p.zero.t1 > p.zero.t0)) return Status::invalid("zero reference needs t0 < t1");
   return Status::ok();
+}
+
+std::string window_duration_advice(int window, double rate_hz) {
+  if (!(rate_hz > 0.0) || window <= 0) return {};
+  const double seconds = window / rate_hz;
+  if (seconds >= 2.5 && seconds <= 30.0) return {};
+  const int suggested = static_cast<int>(std::lround(5.0 * rate_hz));
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "window %d samples lasts %.2f s at %.0f Hz; the paper's 500 samples are 5 s at 100 Hz: "
+                "consider window %d (5 s)",
+                window, seconds, rate_hz, suggested);
+  return buf;
 }
 
 namespace {
@@ -225,8 +240,12 @@ void ParameterFitter::monitor_slip(std::uint64_t b) {
   ++s_.slip.elevated_run;
   if (s_.slip.elevated_run >= p_.slip_blocks && s_.slip.start < 0) {
     s_.slip.start = s_.slip.elevated_first;
-    // Skip the first elevated block: it holds the slip motion itself.
-    s_.slip.fit_first = s_.slip.elevated_first + static_cast<std::int64_t>(ce);
+    // Skip the slip motion itself: slip_settle_s, and at least the first elevated block.
+    const std::uint64_t e0 = static_cast<std::uint64_t>(s_.slip.elevated_first);
+    const double dt = b > e0 ? (s_.window.at(b).s.t - s_.window.at(e0).s.t) / static_cast<double>(b - e0) : 0.0;
+    std::int64_t skip = static_cast<std::int64_t>(ce);
+    if (dt > 0.0) skip = std::max(skip, static_cast<std::int64_t>(std::lround(p_.slip_settle_s / dt)));
+    s_.slip.fit_first = s_.slip.elevated_first + skip;
   }
 }
 

@@ -35,6 +35,7 @@ const char* to_string(AngleStatus s) {
 
 Status validate(const FusionParams& p) {
   if (!(p.ckf_q > 0 && p.ckf_r > 0 && p.ckf_p0 > 0)) return Status::invalid("complementary filter q, r, p0 must be > 0");
+  if (!(p.ckf_dt_ref_s >= 0)) return Status::invalid("ckf_dt_ref_s must be >= 0 s");
   if (!(p.min_in_plane_acc > 0)) return Status::invalid("min_in_plane_acc must be > 0 m/s^2");
   if (!(p.adaptive_r_tau_s >= 0)) return Status::invalid("adaptive_r_tau_s must be >= 0 s");
   if (!(p.acc_smoothing_s >= 0 && p.acc_smoothing_s <= 5.0))
@@ -104,6 +105,7 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
     // accelerometer angle instead; P0 still lets the next measurements correct it.
     s_.ckf.set_estimate(s_.acc_angle - s_.gyro_angle);
   }
+  const double step_dt = s_.have_prev ? d.s.t - s_.prev_t : 0.0;
   s_.prev_rate = rate;
   s_.prev_t = d.s.t;
   // The filter's measurement: the accelerometer angle and the gyro angle at the same instant,
@@ -113,6 +115,13 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
   if (s_.smooth_len > 1) {
     smooth_push(d, at, as, s_.gyro_angle);
     have_meas = smoothed_measurement(&z_acc, &z_gyro, &in_plane);
+  }
+  // Q per step scaled by (dt / ckf_dt_ref_s)^2: the filter's time constant (~dt sqrt(R/Q)) is then
+  // the same in seconds at any sample rate; the paper's Q is for 10 ms steps.
+  double step_q = p_.ckf_q;
+  if (step_dt > 0.0 && p_.ckf_dt_ref_s > 0.0) {
+    const double ratio = std::min(step_dt, 1.0) / p_.ckf_dt_ref_s;  // a gap counts as at most 1 s
+    step_q = p_.ckf_q * ratio * ratio;
   }
   double dx = s_.ckf.estimate();
   if (have_meas) {
@@ -133,9 +142,9 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
     }
     s_.last_innov_t = d.s.t;
     if (p_.adaptive_r_tau_s > 0.0) r = std::max(r, s_.innov_var);
-    dx = s_.ckf.update(z_acc - z_gyro, r);
+    dx = s_.ckf.update(z_acc - z_gyro, r, step_q);
   } else {
-    dx = s_.ckf.predict();
+    dx = s_.ckf.predict(step_q);
   }
   const double fused = s_.gyro_angle + dx;
   s_.out_angle[d.index % s_.out_angle.size()] = fused;

@@ -86,6 +86,12 @@ int main(int argc, char** argv) {
     spdlog::debug("[params] joint={} version={} boundary={} sample={} kind={} status={}", spec.id,
                   u.version, u.boundary_index, u.boundary_sample,
                   u.kind == BoundaryKind::Window ? "window" : "check", to_string(u.status));
+    if (u.kind == BoundaryKind::Window && u.window_index == 0 && u.fit_last_sample > u.fit_first_sample &&
+        u.t_end > u.t_begin) {
+      const double rate = static_cast<double>(u.fit_last_sample - u.fit_first_sample) / (u.t_end - u.t_begin);
+      const std::string advice = window_duration_advice(spec.params.fitter.window, rate);
+      if (!advice.empty()) spdlog::warn("joint {}: fitter.{}", spec.id, advice);
+    }
     if (u.kind == BoundaryKind::Window && u.status != FitStatus::Held && u.has_params)
       spdlog::info("[params] joint={} version={} window={} status={} cost_j={:.4f}", spec.id,
                    u.version, u.window_index, to_string(u.status), u.cost_j);

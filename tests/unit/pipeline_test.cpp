@@ -136,6 +136,29 @@ TEST(Pipeline, ZeroReferenceGivesAbsoluteAngle) {
   }
 }
 
+// Time after which the 1-s moving RMS error against the pre-slip zero stays below 2 deg.
+double slip_recovery_s(const jf::PipelineRun& run, const jf::sim::SimResult& s, double t_slip) {
+  double offset = 0.0;
+  rmse_deg(run, s, 8.0, t_slip, &offset);
+  double last_bad = t_slip;
+  std::vector<double> tt, ee;
+  for (std::size_t i = 0; i < run.angles.size(); ++i) {
+    if (s.samples[i].t < t_slip) continue;
+    tt.push_back(s.samples[i].t);
+    ee.push_back(run.angles[i].angle * 180.0 / M_PI - s.angle_deg[i] - offset);
+  }
+  for (std::size_t i = 0; i < tt.size(); ++i) {
+    double se = 0.0;
+    int n = 0;
+    for (std::size_t j = i + 1; j-- > 0 && tt[j] > tt[i] - 1.0;) {
+      se += ee[j] * ee[j];
+      ++n;
+    }
+    if (std::sqrt(se / n) >= 2.0) last_bad = tt[i];
+  }
+  return last_bad - t_slip;
+}
+
 TEST(Pipeline, SlipRecoveryKeepsPreSlipZero) {
   // Issue target: 50 deg slip of the thigh sensor about the thigh's long axis at 100 Hz; the 1-s
   // moving RMS error against the pre-slip zero is back under 2 deg within 5 s and stays there.
@@ -146,27 +169,55 @@ TEST(Pipeline, SlipRecoveryKeepsPreSlipZero) {
       sp.slips.push_back({t_slip, jf::sim::Sensor::T, angle, 0.2});
       const auto s = simulate_or_die(sp);
       const auto run = jf::run_pipeline(jf::PipelineParams{}, s.samples);
-      double offset = 0.0;
-      rmse_deg(run, s, 8.0, t_slip, &offset);
-      double last_bad = t_slip;
-      std::vector<double> tt, ee;
-      for (std::size_t i = 0; i < run.angles.size(); ++i) {
-        if (s.samples[i].t < t_slip) continue;
-        tt.push_back(s.samples[i].t);
-        ee.push_back(run.angles[i].angle * 180.0 / M_PI - s.angle_deg[i] - offset);
-      }
-      for (std::size_t i = 0; i < tt.size(); ++i) {
-        double se = 0.0;
-        int n = 0;
-        for (std::size_t j = i + 1; j-- > 0 && tt[j] > tt[i] - 1.0;) {
-          se += ee[j] * ee[j];
-          ++n;
-        }
-        if (std::sqrt(se / n) >= 2.0) last_bad = tt[i];
-      }
-      EXPECT_LT(last_bad - t_slip, 5.0) << "seed " << seed << " slip " << angle;
+      EXPECT_LT(slip_recovery_s(run, s, t_slip), 5.0) << "seed " << seed << " slip " << angle;
     }
   }
+}
+
+// The same at 200 Hz with the window scaled to the same 5 s. The slip motion (0.2 s) is then two
+// check blocks long: a refit that skipped only one block saw the end of the slip, was rejected,
+// and the slip was found again 1 s later, outside the change-point search (recovery never came,
+// 7-8 deg off the pre-slip zero). FitterParams::slip_settle_s is in seconds for this reason.
+TEST(Pipeline, SlipRecoveryAt200Hz) {
+  for (std::uint64_t seed : {3u, 4u}) {
+    jf::sim::SimParams sp = noisy_gait(seed);
+    sp.rate_hz = 200.0;
+    sp.duration_s = 70.0;
+    const double t_slip = 45.0;
+    sp.slips.push_back({t_slip, seed == 3u ? jf::sim::Sensor::T : jf::sim::Sensor::S, 50.0, 0.2});
+    const auto s = simulate_or_die(sp);
+    jf::PipelineParams pp;
+    pp.fitter.window = 1000;
+    pp.fusion.history = 2048;
+    const auto run = jf::run_pipeline(pp, s.samples);
+    EXPECT_LT(slip_recovery_s(run, s, t_slip), 5.0) << "seed " << seed;
+  }
+}
+
+// 1 kHz, window 5000 (5 s): the complementary filter's Q per step is scaled to the step length
+// (FusionParams::ckf_dt_ref_s), so its time constant is the same in seconds as at 100 Hz.
+// Measured 0.18-0.25 deg; with the paper's per-sample Q 1.35-1.44 deg.
+TEST(Pipeline, RigidGaitAt1kHz) {
+  jf::sim::SimParams sp = noisy_gait(1);
+  sp.rate_hz = 1000.0;
+  sp.duration_s = 40.0;
+  const auto s = simulate_or_die(sp);
+  jf::PipelineParams pp;
+  pp.fitter.window = 5000;
+  pp.fusion.history = 8192;
+  const auto run = jf::run_pipeline(pp, s.samples);
+  EXPECT_LT(rmse_deg(run, s, 8.0, 40.0), 0.6);
+}
+
+TEST(Pipeline, WindowDurationAdvice) {
+  EXPECT_EQ(jf::window_duration_advice(500, 100.0), "");
+  EXPECT_EQ(jf::window_duration_advice(500, 125.0), "");
+  EXPECT_EQ(jf::window_duration_advice(500, 40.0), "");   // 12.5 s
+  const std::string a = jf::window_duration_advice(500, 1000.0);
+  EXPECT_NE(a.find("0.50 s at 1000 Hz"), std::string::npos) << a;
+  EXPECT_NE(a.find("window 5000"), std::string::npos) << a;
+  EXPECT_NE(jf::window_duration_advice(5000, 100.0), "");  // 50 s
+  EXPECT_EQ(jf::window_duration_advice(500, 0.0), "");      // unknown rate: no advice
 }
 
 // Issue target for 1 deg RMS soft-tissue wobble: RMSE <= 2.5 deg. About 1.4 deg of it is the

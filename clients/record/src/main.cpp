@@ -11,9 +11,8 @@
 
 #include "file_commands.hpp"
 #include "jointflow/svc/process.hpp"
-#ifdef JOINTFLOW_RECORD_DDS
+// Declarations only (no DDS): the options are parsed even when recording is not built in.
 #include "recorder.hpp"
-#endif
 
 int main(int argc, char** argv) {
   using namespace jointflow;

@@ -9,16 +9,19 @@ class ComplementaryFilter {
   // One predict/correct step with measurement z = alpha_acc - alpha_gyro. Returns the estimate.
   double update(double z) { return update(z, r_); }
   // Same, with the measurement noise of this step.
-  double update(double z, double r) {
-    p_ += q_;                       // predict (x stays)
+  double update(double z, double r) { return update(z, r, q_); }
+  // Same, with the process noise of this step too (a step of another length than the nominal).
+  double update(double z, double r, double q) {
+    p_ += q;                        // predict (x stays)
     const double k = p_ / (p_ + r);
     x_ += k * (z - x_);
     p_ = (1.0 - k) * p_;
     return x_;
   }
   // Predict only (no measurement this step): the variance grows by Q.
-  double predict() {
-    p_ += q_;
+  double predict() { return predict(q_); }
+  double predict(double q) {
+    p_ += q;
     return x_;
   }
   double estimate() const { return x_; }

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <deque>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "jointflow/fitter_state.hpp"
@@ -72,6 +73,11 @@ struct FitterParams {
   double slip_floor = 0.15;      // rad/s
   int slip_blocks = 3;
   int slip_min_refit = 0;        // samples of post-slip data before the first refit; 0 = window/3
+  // s, from the start of a detected slip, left out of the refit: the slip motion itself (the
+  // simulator's slips take 0.2 s). At least one check block. In seconds, not samples, so that a
+  // 200 Hz or 1 kHz stream skips the same motion (one 25-sample block is only 0.125 s at 200 Hz,
+  // and the refit then saw the end of the slip, was rejected, and the slip was found 1 s late).
+  double slip_settle_s = 0.25;
   int flexion_sign = 0;          // 0 = auto, +1 / -1 forces the sign convention
   ZeroReference zero;            // used by the auto flexion sign when a neutral pose is known
 
@@ -81,6 +87,13 @@ struct FitterParams {
 
 // Checks a parameter set; the CLIs and the config loader report its message.
 Status validate(const FitterParams& p);
+
+// The window is in samples (the paper's 500 are 5 s at its 100 Hz). At other rates the same
+// count covers another duration: at 1 kHz 0.5 s, less than a stride, and the fits then chase
+// noise (measured: 17-31 deg RMSE and dozens of false slip refits on simulated gait at 1 kHz with
+// window 500, 0.25 deg with 5000). Returns an advice message when `window` samples at `rate_hz`
+// last less than 2.5 s or more than 30 s, else an empty string.
+std::string window_duration_advice(int window, double rate_hz);
 
 class ParameterFitter {
  public:

@@ -25,6 +25,11 @@ struct FusionParams {
   double ckf_q = 5e-6;   // rad^2, process noise of the angle error (paper: 5e-6)
   double ckf_r = 0.2;    // rad^2, accelerometer-angle noise (paper: 0.2)
   double ckf_p0 = 1.0;   // initial error variance (paper: 1)
+  // s, the step ckf_q is meant for. Q of each step is ckf_q (dt / ckf_dt_ref_s)^2, which keeps the
+  // filter's time constant in seconds at any rate (the paper's constants are per sample at
+  // 100 Hz). Measured at 1 kHz (window 5000): 1.4 -> 0.25 deg RMSE; 100 Hz unchanged, real
+  // recordings (40 / 125 Hz) within 0.03 deg. 0 = the same Q every step (the paper).
+  double ckf_dt_ref_s = 0.01;
   // R is scaled by (9.81 / m)^2 where m is the smaller in-plane joint-centre acceleration (m/s^2),
   // floored at this value; the paper's fixed R is the case m = 1 g.
   double min_in_plane_acc = 0.5;  // m/s^2
