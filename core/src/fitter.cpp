@@ -27,7 +27,7 @@ Status validate(const FitterParams& p) {
 std::string window_duration_advice(int window, double rate_hz) {
   if (!(rate_hz > 0.0) || window <= 0) return {};
   const double seconds = window / rate_hz;
-  if (seconds >= 2.5 && seconds <= 30.0) return {};
+  if (seconds >= 3.5 && seconds <= 30.0) return {};
   const int suggested = static_cast<int>(std::lround(5.0 * rate_hz));
   char buf[320];
   std::snprintf(buf, sizeof buf,

@@ -213,6 +213,7 @@ TEST(Pipeline, WindowDurationAdvice) {
   EXPECT_EQ(jf::window_duration_advice(500, 100.0), "");
   EXPECT_EQ(jf::window_duration_advice(500, 125.0), "");
   EXPECT_EQ(jf::window_duration_advice(500, 40.0), "");   // 12.5 s
+  EXPECT_NE(jf::window_duration_advice(500, 200.0), "");  // 2.5 s
   const std::string a = jf::window_duration_advice(500, 1000.0);
   EXPECT_NE(a.find("0.50 s at 1000 Hz"), std::string::npos) << a;
   EXPECT_NE(a.find("window 5000"), std::string::npos) << a;

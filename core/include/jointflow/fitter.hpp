@@ -92,7 +92,8 @@ Status validate(const FitterParams& p);
 // count covers another duration: at 1 kHz 0.5 s, less than a stride, and the fits then chase
 // noise (measured: 17-31 deg RMSE and dozens of false slip refits on simulated gait at 1 kHz with
 // window 500, 0.25 deg with 5000). Returns an advice message when `window` samples at `rate_hz`
-// last less than 2.5 s or more than 30 s, else an empty string.
+// last less than 3.5 s (at 200 Hz, 2.5 s: 1 deg wobble 2.9 deg RMSE, 1.75 with 1000) or more than
+// 30 s, else an empty string.
 std::string window_duration_advice(int window, double rate_hz);
 
 class ParameterFitter {
