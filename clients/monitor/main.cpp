@@ -26,25 +26,6 @@ namespace {
 using namespace jointflow;
 using eprosima::fastrtps::types::ReturnCode_t;
 
-const char* angle_status_name(int s) {
-  switch (s) {
-    case 0: return "initialising";
-    case 1: return "tracking";
-    case 2: return "held";
-    case 3: return "slip_recovery";
-    case 4: return "stale";
-    default: return "-";
-  }
-}
-const char* fit_status_name(int s) {
-  switch (s) {
-    case 0: return "initialising";
-    case 1: return "fitted";
-    case 2: return "held";
-    case 3: return "slip_refit";
-    default: return "-";
-  }
-}
 
 std::string num(double v, const char* fmt) {
   if (!std::isfinite(v)) return "-";
@@ -67,9 +48,9 @@ void print_table(const std::map<std::string, eval::LiveJointStats>& joints, std:
   for (const auto& [id, st] : joints) {
     const auto s = st.snapshot(now);
     std::snprintf(line, sizeof line, "%-10s %10s %11s %-13s %8llu %-12s %8s %9s %10s %10s %10s\n", id.c_str(),
-                  num(s.angle_deg, "%.2f").c_str(), num(s.rate_deg_s, "%.1f").c_str(), angle_status_name(s.angle_status),
+                  num(s.angle_deg, "%.2f").c_str(), num(s.rate_deg_s, "%.1f").c_str(), angle_status_name(s.angle_status, "-"),
                   static_cast<unsigned long long>(s.has_params ? s.params_version : s.angle_params_version),
-                  fit_status_name(s.fit_status), num(s.age_s, "%.3f").c_str(), num(s.msg_rate_hz, "%.1f").c_str(),
+                  fit_status_name(s.fit_status, "-"), num(s.age_s, "%.3f").c_str(), num(s.msg_rate_hz, "%.1f").c_str(),
                   num(s.latency_ms, "%.3f").c_str(), num(s.e2e_latency_ms, "%.3f").c_str(),
                   num(s.max_e2e_latency_ms, "%.3f").c_str());
     out += line;
@@ -82,9 +63,9 @@ void log_csv(FILE* f, const std::map<std::string, eval::LiveJointStats>& joints,
   for (const auto& [id, st] : joints) {
     const auto s = st.snapshot(now);
     std::fprintf(f, "%.3f,%s,%s,%s,%s,%llu,%s,%s,%s,%s,%s,%s,%s,%llu,%llu\n", elapsed_s, id.c_str(),
-                 num(s.angle_deg, "%.6f").c_str(), num(s.rate_deg_s, "%.4f").c_str(), angle_status_name(s.angle_status),
+                 num(s.angle_deg, "%.6f").c_str(), num(s.rate_deg_s, "%.4f").c_str(), angle_status_name(s.angle_status, "-"),
                  static_cast<unsigned long long>(s.has_params ? s.params_version : s.angle_params_version),
-                 fit_status_name(s.fit_status), num(s.age_s, "%.4f").c_str(), num(s.params_age_s, "%.4f").c_str(),
+                 fit_status_name(s.fit_status, "-"), num(s.age_s, "%.4f").c_str(), num(s.params_age_s, "%.4f").c_str(),
                  num(s.msg_rate_hz, "%.2f").c_str(), num(s.latency_ms, "%.4f").c_str(),
                  num(s.e2e_latency_ms, "%.4f").c_str(), num(s.max_e2e_latency_ms, "%.4f").c_str(),
                  static_cast<unsigned long long>(s.angles_total), static_cast<unsigned long long>(s.params_total));

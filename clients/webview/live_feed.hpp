@@ -26,6 +26,9 @@
 #include <utility>
 #include <vector>
 
+#include "jointflow/fusion.hpp"          // angle_status_name
+#include "jointflow/params_update.hpp"   // fit_status_name
+
 namespace jointflow::webview {
 
 // ---------------------------------------------------------------------------------------------
@@ -98,26 +101,6 @@ inline std::string sse_comment(std::string_view text) {
   return out;
 }
 
-// Names of the IDL status codes (idl/jointflow.idl, ANGLE_* and FIT_*).
-inline const char* angle_status_name(int s) {
-  switch (s) {
-    case 0: return "initialising";
-    case 1: return "tracking";
-    case 2: return "held";
-    case 3: return "slip_recovery";
-    case 4: return "stale";
-    default: return "unknown";
-  }
-}
-inline const char* fit_status_name(int s) {
-  switch (s) {
-    case 0: return "initialising";
-    case 1: return "fitted";
-    case 2: return "held";
-    case 3: return "slip_refit";
-    default: return "unknown";
-  }
-}
 
 // ---------------------------------------------------------------------------------------------
 // Ring buffer

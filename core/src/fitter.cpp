@@ -380,6 +380,10 @@ bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode
   return true;
 }
 
+const char* fit_status_name(int code, const char* none) {
+  return code >= 0 && code <= static_cast<int>(FitStatus::SlipRefit) ? to_string(static_cast<FitStatus>(code)) : none;
+}
+
 const char* to_string(FitStatus s) {
   switch (s) {
     case FitStatus::Initialising: return "initialising";

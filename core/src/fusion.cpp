@@ -22,6 +22,10 @@ namespace {
 constexpr double kGravity = 9.81;  // m/s^2
 }  // namespace
 
+const char* angle_status_name(int code, const char* none) {
+  return code >= 0 && code <= static_cast<int>(AngleStatus::Stale) ? to_string(static_cast<AngleStatus>(code)) : none;
+}
+
 const char* to_string(AngleStatus s) {
   switch (s) {
     case AngleStatus::Initialising: return "initialising";

@@ -61,6 +61,8 @@ enum class AngleStatus : std::uint8_t {
   Stale = 4,         // (services) the fitter has not answered for a while; last parameters in use
 };
 const char* to_string(AngleStatus s);
+// Name of a wire code of AngleStatus (JointAngle.status), or `none` when it is not one.
+const char* angle_status_name(int code, const char* none = "unknown");
 
 struct AngleOutput {
   std::uint64_t index = 0;     // sample index in the stream

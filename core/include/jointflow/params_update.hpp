@@ -15,6 +15,8 @@ enum class FitStatus : std::uint8_t {
   SlipRefit = 3,     // a sensor slip was detected; parameters refitted on post-slip data only
 };
 const char* to_string(FitStatus s);
+// Name of a wire code of FitStatus (JointParameters.status), or `none` when it is not one.
+const char* fit_status_name(int code, const char* none = "unknown");
 
 // Kind of boundary. Every boundary of the fitter's grid produces exactly one ParamsUpdate so a
 // consumer in lockstep knows, for each boundary, that nothing else is coming for it.
