@@ -4,6 +4,7 @@
 Env: JF_BIN_DIR (built executables), JF_SOURCE_DIR (repo)."""
 import os
 import re
+import signal
 import socket
 import subprocess
 import sys
@@ -208,11 +209,14 @@ def t_bad_input(run):
 
 
 def t_fast_replay_shutdown(run):
-    # Live mode, 8 sensors x 1 kHz replayed as fast as possible: the services fall behind, so the
-    # gateway's reliable writer still holds thousands of unacknowledged samples when its stream
-    # ends. Every process must still exit promptly and cleanly (this once took minutes: see
-    # DdsNode::~DdsNode). Loss is allowed here (live mode, KEEP_LAST history); lockstep is the
-    # mode without loss.
+    # Live mode, 8 sensors x 1 kHz replayed as fast as possible into a fitter and a fusion that are
+    # kept slow by pausing them (SIGSTOP 40 ms / SIGCONT 20 ms): they stay matched, fall far behind
+    # and keep asking for repairs, so the gateway's reliable writer still holds thousands of
+    # unacknowledged samples when its stream ends. It must still exit promptly and cleanly (this
+    # once took minutes: see DdsNode::~DdsNode), and the readers must stop cleanly afterwards.
+    # (The first version overloaded the CPU instead; under that load Fast DDS 2.9 once aborted the
+    # fitter on an internal assertion in PDP::check_remote_participant_liveliness, a race in the
+    # library. Readers that are merely stopped do not reproduce the hang: the repair traffic does.)
     sim_csv = run.path("sim.csv")
     r = subprocess.run([os.path.join(BIN, "jointflow-sim"), "--out", sim_csv, "--duration", "10", "--rate", "1000"],
                        capture_output=True, text=True, timeout=120)
@@ -226,14 +230,36 @@ def t_fast_replay_shutdown(run):
     fitter.wait_log("ready")
     fusion.wait_log("ready")
     gateway = run.start("gateway", "jointflow-gateway", "-c", cfg, "--wait-readers", "2", "--log-level", "info")
-    gateway.wait_log(r"published 80000 samples", 120)
-    gateway.wait_log("shutting down", 30)
-    t0 = time.time()
-    check(gateway.wait_exit(20) == 0, "gateway failed")
-    dt_gw = time.time() - t0
+    gateway.wait_log(r"replaying 10000 rows", 30)
+    import threading
+    done = threading.Event()
+
+    def throttle():
+        while not done.is_set():
+            for p in (fitter, fusion):
+                p.p.send_signal(signal.SIGSTOP)
+            done.wait(0.04)
+            for p in (fitter, fusion):
+                p.p.send_signal(signal.SIGCONT)
+            done.wait(0.02)
+
+    th = threading.Thread(target=throttle, daemon=True)
+    th.start()
+    try:
+        gateway.wait_log(r"published 80000 samples", 90)
+        gateway.wait_log("shutting down", 30)
+        t0 = time.time()
+        check(gateway.wait_exit(20) == 0, "gateway failed")
+        dt_gw = time.time() - t0
+    finally:
+        done.set()
+        th.join()
+        for p in (fitter, fusion):
+            p.p.send_signal(signal.SIGCONT)
     t1 = time.time()
     check(fitter.stop(20) == 0 and fusion.stop(20) == 0, "fitter/fusion did not stop cleanly on SIGINT")
-    print(f"gateway exited {dt_gw:.2f} s after 'shutting down'; fitter+fusion stopped in {time.time() - t1:.2f} s")
+    print(f"gateway exited {dt_gw:.2f} s after 'shutting down' with its readers throttled; "
+          f"fitter+fusion stopped in {time.time() - t1:.2f} s")
 
 
 TESTS = {
