@@ -83,6 +83,8 @@ int main(int argc, char** argv) {
   app.add_option("--bin-dir", bin, "Directory of the jointflow executables")->capture_default_str();
   app.add_option("--qos", qos, "Fast DDS XML profiles")->capture_default_str();
   app.add_option("--log-level", log_level, "Log level")->capture_default_str();
+  bool best_effort = false;
+  app.add_flag("--imu-best-effort", best_effort, "Config dds.imu_best_effort: IMU samples BEST_EFFORT");
   JF_PARSE_CLI(app, argc, argv);
   setup_logging("bench", log_level);
   install_shutdown_handlers();
@@ -105,7 +107,7 @@ int main(int argc, char** argv) {
     std::ofstream c(cfg_path);
     for (int j = 0; j < joints; ++j) c << "sensor { id: \"p" << j << "\" }\nsensor { id: \"d" << j << "\" }\n";
     for (int j = 0; j < joints; ++j) c << "joint { id: \"j" << j << "\" proximal: \"p" << j << "\" distal: \"d" << j << "\" }\n";
-    c << "dds { domain_id: " << domain << " profiles_file: \"" << qos << "\" participant_profile: \"jointflow_localhost\" }\n";
+    c << "dds { domain_id: " << domain << " profiles_file: \"" << qos << "\" participant_profile: \"jointflow_localhost\"" << (best_effort ? " imu_best_effort: true" : "") << " }\n";
     c << "mode: LIVE\ngateway { source: SOURCE_CSV rate: 1\n";
     for (int j = 0; j < joints; ++j)
       c << "  csv { path: \"" << sim_csv << "\" t_sensor: \"p" << j << "\" s_sensor: \"d" << j << "\" }\n";
@@ -177,8 +179,8 @@ int main(int argc, char** argv) {
   for (auto& [j, n] : count) total += n;
   const std::uint64_t expected = rows * static_cast<std::uint64_t>(joints);
   std::vector<double> l = lat_us, q = proc_us;
-  std::printf("services_throughput: %d joints = %d sensors x %.0f Hz (%.0f IMU samples/s), %.0f s of data\n", joints,
-              2 * joints, rate, 2 * joints * rate, duration);
+  std::printf("services_throughput: %d joints = %d sensors x %.0f Hz (%.0f IMU samples/s), %.0f s of data, IMU %s\n",
+              joints, 2 * joints, rate, 2 * joints * rate, duration, best_effort ? "BEST_EFFORT" : "RELIABLE");
   std::printf("  angles: %llu of %llu received (loss %llu = %.4f %%), %.1f s wall\n",
               static_cast<unsigned long long>(total), static_cast<unsigned long long>(expected),
               static_cast<unsigned long long>(expected - std::min(total, expected)),

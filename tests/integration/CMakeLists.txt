@@ -1,10 +1,10 @@
-# Multi-process tests: the real executables on loopback, one DDS domain per test (41-48).
+# Multi-process tests: the real executables on loopback, one DDS domain per test (41-49).
 if(NOT JOINTFLOW_BUILD_DDS)
   return()
 endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(JF_IT_TESTS lockstep_recording lockstep_simulated two_joints_shared_sensor fitter_killed
-                late_fusion udp_emulator bad_input fast_replay_shutdown)
+                late_fusion udp_emulator bad_input fast_replay_shutdown live_best_effort)
 foreach(t ${JF_IT_TESTS})
   add_test(NAME integration.${t}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/jointflow_it.py ${t})

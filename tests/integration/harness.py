@@ -108,11 +108,11 @@ class Run:
         return os.path.join(self.work, f)
 
     def config(self, mode="LOCKSTEP", sensors=("thigh", "shank"), joints=(("knee", "thigh", "shank"),),
-               gateway="", extra=""):
+               gateway="", extra="", dds_extra=""):
         text = "".join(f'sensor {{ id: "{s}" }}\n' for s in sensors)
         text += "".join(f'joint {{ id: "{j}" proximal: "{p}" distal: "{d}" }}\n' for j, p, d in joints)
         text += (f'dds {{ domain_id: {self.domain} profiles_file: "{QOS}" '
-                 f'participant_profile: "jointflow_localhost" }}\n')
+                 f'participant_profile: "jointflow_localhost" {dds_extra} }}\n')
         text += f"mode: {mode}\n"
         text += f"gateway {{ {gateway} }}\n" + extra
         path = self.path("jointflow.pbtxt")

@@ -191,6 +191,34 @@ def t_udp_emulator(run):
     print(f"{sent_readings} readings, {sent_bad} malformed dropped, {len(rows)} angles")
 
 
+def t_live_best_effort(run):
+    # dds.imu_best_effort: live mode with BEST_EFFORT IMU samples. On loopback at 100 Hz nothing
+    # should be lost, parameters must be fitted and adopted. (The end-of-stream markers are IMU
+    # samples too and could be lost in principle, so the fusion is stopped by the test.)
+    cfg = run.config("LIVE", gateway="source: SOURCE_SIM rate: 4 sim { duration_s: 30 rate_hz: 100 }",
+                     dds_extra="imu_best_effort: true")
+    fitter = run.start("fitter", "jointflow-fitter", "-c", cfg)
+    fusion = run.start("fusion", "jointflow-fusion", "-c", cfg, "--angles-out", run.path("angles.csv"))
+    fitter.wait_log("ready")
+    fusion.wait_log("ready")
+    gateway = run.start("gateway", "jointflow-gateway", "-c", cfg, "--wait-readers", "2")
+    check(gateway.wait_exit(60) == 0, "gateway failed")
+    check("jointflow/imu writer: BEST_EFFORT" in gateway.text() and "jointflow/imu reader: BEST_EFFORT" in fusion.text()
+          and "jointflow/imu reader: BEST_EFFORT" in fitter.text(), "IMU endpoints are not BEST_EFFORT")
+    fusion.wait_log(r"joint knee: end of stream, \d+ angles published", 20)
+    check(fusion.stop(20) == 0 and fitter.stop(20) == 0, "fitter/fusion did not stop cleanly")
+    rows = read_angles(run.path("angles.csv"))[1:]
+    check(len(rows) == 3000, f"expected 3000 angles (none lost on loopback), got {len(rows)}")
+    versions = {r[4] for r in rows}
+    check(len(versions) > 1 and any(r[5] == "tracking" for r in rows), f"parameters never adopted ({versions})")
+    # Lockstep refuses it: it needs every sample.
+    bad = run.config("LOCKSTEP", dds_extra="imu_best_effort: true")
+    r = subprocess.run([os.path.join(BIN, "jointflow-fitter"), "-c", bad], capture_output=True, text=True, timeout=20)
+    check(r.returncode == 2 and "dds.imu_best_effort: mode LOCKSTEP needs every IMU sample" in r.stderr,
+          f"lockstep + best effort accepted or unclear: {r.stderr!r}")
+    print(f"{len(rows)} angles, versions {sorted(versions, key=int)[-1]}")
+
+
 def t_bad_input(run):
     exe = os.path.join(BIN, "jointflow-fitter")
     r = subprocess.run([exe, "--help"], capture_output=True, text=True, timeout=20)
@@ -277,6 +305,7 @@ TESTS = {
     "udp_emulator": (t_udp_emulator, 46),
     "bad_input": (t_bad_input, 47),
     "fast_replay_shutdown": (t_fast_replay_shutdown, 48),
+    "live_best_effort": (t_live_best_effort, 49),
 }
 
 if __name__ == "__main__":

@@ -199,6 +199,11 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
     const auto* t = tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("dds"), -1);
     return Status::invalid(loc.at(t, c.dds(), "domain_id") + ": dds.domain_id: must be 0..232");
   }
+  if (c.dds().imu_best_effort() && c.mode() == config::Config::LOCKSTEP) {
+    const auto* t = tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("dds"), -1);
+    return Status::invalid(loc.at(t, c.dds(), "imu_best_effort") +
+                           ": dds.imu_best_effort: mode LOCKSTEP needs every IMU sample (RELIABLE)");
+  }
   out.profiles_file = out.resolve(c.dds().profiles_file());
   if (!out.profiles_file.empty() && !std::filesystem::exists(out.profiles_file)) {
     const auto* t = tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("dds"), -1);

@@ -85,6 +85,7 @@ Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int do
     n->xml_ = true;
   }
   n->domain_ = domain_override >= 0 ? domain_override : cfg.pb.dds().domain_id();
+  n->imu_best_effort_ = cfg.pb.dds().imu_best_effort();
   dds::DomainParticipantQos pq = factory->get_default_participant_qos();
   const auto& prof = cfg.pb.dds().participant_profile();
   if (!prof.empty()) {
@@ -152,6 +153,10 @@ dds::DataWriter* DdsNode::writer(TopicId t) {
     q.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
     q.reliability().max_blocking_time = {1, 0};
   }
+  if (t == TopicId::Imu && imu_best_effort_) {
+    q.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
+    spdlog::info("jointflow/imu writer: BEST_EFFORT (dds.imu_best_effort)");
+  }
   auto* w = pub_->create_datawriter(topic(t), q);
   if (!w) spdlog::error("cannot create writer on {}", info(t).name);
   else writers_.push_back(w);
@@ -164,6 +169,10 @@ dds::DataReader* DdsNode::reader(TopicId t) {
     if (xml_) spdlog::warn("no XML profile '{}': using built-in QoS", info(t).rprof);
     q.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;  // reader default is BEST_EFFORT
     builtin_history(t, q.history(), q.durability(), q.resource_limits());
+  }
+  if (t == TopicId::Imu && imu_best_effort_) {
+    q.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
+    spdlog::info("jointflow/imu reader: BEST_EFFORT (dds.imu_best_effort)");
   }
   auto* r = sub_->create_datareader(topic(t), q);
   if (!r) spdlog::error("cannot create reader on {}", info(t).name);

@@ -42,6 +42,7 @@ class DdsNode {
   DdsNode() = default;
   dds::Topic* topic(TopicId t);
   bool xml_ = false;
+  bool imu_best_effort_ = false;  // config dds.imu_best_effort (live mode)
   int domain_ = 0;
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* pub_ = nullptr;
