@@ -117,8 +117,14 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
   double z_acc = s_.acc_angle, z_gyro = s_.gyro_angle;
   bool have_meas = true;
   if (s_.smooth_len > 1) {
-    smooth_push(d, at, as, s_.gyro_angle);
+    smooth_push(d, at, as, s_.gyro_angle, step_dt);
     have_meas = smoothed_measurement(&z_acc, &z_gyro, &in_plane);
+    // The filter starts at the first single-sample angle (above); restart it at the first
+    // smoothed one, which is what it tracks from then on.
+    if (have_meas && !s_.smooth_started) {
+      s_.ckf.set_estimate(z_acc - z_gyro);
+      s_.smooth_started = true;
+    }
   }
   // Q per step scaled by (dt / ckf_dt_ref_s)^2: the filter's time constant (~dt sqrt(R/Q)) is then
   // the same in seconds at any sample rate; the paper's Q is for 10 ms steps.
@@ -255,10 +261,11 @@ void AngleFusion::reanchor_after_slip(std::int64_t slip_sample, std::uint64_t fi
 
 // Appends one sample to the smoothing span: its orientation since the span's reset (gyro
 // integration, midpoint rate) and its joint-centre accelerations turned into the reset frames.
-void AngleFusion::smooth_push(const DerivedSample& d, const Vec3& at, const Vec3& as, double gyro_angle) {
+// dt: s, since the previous sample (unused for the first sample after a reset).
+void AngleFusion::smooth_push(const DerivedSample& d, const Vec3& at, const Vec3& as, double gyro_angle,
+                              double dt) {
   const std::size_t len = s_.smooth_len;
   if (s_.smooth_count > 0) {
-    const double dt = d.s.t - s_.prev_smooth_t;
     s_.qt = (s_.qt * rotation_increment(0.5 * (d.s.gyr_t + s_.prev_gyr_t) * dt)).normalized();
     s_.qs = (s_.qs * rotation_increment(0.5 * (d.s.gyr_s + s_.prev_gyr_s) * dt)).normalized();
   } else {
@@ -269,7 +276,6 @@ void AngleFusion::smooth_push(const DerivedSample& d, const Vec3& at, const Vec3
   }
   s_.prev_gyr_t = d.s.gyr_t;
   s_.prev_gyr_s = d.s.gyr_s;
-  s_.prev_smooth_t = d.s.t;
   FusionState::SmoothEntry& slot = s_.smooth_ring[s_.smooth_count % len];
   if (s_.smooth_count >= len) {
     s_.sum_at -= slot.at;
@@ -288,7 +294,7 @@ void AngleFusion::smooth_push(const DerivedSample& d, const Vec3& at, const Vec3
 
 // The accelerometer angle of the mean span vectors and the gyro angle, both at the span's centre
 // sample; false until the span is full.
-bool AngleFusion::smoothed_measurement(double* z_acc, double* z_gyro, double* in_plane) {
+bool AngleFusion::smoothed_measurement(double* z_acc, double* z_gyro, double* in_plane) const {
   const std::size_t len = s_.smooth_len;
   if (s_.smooth_count < len) return false;
   const auto& centre = s_.smooth_ring[(s_.smooth_count - 1 - len / 2) % len];
@@ -298,12 +304,6 @@ bool AngleFusion::smoothed_measurement(double* z_acc, double* z_gyro, double* in
   *in_plane = std::min(mt.norm(), ms.norm());
   *z_gyro = centre.gyro_angle;
   *z_acc = unwrap_near(signed_plane_angle(mt, ms) + s_.acc_offset, *z_gyro + s_.ckf.estimate());
-  // The filter starts at the first single-sample angle (process()); restart it at the first
-  // smoothed one, which is what it tracks from then on.
-  if (!s_.smooth_started) {
-    s_.ckf.set_estimate(*z_acc - *z_gyro);
-    s_.smooth_started = true;
-  }
   return true;
 }
 
@@ -321,11 +321,12 @@ void AngleFusion::smooth_prefill() {
   for (std::uint64_t k = first; k <= s_.last_index; ++k) {
     const DerivedSample& d = s_.history.at(k);
     const double rate = relative_rate(d.s, s_.current);
-    if (k > first) g += 0.5 * (rate + prev_rate) * (d.s.t - prev_t);
+    const double dt = k > first ? d.s.t - prev_t : 0.0;
+    if (k > first) g += 0.5 * (rate + prev_rate) * dt;
     prev_rate = rate;
     prev_t = d.s.t;
     smooth_push(d, joint_centre_acceleration(d.s.acc_t, d.s.gyr_t, d.dgyr_t, s_.current.o_t),
-                joint_centre_acceleration(d.s.acc_s, d.s.gyr_s, d.dgyr_s, s_.current.o_s), g);
+                joint_centre_acceleration(d.s.acc_s, d.s.gyr_s, d.dgyr_s, s_.current.o_s), g, dt);
   }
   if (s_.smooth_count == 0) return;
   // Continue the gyro angle from the prefilled samples.

@@ -8,6 +8,7 @@ import signal
 import socket
 import subprocess
 import sys
+import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -265,7 +266,6 @@ def t_fast_replay_shutdown(run):
     fusion.wait_log("ready")
     gateway = run.start("gateway", "jointflow-gateway", "-c", cfg, "--wait-readers", "2", "--log-level", "info")
     gateway.wait_log(r"replaying 10000 rows", 30)
-    import threading
     done = threading.Event()
 
     def throttle():

@@ -96,8 +96,8 @@ class AngleFusion {
   void reanchor_after_slip(std::int64_t slip_sample, std::uint64_t fit_first);
   void try_settle_zero(double t_now);
   std::size_t smoothing_length() const;
-  void smooth_push(const DerivedSample& d, const Vec3& at, const Vec3& as, double gyro_angle);
-  bool smoothed_measurement(double* z_acc, double* z_gyro, double* in_plane);
+  void smooth_push(const DerivedSample& d, const Vec3& at, const Vec3& as, double gyro_angle, double dt);
+  bool smoothed_measurement(double* z_acc, double* z_gyro, double* in_plane) const;
   void smooth_prefill();
   void smooth_recompute();
 

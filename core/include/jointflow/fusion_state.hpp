@@ -66,7 +66,6 @@ struct FusionState {
   Vec3 sum_at = Vec3::Zero(), sum_as = Vec3::Zero();  // sums over the ring
   Eigen::Quaterniond qt = Eigen::Quaterniond::Identity(), qs = Eigen::Quaterniond::Identity();
   Vec3 prev_gyr_t = Vec3::Zero(), prev_gyr_s = Vec3::Zero();  // rad/s, previous sample's gyros
-  double prev_smooth_t = 0.0;       // s, time of the previous sample in the ring
   bool smooth_started = false;      // the first smoothed measurement has (re)started the filter
 
   // --- Zero reference ---
