@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <map>
 #include <regex>
+#include <set>
 #include <thread>
 
 #include "dds_proto.hpp"
@@ -89,6 +90,31 @@ Result<std::vector<Sample>> load(const Options& o) {
   return out;
 }
 
+// The DDS key of a recorded sample (sensor or joint id); "" if it does not decode (publish reports it).
+std::string key_of(const Sample& s) {
+  const int n = int(s.payload.size());
+  switch (s.topic) {
+    case svc::TopicId::Imu: {
+      recording::ImuSample p;
+      return p.ParseFromArray(s.payload.data(), n) ? p.sensor_id() : std::string();
+    }
+    case svc::TopicId::Params:
+    case svc::TopicId::Boundary: {
+      recording::JointParameters p;
+      return p.ParseFromArray(s.payload.data(), n) ? p.joint_id() : std::string();
+    }
+    case svc::TopicId::Angle: {
+      recording::JointAngle p;
+      return p.ParseFromArray(s.payload.data(), n) ? p.joint_id() : std::string();
+    }
+    case svc::TopicId::Progress: {
+      recording::Progress p;
+      return p.ParseFromArray(s.payload.data(), n) ? p.consumer() + "/" + p.joint_id() : std::string();
+    }
+  }
+  return {};
+}
+
 // Lockstep flow control, as in the gateway: the slowest (consumer, joint) bounds what may go out.
 class Gate {
  public:
@@ -132,47 +158,51 @@ class Publisher {
     for (auto id : kAll) writers_[int(id)] = nullptr;
     (void)node;
   }
-  bool open(svc::DdsNode& node, svc::TopicId id) {
-    if (!writers_[int(id)]) writers_[int(id)] = node.writer(id);
+  // Flow-controlled (never overwrites what a reader has not acknowledged), see DdsNode::writer.
+  bool open(svc::DdsNode& node, svc::TopicId id, int window_per_instance) {
+    if (!writers_[int(id)]) writers_[int(id)] = node.writer(id, window_per_instance);
     return writers_[int(id)] != nullptr;
   }
   svc::dds::DataWriter* writer(svc::TopicId id) { return writers_[int(id)]; }
-  // Returns the ImuSample seq for lockstep gating (or -1), false on a decode/write failure.
-  bool publish(const Sample& s, std::int64_t& imu_seq) {
+  enum class Sent { Ok, BadPayload, NotWritten };
+  // Decodes and writes one sample; imu_seq = its ImuSample seq for lockstep gating (or -1).
+  // NotWritten: the writer's history is full of unacknowledged samples (it blocked 1 s) or DDS failed.
+  Sent publish(const Sample& s, std::int64_t& imu_seq) {
     imu_seq = -1;
     svc::dds::DataWriter* w = writers_[int(s.topic)];
     const int n = int(s.payload.size());
+    const auto sent = [](bool ok) { return ok ? Sent::Ok : Sent::NotWritten; };
     switch (s.topic) {
       case svc::TopicId::Imu: {
         recording::ImuSample p;
-        if (!p.ParseFromArray(s.payload.data(), n)) return false;
+        if (!p.ParseFromArray(s.payload.data(), n)) return Sent::BadPayload;
         record::from_proto(p, imu_);
         if (restamp_) imu_.publish_ns(svc::monotonic_ns());
         imu_seq = std::int64_t(imu_.seq());
-        return w->write(&imu_);
+        return sent(w->write(&imu_));
       }
       case svc::TopicId::Params:
       case svc::TopicId::Boundary: {
         recording::JointParameters p;
-        if (!p.ParseFromArray(s.payload.data(), n)) return false;
+        if (!p.ParseFromArray(s.payload.data(), n)) return Sent::BadPayload;
         record::from_proto(p, params_);
-        return w->write(&params_);
+        return sent(w->write(&params_));
       }
       case svc::TopicId::Angle: {
         recording::JointAngle p;
-        if (!p.ParseFromArray(s.payload.data(), n)) return false;
+        if (!p.ParseFromArray(s.payload.data(), n)) return Sent::BadPayload;
         record::from_proto(p, angle_);
         if (restamp_) angle_.publish_ns(svc::monotonic_ns());
-        return w->write(&angle_);
+        return sent(w->write(&angle_));
       }
       case svc::TopicId::Progress: {
         recording::Progress p;
-        if (!p.ParseFromArray(s.payload.data(), n)) return false;
+        if (!p.ParseFromArray(s.payload.data(), n)) return Sent::BadPayload;
         record::from_proto(p, progress_);
-        return w->write(&progress_);
+        return sent(w->write(&progress_));
       }
     }
-    return false;
+    return Sent::BadPayload;
   }
 
  private:
@@ -219,9 +249,15 @@ int replay(const Options& o) {
   }
   Publisher pub(**node, o.restamp);
   std::map<svc::TopicId, std::uint64_t> counts;
-  for (const auto& s : *samples) ++counts[s.topic];
+  std::set<std::pair<svc::TopicId, std::string>> keys;
+  for (const auto& s : *samples) {
+    ++counts[s.topic];
+    keys.emplace(s.topic, key_of(s));
+  }
+  const int window = svc::replay_window_per_instance(int(keys.size()));
+  spdlog::debug("{} keys: at most {} unacknowledged samples per key", keys.size(), window);
   for (const auto& [id, n] : counts) {
-    if (!pub.open(**node, id)) return 1;
+    if (!pub.open(**node, id, window)) return 1;
     if (o.wait_readers > 0 &&
         !svc::wait_for_readers(pub.writer(id), o.wait_readers, int(o.wait_timeout_s * 1000))) {
       spdlog::error("{}: fewer than {} reader(s) within {} s", svc::topic_name(id), o.wait_readers, o.wait_timeout_s);
@@ -246,8 +282,9 @@ int replay(const Options& o) {
     }
   }
   const double rate = o.fast ? 0.0 : o.rate;
-  const std::uint64_t window = cfg->max_in_flight();
+  const std::uint64_t in_flight = cfg->max_in_flight();
   std::uint64_t published = 0, failed = 0;
+  double paused_s = 0;
   int pass = 0;
   do {
     const auto start = std::chrono::steady_clock::now();
@@ -261,17 +298,49 @@ int replay(const Options& o) {
         recording::ImuSample peek;
         peek.ParseFromArray(s.payload.data(), int(s.payload.size()));
         gate->poll();
-        while (!(peek.flags() & 4u) && peek.seq() >= gate->min_processed() + window && !svc::shutdown_requested())
+        while (!(peek.flags() & 4u) && peek.seq() >= gate->min_processed() + in_flight && !svc::shutdown_requested())
           gate->wait(20);
       }
       std::int64_t seq = -1;
-      if (pub.publish(s, seq)) ++published;
+      auto r = pub.publish(s, seq);
+      if (r == Publisher::Sent::NotWritten) {
+        // A reader is behind by a whole history: wait for it rather than make it lose samples.
+        // A reader that has died is unmatched after its lease, and the write then goes through.
+        const auto t_stall = std::chrono::steady_clock::now();
+        bool warned = false;
+        while (r == Publisher::Sent::NotWritten && !svc::shutdown_requested() &&
+               svc::matched_readers(pub.writer(s.topic)) > 0) {
+          if (!warned && std::chrono::steady_clock::now() - t_stall > std::chrono::seconds(1)) {
+            spdlog::warn("{}: a reader has not acknowledged a full history; replay paused until it catches up",
+                         svc::topic_name(s.topic));
+            warned = true;
+          }
+          r = pub.publish(s, seq);  // blocks up to 1 s
+        }
+        const double paused = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_stall).count();
+        paused_s += paused;
+        if (warned) spdlog::info("{}: resumed after {:.1f} s", svc::topic_name(s.topic), paused);
+      }
+      if (r == Publisher::Sent::Ok) ++published;
       else ++failed;
     }
     ++pass;
-    spdlog::info("pass {}: {} published, {} failed", pass, published, failed);
+    spdlog::info("pass {}: {} published, {} failed in {:.1f} s, {:.1f} s paused for slow readers", pass, published,
+                 failed, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), paused_s);
   } while (o.loop && !svc::shutdown_requested());
-  for (const auto& [id, n] : counts) pub.writer(id)->wait_for_acknowledgments({5, 0});
+  // Done only when every matched reader has everything (or has gone, or on SIGINT).
+  for (const auto& [id, n] : counts) {
+    auto* w = pub.writer(id);
+    const auto t_wait = std::chrono::steady_clock::now();
+    bool warned = false;
+    while (w->wait_for_acknowledgments({1, 0}) != ReturnCode_t::RETCODE_OK && !svc::shutdown_requested() &&
+           svc::matched_readers(w) > 0) {
+      if (!warned && std::chrono::steady_clock::now() - t_wait > std::chrono::seconds(5)) {
+        spdlog::warn("{}: waiting for a reader to acknowledge the last samples", svc::topic_name(id));
+        warned = true;
+      }
+    }
+  }
   return failed ? 1 : 0;
 }
 

@@ -124,8 +124,9 @@ int main(int argc, char** argv) {
           boundary->write(&m);
         }
         progress.publish(in.spec.id, f.started ? f.last_seq + 1 : 0, true);
-        spdlog::info("joint {}: end of stream after {} samples, {} boundaries published ({} unpaired), last version {}",
-                     in.spec.id, f.fitter.samples_pushed(), f.updates, in.pairer.dropped(), f.last_version);
+        spdlog::info("joint {}: end of stream after {} samples, {} boundaries published ({} unpaired, {} missing), "
+                     "last version {}", in.spec.id, f.fitter.samples_pushed(), f.updates, in.pairer.dropped(),
+                     input.missing(in), f.last_version);
       }
       all_done = all_done && f.finished;
     }

@@ -234,8 +234,9 @@ class FusionService {
       j.boundaries.pop_front();
     }
     progress_->publish(id, j.started ? j.last_seq + 1 : 0, true);
-    spdlog::info("joint {}: end of stream, {} angles published ({} unpaired, {} invalid)", id, j.outputs,
-                 input_.joints()[k].pairer.dropped(), input_.joints()[k].invalid);
+    spdlog::info("joint {}: end of stream, {} angles published ({} unpaired, {} invalid, {} missing)", id,
+                 j.outputs, input_.joints()[k].pairer.dropped(), input_.joints()[k].invalid,
+                 input_.missing(input_.joints()[k]));
   }
 
   // ---- live ----

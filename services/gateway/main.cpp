@@ -2,6 +2,7 @@
 // simulator (both replayed as fast as possible, in real time or at x rate) and live UDP/Protobuf
 // from IMU boards. In lockstep mode it never runs more than lockstep.max_in_flight samples ahead
 // of the slowest consumer (fitter and fusion report on jointflow/progress).
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
@@ -21,6 +22,9 @@ using namespace jointflow;
 using namespace jointflow::svc;
 
 namespace {
+
+// After --wait-readers, how long a BEST_EFFORT IMU writer waits for the readers to match it too.
+constexpr int kBestEffortMatchSettleMs = 300;
 
 // Lockstep flow control: the slowest (consumer, joint) bounds what may be published.
 class ConsumerGate {
@@ -114,9 +118,17 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
                svc::dds::DataWriter* w, int wait_readers) {
   Publisher pub(w);
   // Live replays do not wait for anyone, unless asked: samples before matching are lost (VOLATILE).
-  if (wait_readers > 0 && !cfg.lockstep() && !wait_for_readers(w, wait_readers, static_cast<int>(cfg.consumers_wait_ms()))) {
-    spdlog::error("only {} of {} readers matched within {} ms", matched_readers(w), wait_readers, cfg.consumers_wait_ms());
-    return 4;
+  if (wait_readers > 0 && !cfg.lockstep()) {
+    if (!wait_for_readers(w, wait_readers, static_cast<int>(cfg.consumers_wait_ms()))) {
+      spdlog::error("only {} of {} readers matched within {} ms", matched_readers(w), wait_readers, cfg.consumers_wait_ms());
+      return 4;
+    }
+    // Matching is not symmetric: the writer may see a reader before that reader has matched the
+    // writer, and a BEST_EFFORT reader drops what comes before (measured: the first sample was lost
+    // in 1 of 7 runs on a loaded machine). A RELIABLE writer repairs that; a best-effort one cannot
+    // know, so it waits a little longer.
+    if (w->get_qos().reliability().kind == svc::dds::BEST_EFFORT_RELIABILITY_QOS)
+      std::this_thread::sleep_for(std::chrono::milliseconds(kBestEffortMatchSettleMs));
   }
   std::unique_ptr<ConsumerGate> gate;
   const bool lockstep = cfg.lockstep();

@@ -193,9 +193,11 @@ def t_udp_emulator(run):
 
 
 def t_live_best_effort(run):
-    # dds.imu_best_effort: live mode with BEST_EFFORT IMU samples. On loopback at 100 Hz nothing
-    # should be lost, parameters must be fitted and adopted. (The end-of-stream markers are IMU
-    # samples too and could be lost in principle, so the fusion is stopped by the test.)
+    # dds.imu_best_effort: live mode with BEST_EFFORT IMU samples. Best effort may lose samples on a
+    # loaded machine; what must hold is that every loss is counted, that the first sample (the gateway waits for the readers to match it) and the
+    # end-of-stream marker (the writer keeps its samples alive at exit) arrive, and that
+    # parameters are fitted and adopted. Before those two fixes, 2 of 5 runs beside 4 busy loops
+    # lost the end-of-stream marker and 1 of 7 the first sample.
     cfg = run.config("LIVE", gateway="source: SOURCE_SIM rate: 4 sim { duration_s: 30 rate_hz: 100 }",
                      dds_extra="imu_best_effort: true")
     fitter = run.start("fitter", "jointflow-fitter", "-c", cfg)
@@ -206,10 +208,17 @@ def t_live_best_effort(run):
     check(gateway.wait_exit(60) == 0, "gateway failed")
     check("jointflow/imu writer: BEST_EFFORT" in gateway.text() and "jointflow/imu reader: BEST_EFFORT" in fusion.text()
           and "jointflow/imu reader: BEST_EFFORT" in fitter.text(), "IMU endpoints are not BEST_EFFORT")
-    fusion.wait_log(r"joint knee: end of stream, \d+ angles published", 20)
+    m = fusion.wait_log(r"joint knee: end of stream, (\d+) angles published \((\d+) unpaired, \d+ invalid, (\d+) missing",
+                        20)
+    angles, unpaired, missing = int(m.group(1)), int(m.group(2)), int(m.group(3))
     check(fusion.stop(20) == 0 and fitter.stop(20) == 0, "fitter/fusion did not stop cleanly")
     rows = read_angles(run.path("angles.csv"))[1:]
-    check(len(rows) == 3000, f"expected 3000 angles (none lost on loopback), got {len(rows)}")
+    check(len(rows) == angles, f"fusion says {angles} angles, its CSV has {len(rows)}")
+    check(float(rows[0][0]) == 0.0, f"the first sample was lost (first angle at t={rows[0][0]})")
+    # Each of the 6000 samples is in an angle (two per angle), unpaired (its partner was lost) or missing.
+    check(2 * angles + unpaired + missing == 6000,
+          f"losses not accounted for: {angles} angles, {unpaired} unpaired, {missing} missing of 2 x 3000 samples")
+    check(missing <= 30, f"{missing} of 6000 IMU samples lost on loopback at 2 x 400 Hz (more than 0.5 %)")
     versions = {r[4] for r in rows}
     check(len(versions) > 1 and any(r[5] == "tracking" for r in rows), f"parameters never adopted ({versions})")
     # Lockstep refuses it: it needs every sample.
@@ -217,7 +226,8 @@ def t_live_best_effort(run):
     r = subprocess.run([os.path.join(BIN, "jointflow-fitter"), "-c", bad], capture_output=True, text=True, timeout=20)
     check(r.returncode == 2 and "dds.imu_best_effort: mode LOCKSTEP needs every IMU sample" in r.stderr,
           f"lockstep + best effort accepted or unclear: {r.stderr!r}")
-    print(f"{len(rows)} angles, versions {sorted(versions, key=int)[-1]}")
+    print(f"{len(rows)} angles, {missing} IMU samples missing, {unpaired} unpaired, "
+          f"versions {sorted(versions, key=int)[-1]}")
 
 
 def t_bad_input(run):

@@ -40,8 +40,20 @@ sleep 1
 stop a.mcap
 "$bin/mcap_payload_diff" src.mcap a.mcap jointflow/imu
 
+# B also stops its recorder for 3 s mid-stream (SIGSTOP): 6,000 samples per sensor go out meanwhile,
+# three times the writer's history. The replay must wait for the recorder instead of overwriting
+# what it has not acknowledged (before it did, a recorder that stalled lost samples; CI saw 2,918).
 record b.mcap
-"$bin/jointflow-replay" --config cfg.pbtxt --topic jointflow/imu --wait-readers 1 --rate 2 a.mcap 2> replay_b.log
+"$bin/jointflow-replay" --config cfg.pbtxt --topic jointflow/imu --wait-readers 1 --rate 2 a.mcap 2> replay_b.log &
+rp=$!
+pids+=($rp)
+for _ in $(seq 1 200); do grep -q "samples to replay" replay_b.log && break; sleep 0.05; done
+sleep 0.3
+kill -STOP "$(cat b.mcap.pid)"
+sleep 3
+kill -CONT "$(cat b.mcap.pid)"
+wait "$rp"
+grep -q "paused for slow readers" replay_b.log
 sleep 1
 stop b.mcap
 "$bin/mcap_payload_diff" a.mcap b.mcap jointflow/imu

@@ -27,6 +27,7 @@
 #include "jointflow/recording/recording_writer.hpp"
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/dds.hpp"
+#include "jointflow/svc/sequence_gaps.hpp"
 
 namespace jointflow::record {
 
@@ -140,7 +141,7 @@ class TopicRecorder : public dds::DataReaderListener {
   }
 
   std::uint64_t received() const { return received_; }
-  std::uint64_t missing() const { return missing_; }
+  std::uint64_t missing() const { return gaps_.total_missing(); }
   std::uint64_t lost() const { return lost_; }
 
  private:
@@ -179,18 +180,14 @@ class TopicRecorder : public dds::DataReaderListener {
   void account(const recording::Progress&) {}
 
   void check(const std::string& key, std::uint64_t seq) {
-    auto it = next_.find(key);
-    if (it != next_.end()) {
-      if (seq > it->second) {
-        missing_ += seq - it->second;
-        spdlog::warn("{} {}: sequence gap, expected {} got {} ({} missing)", svc::topic_name(id_), key,
-                     it->second, seq, seq - it->second);
-        event(recording::RecorderEvent::SEQUENCE_GAP, key, it->second, seq, seq - it->second);
-      } else if (seq < it->second) {
-        event(recording::RecorderEvent::SEQUENCE_REPEAT, key, it->second, seq, 0);
-      }
+    const auto o = gaps_.observe(key, seq);
+    if (o.kind == svc::SequenceGaps::Kind::Gap) {
+      spdlog::warn("{} {}: sequence gap, expected {} got {} ({} missing)", svc::topic_name(id_), key, o.expected,
+                   o.got, o.missing);
+      event(recording::RecorderEvent::SEQUENCE_GAP, key, o.expected, o.got, o.missing);
+    } else if (o.kind == svc::SequenceGaps::Kind::Repeat) {
+      event(recording::RecorderEvent::SEQUENCE_REPEAT, key, o.expected, o.got, 0);
     }
-    next_[key] = seq + 1;
   }
 
   void event(recording::RecorderEvent::Kind kind, const std::string& key, std::uint64_t expected,
@@ -212,8 +209,8 @@ class TopicRecorder : public dds::DataReaderListener {
   std::uint16_t channel_;
   Queue& q_;
   std::mutex take_m_;
-  std::map<std::string, std::uint64_t> next_;  // key -> next expected sequence number
-  std::uint64_t received_ = 0, missing_ = 0, lost_ = 0;
+  svc::SequenceGaps gaps_;  // per key (sensor, joint, joint#session)
+  std::uint64_t received_ = 0, lost_ = 0;
 };
 
 std::vector<svc::TopicId> select_topics(const RecordOptions& opt, std::string& error) {

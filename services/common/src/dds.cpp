@@ -1,5 +1,6 @@
 #include "jointflow/svc/dds.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
@@ -19,7 +20,9 @@
 namespace jointflow::svc {
 namespace {
 
-constexpr int kMaxInstances = 256;  // joints / sensors per topic; Fast DDS defaults to 10
+constexpr int kMaxInstances = 256;
+// How long a BEST_EFFORT writer's samples stay alive at exit for readers still to read them.
+constexpr std::chrono::milliseconds kBestEffortGrace{500};  // joints / sensors per topic; Fast DDS defaults to 10
 
 struct TopicInfo {
   const char* name;
@@ -121,6 +124,14 @@ DdsNode::~DdsNode() {
     // Waiting first matters: that slow deletion used to give late readers time to repair their
     // last samples, and a process that exits right after its last write (fusion --exit-at-end)
     // must still deliver them.
+    // A BEST_EFFORT writer gets no acknowledgement, and on shared memory a sample a reader has
+    // been told about but not yet read is lost once the writer releases it (clear_history, or the
+    // deletion itself): measured, the gateway's last samples and its end-of-stream marker were
+    // lost in 2 of 5 runs on a loaded machine. So the writer's samples stay alive for a grace
+    // period first.
+    bool best_effort = false;
+    for (auto* w : writers_) best_effort = best_effort || w->get_qos().reliability().kind == dds::BEST_EFFORT_RELIABILITY_QOS;
+    if (best_effort) std::this_thread::sleep_for(kBestEffortGrace);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
     for (auto* w : writers_) {
       const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - std::chrono::steady_clock::now());
@@ -143,7 +154,7 @@ dds::Topic* DdsNode::topic(TopicId t) {
   return slot;
 }
 
-dds::DataWriter* DdsNode::writer(TopicId t) {
+dds::DataWriter* DdsNode::writer(TopicId t, int flow_window_per_instance) {
   dds::DataWriterQos q = pub_->get_default_datawriter_qos();
   if (!xml_ || pub_->get_datawriter_qos_from_profile(info(t).wprof, q) != ReturnCode_t::RETCODE_OK) {
     if (xml_) spdlog::warn("no XML profile '{}': using built-in QoS", info(t).wprof);
@@ -156,6 +167,15 @@ dds::DataWriter* DdsNode::writer(TopicId t) {
   if (t == TopicId::Imu && imu_best_effort_) {
     q.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
     spdlog::info("jointflow/imu writer: BEST_EFFORT (dds.imu_best_effort)");
+  }
+  if (flow_window_per_instance > 0 && q.reliability().kind == dds::RELIABLE_RELIABILITY_QOS &&
+      q.history().kind == dds::KEEP_LAST_HISTORY_QOS && q.history().depth > 1) {
+    q.resource_limits().max_samples_per_instance = std::min(q.history().depth, flow_window_per_instance);
+    q.history().kind = dds::KEEP_ALL_HISTORY_QOS;
+    // write() blocks this long at most, then fails; the caller retries while readers are matched.
+    q.reliability().max_blocking_time = {1, 0};
+    spdlog::debug("{} writer: KEEP_ALL, at most {} unacknowledged per instance", info(t).name,
+                  q.resource_limits().max_samples_per_instance);
   }
   auto* w = pub_->create_datawriter(topic(t), q);
   if (!w) spdlog::error("cannot create writer on {}", info(t).name);
@@ -177,6 +197,11 @@ dds::DataReader* DdsNode::reader(TopicId t) {
   auto* r = sub_->create_datareader(topic(t), q);
   if (!r) spdlog::error("cannot create reader on {}", info(t).name);
   return r;
+}
+
+int replay_window_per_instance(int instances) {
+  constexpr int kInFlight = 384;  // below the 512-message SHM port, with room for other traffic
+  return std::clamp(kInFlight / std::max(instances, 1), 8, 128);
 }
 
 int matched_readers(dds::DataWriter* w) {

@@ -20,6 +20,13 @@ int ImuInput::take(dds::DataReader* r) {
     ++n;
     const bool eos = m.flags() & msg::IMU_END_OF_STREAM;
     const bool valid = (m.flags() & msg::IMU_GYRO_VALID) && (m.flags() & msg::IMU_ACCEL_VALID);
+    // The end-of-stream marker carries the count of samples (replays) or 0 (UDP): not a sample.
+    if (!eos) {
+      const auto o = gaps_.observe(m.sensor_id(), m.seq());
+      if (o.kind == SequenceGaps::Kind::Gap && gaps_.missing(m.sensor_id()) == o.missing)
+        spdlog::warn("sensor {}: {} IMU sample(s) never received (seq {} to {}); further gaps are counted "
+                     "in the end-of-stream summary", m.sensor_id(), o.missing, o.expected, o.got - 1);
+    }
     StampedReading rd;
     rd.seq = m.seq();
     rd.timestamp_ns = m.timestamp_ns();

@@ -9,6 +9,7 @@
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/dds.hpp"
 #include "jointflow/svc/pairing.hpp"
+#include "jointflow/svc/sequence_gaps.hpp"
 
 namespace jointflow::svc {
 
@@ -24,9 +25,14 @@ class ImuInput {
   // Takes every sample the reader holds now; returns how many.
   int take(dds::DataReader* r);
   std::vector<JointInput>& joints() { return joints_; }
+  // IMU samples never received (sequence gaps) of this joint's two sensors.
+  std::uint64_t missing(const JointInput& j) const {
+    return gaps_.missing(j.spec.proximal) + gaps_.missing(j.spec.distal);
+  }
 
  private:
   std::vector<JointInput> joints_;
+  SequenceGaps gaps_;  // per sensor id
   std::uint64_t unknown_ = 0;
 };
 
