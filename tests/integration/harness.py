@@ -5,6 +5,7 @@ no Fast DDS shared-memory segment is left behind."""
 import csv
 import glob
 import os
+import shutil
 import re
 import signal
 import subprocess
@@ -198,5 +199,9 @@ def main(tests):
         except TestFailure as e:
             print(f"FAIL {name}: {e}")
             ok = False
+    if ok:
+        shutil.rmtree(run.work, ignore_errors=True)
+    else:
+        print(f"logs and outputs kept in {run.work}")
     print(f"{'PASS' if ok else 'FAIL'} {name} ({time.time() - t0:.1f} s)")
     return 0 if ok else 1
