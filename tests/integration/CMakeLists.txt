@@ -1,10 +1,12 @@
-# Multi-process tests: the real executables on loopback, one DDS domain per test (41-49).
+# Multi-process tests: the real executables on loopback, one DDS domain per test (41-50).
+# two_nodes runs them on two network namespaces joined by a veth pair; it needs root and iproute2
+# and exits 77 (skipped) without them.
 if(NOT JOINTFLOW_BUILD_DDS)
   return()
 endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(JF_IT_TESTS lockstep_recording lockstep_simulated two_joints_shared_sensor fitter_killed
-                late_fusion udp_emulator bad_input fast_replay_shutdown live_best_effort)
+                late_fusion udp_emulator bad_input fast_replay_shutdown live_best_effort two_nodes)
 foreach(t ${JF_IT_TESTS})
   add_test(NAME integration.${t}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/jointflow_it.py ${t})
@@ -13,5 +15,6 @@ foreach(t ${JF_IT_TESTS})
     TIMEOUT 180
     # Each test owns its domain; these can run in parallel but share 2 cores, keep them serial.
     RUN_SERIAL TRUE
+    SKIP_RETURN_CODE 77
     ENVIRONMENT "JF_BIN_DIR=${CMAKE_BINARY_DIR}/bin;JF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endforeach()

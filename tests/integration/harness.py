@@ -23,6 +23,10 @@ class TestFailure(Exception):
     pass
 
 
+class TestSkipped(Exception):
+    """The machine cannot run this test (for example, no permission to create network namespaces)."""
+
+
 def check(cond, msg):
     if not cond:
         raise TestFailure(msg)
@@ -42,11 +46,12 @@ def shm_segments(domain=None):
 class Proc:
     """One executable with its log file; stopped by SIGINT (clean) or SIGKILL."""
 
-    def __init__(self, work, name, args):
+    def __init__(self, work, name, args, prefix=()):
         self.name = name
         self.log_path = os.path.join(work, name + ".log")
         self.log = open(self.log_path, "w")
-        self.p = subprocess.Popen([os.path.join(BIN, args[0])] + args[1:], stdout=self.log,
+        # prefix: e.g. ("ip", "netns", "exec", NS), which execs the program (same pid: signals reach it)
+        self.p = subprocess.Popen(list(prefix) + [os.path.join(BIN, args[0])] + args[1:], stdout=self.log,
                                   stderr=subprocess.STDOUT, cwd=work)
 
     def text(self):
@@ -100,8 +105,8 @@ class Run:
         self.shm_before = shm_segments(domain)
         self.killed = False
 
-    def start(self, name, *args):
-        p = Proc(self.work, name, list(args))
+    def start(self, name, *args, prefix=()):
+        p = Proc(self.work, name, list(args), prefix)
         self.procs.append(p)
         return p
 
@@ -109,14 +114,14 @@ class Run:
         return os.path.join(self.work, f)
 
     def config(self, mode="LOCKSTEP", sensors=("thigh", "shank"), joints=(("knee", "thigh", "shank"),),
-               gateway="", extra="", dds_extra=""):
+               gateway="", extra="", dds_extra="", qos=QOS, profile="jointflow_localhost", name="jointflow.pbtxt"):
         text = "".join(f'sensor {{ id: "{s}" }}\n' for s in sensors)
         text += "".join(f'joint {{ id: "{j}" proximal: "{p}" distal: "{d}" }}\n' for j, p, d in joints)
-        text += (f'dds {{ domain_id: {self.domain} profiles_file: "{QOS}" '
-                 f'participant_profile: "jointflow_localhost" {dds_extra} }}\n')
+        text += (f'dds {{ domain_id: {self.domain} profiles_file: "{qos}" '
+                 f'participant_profile: "{profile}" {dds_extra} }}\n')
         text += f"mode: {mode}\n"
         text += f"gateway {{ {gateway} }}\n" + extra
-        path = self.path("jointflow.pbtxt")
+        path = self.path(name)
         with open(path, "w") as f:
             f.write(text)
         return path
@@ -187,6 +192,10 @@ def main(tests):
     try:
         fn(run)
         ok = True
+    except TestSkipped as e:
+        print(f"SKIP {name}: {e}")
+        shutil.rmtree(run.work, ignore_errors=True)
+        return 77
     except TestFailure as e:
         print(f"FAIL {name}: {e}")
     finally:

@@ -230,6 +230,38 @@ def t_live_best_effort(run):
           f"versions {sorted(versions, key=int)[-1]}")
 
 
+def t_two_nodes(run):
+    # The gateway on one node, fitter and fusion on another, joined only by a network link (two
+    # network namespaces and a veth pair, UDP only, unicast discovery): lockstep output must still
+    # equal jointflow-offline bit for bit, and the IMU stream must have crossed the link.
+    from netnodes import NetNodes
+    nodes = NetNodes("n")
+    try:
+        nodes.up()
+        gw = f'csv {{ path: "{REC}" t_sensor: "thigh" s_sensor: "shank" }}'
+        cfg = [run.config("LOCKSTEP", gateway=gw, qos=nodes.profiles(run.path(f"node{i}.xml"), i),
+                          profile="jointflow_node", name=f"node{i}.pbtxt") for i in (0, 1)]
+        fitter = run.start("fitter", "jointflow-fitter", "-c", cfg[1], "--exit-at-end", prefix=nodes.prefix(1))
+        fusion = run.start("fusion", "jointflow-fusion", "-c", cfg[1], "--exit-at-end",
+                           "--angles-out", run.path("angles-{joint}.csv"), prefix=nodes.prefix(1))
+        fitter.wait_log("ready")
+        fusion.wait_log("ready")
+        rx0 = nodes.rx_bytes(1)
+        gateway = run.start("gateway", "jointflow-gateway", "-c", cfg[0], prefix=nodes.prefix(0))
+        for p in (gateway, fitter, fusion):
+            check(p.wait_exit(240) == 0, f"{p.name} failed:\n{p.text()[-2000:]}")
+        rx = nodes.rx_bytes(1) - rx0
+    finally:
+        for p in run.procs:
+            p.kill()
+        nodes.down()
+    check_lockstep_joint(run, fitter, fusion, "knee", REC)
+    samples = 2 * (len(open(REC).read().splitlines()) - 1)
+    check(rx > 100 * samples, f"node B received {rx} bytes over the link for {samples} IMU samples")
+    print(f"{samples} IMU samples over the link ({rx / 1e6:.1f} MB received by node B); lockstep output "
+          f"equals jointflow-offline")
+
+
 def t_bad_input(run):
     exe = os.path.join(BIN, "jointflow-fitter")
     r = subprocess.run([exe, "--help"], capture_output=True, text=True, timeout=20)
@@ -316,6 +348,7 @@ TESTS = {
     "bad_input": (t_bad_input, 47),
     "fast_replay_shutdown": (t_fast_replay_shutdown, 48),
     "live_best_effort": (t_live_best_effort, 49),
+    "two_nodes": (t_two_nodes, 50),
 }
 
 if __name__ == "__main__":
