@@ -12,6 +12,10 @@
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
+        <!-- Unicast discovery sends to the ports of participant ids 0..N-1 of each initial peer; the
+             default N = 4 left a 5th and 6th process (fusion and gateway beside three recorders)
+             unable to find each other. 32 jointflow processes per host. -->
+        <maxInitialPeersRange>32</maxInitialPeersRange>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>jf_shm</transport_id>

@@ -1,12 +1,13 @@
-# Multi-process tests: the real executables on loopback, one DDS domain per test (41-50).
+# Multi-process tests: the real executables on loopback, one DDS domain per test (41-51).
 # two_nodes runs them on two network namespaces joined by a veth pair; it needs root and iproute2
-# and exits 77 (skipped) without them.
+# and exits 77 (skipped) without them; security needs openssl and root (it captures loopback).
 if(NOT JOINTFLOW_BUILD_DDS)
   return()
 endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(JF_IT_TESTS lockstep_recording lockstep_simulated two_joints_shared_sensor fitter_killed
-                late_fusion udp_emulator bad_input fast_replay_shutdown live_best_effort two_nodes)
+                late_fusion udp_emulator bad_input fast_replay_shutdown live_best_effort two_nodes
+                security)
 foreach(t ${JF_IT_TESTS})
   add_test(NAME integration.${t}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/jointflow_it.py ${t})

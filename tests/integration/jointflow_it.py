@@ -2,8 +2,10 @@
 """jointflow multi-process integration tests (issue 3, section 5). One test per ctest entry:
     jointflow_it.py <test>
 Env: JF_BIN_DIR (built executables), JF_SOURCE_DIR (repo)."""
+import glob
 import os
 import re
+import shutil
 import signal
 import socket
 import subprocess
@@ -12,7 +14,7 @@ import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from harness import (BIN, DATA, check, main, offline, read_angles, same_file,  # noqa: E402
+from harness import (BIN, DATA, TestSkipped, check, main, offline, read_angles, same_file,  # noqa: E402
                      versions_change_only_at_boundaries)
 
 REC = os.path.join(DATA, "openaxes_circle-100.csv")
@@ -262,6 +264,112 @@ def t_two_nodes(run):
           f"equals jointflow-offline")
 
 
+class LoopbackSniffer(threading.Thread):
+    """Captures the UDP datagrams on the loopback interface to the ports of one DDS domain
+    (7400 + 250 d ... +250; the integration profile sends data over UDP on 127.0.0.1) and looks for a
+    byte string in them: unencrypted IMU samples carry their sensor id in clear. Needs root
+    (a raw AF_PACKET socket); raises TestSkipped without it."""
+
+    def __init__(self, domain, needle):
+        super().__init__(daemon=True)
+        self.lo, self.hi = 7400 + 250 * domain, 7400 + 250 * (domain + 1)
+        self.needle, self.datagrams, self.hits = needle, 0, 0
+        self.done = threading.Event()
+        try:
+            self.sock = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.ntohs(0x0003))
+            self.sock.bind(("lo", 0))
+        except (PermissionError, OSError) as e:
+            raise TestSkipped(f"cannot capture on loopback here: {e}")
+        self.sock.settimeout(0.1)
+
+    def run(self):
+        while not self.done.is_set():
+            try:
+                frame = self.sock.recv(65535)
+            except socket.timeout:
+                continue
+            ip = frame[14:]  # loopback frames carry an Ethernet header
+            if len(ip) < 28 or ip[0] >> 4 != 4 or ip[9] != 17:
+                continue
+            udp = ip[(ip[0] & 15) * 4:]
+            dport = int.from_bytes(udp[2:4], "big")
+            if self.lo <= dport < self.hi:
+                self.datagrams += 1
+                if self.needle in udp[8:]:
+                    self.hits += 1
+
+    def stop(self):
+        self.done.set()
+        self.join()
+        self.sock.close()
+
+
+def secured_lockstep(run, tag, security, *gateway_args):
+    """Lockstep gateway -> fitter -> fusion on the bundled recording with `security` in the dds
+    block ("" = none), capturing its loopback traffic meanwhile; returns (fitter, fusion, sniffer)."""
+    gw = f'csv {{ path: "{REC}" t_sensor: "thigh" s_sensor: "shank" }}'
+    cfg = run.config("LOCKSTEP", gateway=gw, dds_extra=security, name=f"{tag}.pbtxt")
+    fitter = run.start(f"{tag}-fitter", "jointflow-fitter", "-c", cfg, "--exit-at-end")
+    fusion = run.start(f"{tag}-fusion", "jointflow-fusion", "-c", cfg, "--exit-at-end",
+                       "--angles-out", run.path("angles-{joint}.csv"))
+    fitter.wait_log("ready")
+    fusion.wait_log("ready")
+    scan = LoopbackSniffer(run.domain, b"shank")
+    scan.start()
+    gateway = run.start(f"{tag}-gateway", "jointflow-gateway", "-c", cfg, *gateway_args)
+    try:
+        for p in (gateway, fitter, fusion):
+            check(p.wait_exit(240) == 0, f"{p.name} failed:\n{p.text()[-2000:]}")
+    finally:
+        scan.stop()
+    return fitter, fusion, scan
+
+
+def t_security(run):
+    # DDS Security (PKI-DH, Access-Permissions, AES-GCM-GMAC) with a CA, certificates and signed
+    # documents made here. A secured lockstep pipeline equals jointflow-offline bit for bit; a
+    # recorder with a granted certificate records its angles; a plain recorder and one from a
+    # foreign CA get nothing; and no sensor id is in clear on the wire (loopback), where an
+    # unsecured run of the same pipeline (the control) has it.
+    from security_fixture import make_deployment
+    if shutil.which("openssl") is None:
+        raise TestSkipped("openssl is not installed")
+    sec = make_deployment(run.path("pki"), run.domain, "jointflow-ca", ["jointflow-node", "jointflow-recorder"])
+    foreign = make_deployment(run.path("foreign"), run.domain, "other-ca", ["intruder"])
+
+    _, _, scan = secured_lockstep(run, "plain", "")
+    check(scan.hits > 1000, f"control: {scan.hits} of {scan.datagrams} datagrams of an unsecured run carry the "
+                            "sensor id in clear (the capture does not see what it should)")
+    control = (scan.hits, scan.datagrams)
+
+    recorders = {}
+    for name, block in (("granted", sec["jointflow-recorder"]), ("plain", ""), ("foreign", foreign["intruder"])):
+        cfg = run.config("LIVE", dds_extra=block, name=f"rec-{name}.pbtxt")
+        recorders[name] = run.start(f"rec-{name}", "jointflow-record", "-c", cfg, "-o", run.path(f"{name}.mcap"),
+                                    "--topic", "jointflow/angle", "--topic", "jointflow/imu")
+    for r in recorders.values():
+        r.wait_log("recording")
+    # Paced at 10x real time: the recorder is not a lockstep consumer, and unpaced the fusion's
+    # angles outrun it (KEEP_LAST 2000; it then reports the samples it missed).
+    fitter, fusion, scan = secured_lockstep(run, "secure", sec["jointflow-node"], "--rate", "10")
+    check("DDS Security on" in fusion.text(), "fusion did not report DDS Security")
+    time.sleep(1.0)  # the granted recorder may still be taking the last angles
+    counts = {}
+    for name, r in recorders.items():
+        check(r.stop(20) == 0, f"recorder {name} failed:\n{r.text()[-2000:]}")
+        m = re.search(r"jointflow/angle: (\d+) received", r.text())
+        counts[name] = int(m.group(1)) if m else -1
+    n = len(open(REC).read().splitlines()) - 1
+    check(counts["granted"] == n, f"the granted recorder got {counts['granted']} of {n} angles")
+    check(counts["plain"] == 0 and counts["foreign"] == 0,
+          f"unauthenticated recorders received angles: plain {counts['plain']}, foreign CA {counts['foreign']}")
+    check(scan.datagrams > 1000 and scan.hits == 0,
+          f"security on: {scan.hits} of {scan.datagrams} datagrams carry the sensor id in clear")
+    check_lockstep_joint(run, fitter, fusion, "knee", REC)
+    print(f"secured lockstep equals offline; angles recorded: granted {counts['granted']}, plain 0, foreign CA 0; "
+          f"sensor id in clear in 0 of {scan.datagrams} datagrams (unsecured control: {control[0]} of {control[1]})")
+
+
 def t_bad_input(run):
     exe = os.path.join(BIN, "jointflow-fitter")
     r = subprocess.run([exe, "--help"], capture_output=True, text=True, timeout=20)
@@ -280,6 +388,19 @@ def t_bad_input(run):
     r = subprocess.run([os.path.join(BIN, "jointflow-fusion"), "-c", bad], capture_output=True, text=True, timeout=20)
     check(r.returncode == 2 and f"{bad}:4:1: fusion.acc_smoothing_s must be in [0, 5] s" in r.stderr,
           f"fusion config range message {r.stderr!r}")
+    # dds.security: a missing file is named with its line and field; a block without a required
+    # field names the block.
+    open(bad, "w").write('sensor { id: "a" }\nsensor { id: "b" }\njoint { id: "k" proximal: "a" distal: "b" }\n'
+                         'dds { security {\n  identity_ca: "nope/ca.pem"\n} }\n')
+    r = subprocess.run([exe, "-c", bad], capture_output=True, text=True, timeout=20)
+    check(r.returncode == 2 and f"{bad}:4:7: dds.security.identity_certificate: required when dds.security is set"
+          in r.stderr, f"security config message {r.stderr!r}")
+    open(bad, "w").write('sensor { id: "a" }\nsensor { id: "b" }\njoint { id: "k" proximal: "a" distal: "b" }\n'
+                         'dds { security {\n  identity_ca: "nope/ca.pem" identity_certificate: "c" private_key: "k"\n'
+                         '  governance: "g" permissions: "p" } }\n')
+    r = subprocess.run([exe, "-c", bad], capture_output=True, text=True, timeout=20)
+    check(r.returncode == 2 and f"{bad}:5:3: dds.security.identity_ca: no such file '{run.path('nope/ca.pem')}'"
+          in r.stderr, f"security file message {r.stderr!r}")
     open(bad, "w").write('sensor { id: "a" }\nsensor { idd: "b" }\n')
     r = subprocess.run([exe, "-c", bad], capture_output=True, text=True, timeout=20)
     check(r.returncode == 2 and f"{bad}:2:" in r.stderr and "idd" in r.stderr, f"syntax error message {r.stderr!r}")
@@ -349,6 +470,7 @@ TESTS = {
     "fast_replay_shutdown": (t_fast_replay_shutdown, 48),
     "live_best_effort": (t_live_best_effort, 49),
     "two_nodes": (t_two_nodes, 50),
+    "security": (t_security, 51),
 }
 
 if __name__ == "__main__":

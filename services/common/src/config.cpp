@@ -210,6 +210,38 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
     return Status::invalid(loc.at(t, c.dds(), "profiles_file") + ": dds.profiles_file: no such file '" +
                            out.profiles_file + "'");
   }
+  if (c.dds().has_security()) {
+    const auto* dt = tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("dds"), -1);
+    const auto* st = dt ? dt->GetTreeForNested(c.dds().GetDescriptor()->FindFieldByName("security"), -1) : nullptr;
+    const auto& sec = c.dds().security();
+    auto& o = out.security;
+    o.enabled = true;
+    struct File {
+      const char* field;
+      const std::string& value;
+      std::string& resolved;
+      bool required;
+    };
+    const File files[] = {{"identity_ca", sec.identity_ca(), o.identity_ca, true},
+                          {"identity_certificate", sec.identity_certificate(), o.identity_certificate, true},
+                          {"private_key", sec.private_key(), o.private_key, true},
+                          {"permissions_ca", sec.permissions_ca(), o.permissions_ca, false},
+                          {"governance", sec.governance(), o.governance, true},
+                          {"permissions", sec.permissions(), o.permissions, true}};
+    for (const auto& f : files)
+      if (f.value.empty() && f.required)
+        return Status::invalid(loc.at(dt, c.dds(), "security") + ": dds.security." + f.field +
+                               ": required when dds.security is set");
+    for (const auto& f : files) {
+      if (f.value.empty()) continue;
+      const std::string where = loc.at(st, sec, f.field) + ": dds.security." + f.field;
+      f.resolved = std::filesystem::absolute(out.resolve(f.value)).lexically_normal().string();  // file:// URIs
+      if (!std::filesystem::is_regular_file(f.resolved))
+        return Status::invalid(where + ": no such file '" + f.resolved + "'");
+    }
+    if (o.permissions_ca.empty()) o.permissions_ca = o.identity_ca;
+    if (!sec.log_file().empty()) o.log_file = std::filesystem::absolute(out.resolve(sec.log_file())).string();
+  }
   const auto& g = c.gateway();
   const auto* gt = tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("gateway"), -1);
   for (int i = 0; i < g.csv_size(); ++i) {

@@ -71,6 +71,28 @@ void builtin_history(TopicId t, dds::HistoryQosPolicy& h, dds::DurabilityQosPoli
   }
 }
 
+// The builtin security plugins, configured through participant properties (DDS Security 1.1
+// names; Fast DDS 2.9 reads them at participant creation).
+void add_security_properties(const LoadedConfig::Security& sec, dds::DomainParticipantQos& pq) {
+  auto& props = pq.properties().properties();
+  const auto add = [&](const std::string& k, const std::string& v) { props.emplace_back(k, v); };
+  const auto file = [](const std::string& path) { return "file://" + path; };  // path is absolute
+  add("dds.sec.auth.plugin", "builtin.PKI-DH");
+  add("dds.sec.auth.builtin.PKI-DH.identity_ca", file(sec.identity_ca));
+  add("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(sec.identity_certificate));
+  add("dds.sec.auth.builtin.PKI-DH.private_key", file(sec.private_key));
+  add("dds.sec.access.plugin", "builtin.Access-Permissions");
+  add("dds.sec.access.builtin.Access-Permissions.permissions_ca", file(sec.permissions_ca));
+  add("dds.sec.access.builtin.Access-Permissions.governance", file(sec.governance));
+  add("dds.sec.access.builtin.Access-Permissions.permissions", file(sec.permissions));
+  add("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  if (!sec.log_file.empty()) {
+    add("dds.sec.log.plugin", "builtin.DDS_LogTopic");
+    add("dds.sec.log.builtin.DDS_LogTopic.logging_level", "DEBUG_LEVEL");
+    add("dds.sec.log.builtin.DDS_LogTopic.log_file", sec.log_file);
+  }
+}
+
 }  // namespace
 
 const char* topic_name(TopicId t) { return info(t).name; }
@@ -97,8 +119,23 @@ Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int do
                              "' in '" + cfg.profiles_file + "'");
   }
   pq.name(name);
+  LoadedConfig::Security sec = cfg.security;
+  if (const auto at = sec.log_file.find("{process}"); at != std::string::npos)
+    sec.log_file.replace(at, 9, name);  // one log per process when they share a config
+  if (sec.enabled) add_security_properties(sec, pq);
   n->participant_ = factory->create_participant(n->domain_, pq);
-  if (!n->participant_) return Status(StatusCode::Unavailable, "cannot create DDS participant");
+  if (!n->participant_) {
+    if (cfg.security.enabled)
+      return Status(StatusCode::Unavailable,
+                    cfg.path + ": dds.security: Fast DDS refused the security setup. Check that the "
+                    "certificate was signed by identity_ca and matches private_key, that governance and "
+                    "permissions were signed by permissions_ca, and that the permissions grant this "
+                    "certificate's subject exactly (openssl x509 -noout -subject -nameopt RFC2253" +
+                    (sec.log_file.empty() ? "; set dds.security.log_file for details)"
+                                          : "; details in " + sec.log_file + ")"));
+    return Status(StatusCode::Unavailable, "cannot create DDS participant");
+  }
+  if (cfg.security.enabled) spdlog::info("DDS Security on (PKI-DH, Access-Permissions, AES-GCM-GMAC)");
   for (auto* t : {static_cast<dds::TopicDataType*>(new msg::ImuSamplePubSubType()),
                   static_cast<dds::TopicDataType*>(new msg::JointParametersPubSubType()),
                   static_cast<dds::TopicDataType*>(new msg::JointAnglePubSubType()),

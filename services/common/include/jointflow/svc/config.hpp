@@ -24,6 +24,12 @@ struct LoadedConfig {
   std::string dir;             // directory of the file, for relative paths
   std::vector<JointSpec> joints;
   std::string profiles_file;   // resolved, "" = none
+  // dds.security with every path resolved; enabled = configured (then every file exists).
+  struct Security {
+    bool enabled = false;
+    std::string identity_ca, identity_certificate, private_key, permissions_ca, governance, permissions;
+    std::string log_file;  // "" = off
+  } security;
   bool lockstep() const { return pb.mode() == config::Config::LOCKSTEP; }
   // Resolved tunables with their defaults applied.
   unsigned params_wait_ms() const;
