@@ -12,7 +12,7 @@ REQUIRED=(cmake g++ make pkg-config
       libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
       libprotobuf-dev protobuf-compiler libspdlog-dev libfmt-dev libcli11-dev zlib1g-dev
       libcpp-httplib-dev python3 procps)
-OPTIONAL=(chromium iproute2)  # iproute2: the two-node test (network namespaces)
+OPTIONAL=(chromium iproute2 openssl)  # iproute2: two-node test (network namespaces); openssl: security test
 
 missing_of() {
   local p
