@@ -304,7 +304,7 @@ class LoopbackSniffer(threading.Thread):
         self.sock.close()
 
 
-def secured_lockstep(run, tag, security, *gateway_args):
+def secured_lockstep(run, tag, security, *gateway_args, before_gateway=None):
     """Lockstep gateway -> fitter -> fusion on the bundled recording with `security` in the dds
     block ("" = none), capturing its loopback traffic meanwhile; returns (fitter, fusion, sniffer)."""
     gw = f'csv {{ path: "{REC}" t_sensor: "thigh" s_sensor: "shank" }}'
@@ -314,6 +314,8 @@ def secured_lockstep(run, tag, security, *gateway_args):
                        "--angles-out", run.path("angles-{joint}.csv"))
     fitter.wait_log("ready")
     fusion.wait_log("ready")
+    if before_gateway:
+        before_gateway()
     scan = LoopbackSniffer(run.domain, b"shank")
     scan.start()
     gateway = run.start(f"{tag}-gateway", "jointflow-gateway", "-c", cfg, *gateway_args)
@@ -346,12 +348,16 @@ def t_security(run):
     for name, block in (("granted", sec["jointflow-recorder"]), ("plain", ""), ("foreign", foreign["intruder"])):
         cfg = run.config("LIVE", dds_extra=block, name=f"rec-{name}.pbtxt")
         recorders[name] = run.start(f"rec-{name}", "jointflow-record", "-c", cfg, "-o", run.path(f"{name}.mcap"),
-                                    "--topic", "jointflow/angle", "--topic", "jointflow/imu")
+                                    "--topic", "jointflow/angle")
     for r in recorders.values():
         r.wait_log("recording")
-    # Paced at 10x real time: the recorder is not a lockstep consumer, and unpaced the fusion's
+    # Paced at 8x real time: the recorder is not a lockstep consumer, and unpaced the fusion's
     # angles outrun it (KEEP_LAST 2000; it then reports the samples it missed).
-    fitter, fusion, scan = secured_lockstep(run, "secure", sec["jointflow-node"], "--rate", "10")
+    # The angle topic is VOLATILE: the granted recorder must have matched the fusion (after the
+    # authentication handshake, about a second) before the first angle.
+    fitter, fusion, scan = secured_lockstep(
+        run, "secure", sec["jointflow-node"], "--rate", "8",
+        before_gateway=lambda: recorders["granted"].wait_log(r"jointflow/angle: 1 publisher", 30))
     check("DDS Security on" in fusion.text(), "fusion did not report DDS Security")
     time.sleep(1.0)  # the granted recorder may still be taking the last angles
     counts = {}
