@@ -1,7 +1,9 @@
 // jointflow-replay: publish the samples of jointflow recordings (MCAP files written by
 // jointflow-record) on DDS again, in real time, at x rate or as fast as possible; with loop,
 // start offset, duration and topic filter; and a lockstep mode that, like the gateway's, never
-// runs more than lockstep.max_in_flight samples ahead of the fitter and fusion services.
+// runs more than lockstep.max_in_flight samples ahead of the fitter and fusion services. Every
+// writer is flow-controlled (DdsNode::writer with a window): a slow reliable reader pauses the
+// replay instead of losing samples (docs/RECORDING.md).
 // Payloads are published exactly as recorded (publish_ns included, unless --restamp), so
 // record -> replay -> record gives bit-identical samples.
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -348,7 +350,8 @@ int replay(const Options& o) {
 
 int main(int argc, char** argv) {
   Options o;
-  CLI::App app{"jointflow-replay: publish recorded jointflow samples (MCAP files from jointflow-record) on DDS"};
+  CLI::App app{"jointflow-replay: publish recorded jointflow samples (MCAP files from jointflow-record) on DDS.\n"
+               "Flow-controlled: it pauses for a reliable reader that falls behind instead of making it lose samples."};
   svc::add_common_options(app, o.common, true);
   app.add_option("files", o.files, "recording(s), played in order (split parts: give them all)")->required()
       ->check(CLI::ExistingFile);
