@@ -256,7 +256,7 @@ int replay(const Options& o) {
     ++counts[s.topic];
     keys.emplace(s.topic, key_of(s));
   }
-  const int window = svc::replay_window_per_instance(int(keys.size()));
+  const int window = svc::flow_window_per_instance(int(keys.size()));
   spdlog::debug("{} keys: at most {} unacknowledged samples per key", keys.size(), window);
   for (const auto& [id, n] : counts) {
     if (!pub.open(**node, id, window)) return 1;

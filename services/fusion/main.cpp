@@ -67,7 +67,9 @@ class FusionService {
       : cfg_(cfg), csv_(csv), print_every_(print_every), input_(cfg) {
     lockstep_ = cfg.lockstep();
     imu_ = node.reader(TopicId::Imu);
-    angle_ = node.writer(TopicId::Angle);
+    // Lockstep: never overwrite an angle a reliable reader (a recorder) has not acknowledged.
+    angle_ = node.writer(TopicId::Angle,
+                         lockstep_ ? flow_window_per_instance(static_cast<int>(cfg.joints.size())) : 0);
     if (lockstep_) {
       boundary_ = node.reader(TopicId::Boundary);
       progress_w_ = node.writer(TopicId::Progress);
@@ -78,6 +80,7 @@ class FusionService {
     progress_ = std::make_unique<ProgressReporter>(progress_w_, "fusion", cfg.progress_every());
   }
   bool ok() const { return imu_ && angle_ && (lockstep_ ? boundary_ && progress_w_ : params_ != nullptr); }
+  std::uint64_t angle_write_failures() const { return angle_write_failures_; }
 
   void announce() {
     if (!lockstep_) return;
@@ -142,13 +145,26 @@ class FusionService {
     angle_msg_.source_publish_ns(mt.publish_ns);
     angle_msg_.input_publish_ns(j.input_publish_ns);
     angle_msg_.publish_ns(monotonic_ns());
-    angle_->write(&angle_msg_);
+    write_angle();
     ++j.outputs;
     if (csv_) csv_->write(id, out);
     if (print_every_ && out.index % print_every_ == 0)
       spdlog::info("[angle] joint={} t={:.3f} angle={:.2f} deg (gyro {:.2f}, acc {:.2f}) v{} {}", id,
                    out.t, out.angle * 180.0 / M_PI, out.angle_gyro * 180.0 / M_PI,
                    out.angle_acc * 180.0 / M_PI, out.params_version, to_string(out.status));
+  }
+
+  // In lockstep the angle writer is flow-controlled (KEEP_ALL): a write blocks up to 1 s when a
+  // reader is a whole window behind, then fails; retry while that reader is still there.
+  void write_angle() {
+    if (angle_->write(&angle_msg_)) return;
+    bool warned = false;
+    while (lockstep_ && !shutdown_requested() && matched_readers(angle_) > 0) {
+      if (!warned) spdlog::warn("a reader of jointflow/angle is a whole window behind: waiting for it");
+      warned = true;
+      if (angle_->write(&angle_msg_)) return;
+    }
+    ++angle_write_failures_;
   }
 
   void csv_flush() {
@@ -308,6 +324,7 @@ class FusionService {
   std::unique_ptr<ProgressReporter> progress_;
   std::vector<std::unique_ptr<FusionJoint>> joints_;
   msg::JointAngle angle_msg_;
+  std::uint64_t angle_write_failures_ = 0;
 };
 
 }  // namespace
@@ -359,6 +376,7 @@ int main(int argc, char** argv) {
     while (!shutdown_requested()) {
       if (svc.step() && exit_at_end) break;
     }
+    if (svc.angle_write_failures()) spdlog::warn("{} angles could not be written to DDS", svc.angle_write_failures());
   }
   spdlog::info("shutting down{}", signal_received() ? " (signal)" : "");
   csv.reset();

@@ -94,7 +94,7 @@ class Publisher {
     m_.accel({a[0], a[1], a[2]});
     m_.flags(static_cast<uint16_t>((gv ? msg::IMU_GYRO_VALID : 0) | (av ? msg::IMU_ACCEL_VALID : 0)));
     m_.publish_ns(monotonic_ns());
-    if (!w_->write(&m_)) ++failed_;
+    write();
     ++published_;
   }
   void end_of_stream(const std::string& sensor, std::uint64_t seq) {
@@ -103,12 +103,25 @@ class Publisher {
     m_.seq(seq);
     m_.flags(msg::IMU_END_OF_STREAM);
     m_.publish_ns(monotonic_ns());
-    w_->write(&m_);
+    write();
   }
   std::uint64_t published() const { return published_; }
   std::uint64_t failed() const { return failed_; }
 
  private:
+  // A flow-controlled (KEEP_ALL) writer blocks up to 1 s when a reader is a whole window behind,
+  // then fails: retry while that reader is still there, as jointflow-replay does.
+  void write() {
+    if (w_->write(&m_)) return;
+    const bool flow_controlled = w_->get_qos().history().kind == svc::dds::KEEP_ALL_HISTORY_QOS;
+    bool warned = false;
+    while (flow_controlled && !shutdown_requested() && matched_readers(w_) > 0) {
+      if (!warned) spdlog::warn("a reader of jointflow/imu is a whole window behind: waiting for it");
+      warned = true;
+      if (w_->write(&m_)) return;
+    }
+    ++failed_;
+  }
   svc::dds::DataWriter* w_;
   msg::ImuSample m_;
   std::uint64_t published_ = 0, failed_ = 0;
@@ -295,7 +308,8 @@ int main(int argc, char** argv) {
     return 3;
   }
   auto node = std::move(node_r).value();
-  auto* w = node->writer(TopicId::Imu);
+  // Lockstep: flow-controlled, so that no reliable reader (a recorder too) ever loses a sample.
+  auto* w = node->writer(TopicId::Imu, cfg->lockstep() ? flow_window_per_instance(cfg->pb.sensor_size()) : 0);
   if (!w) return 3;
   int rc;
   if (udp) {

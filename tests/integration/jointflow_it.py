@@ -351,12 +351,11 @@ def t_security(run):
                                     "--topic", "jointflow/angle")
     for r in recorders.values():
         r.wait_log("recording")
-    # Paced at 8x real time: the recorder is not a lockstep consumer, and unpaced the fusion's
-    # angles outrun it (KEEP_LAST 2000; it then reports the samples it missed).
-    # The angle topic is VOLATILE: the granted recorder must have matched the fusion (after the
-    # authentication handshake, about a second) before the first angle.
+    # Unpaced: in lockstep the fusion's angle writer waits for a reliable reader that is behind
+    # (flow control), the recorder included. The angle topic is VOLATILE, so the granted recorder
+    # must have matched the fusion (after the authentication handshake, about a second) first.
     fitter, fusion, scan = secured_lockstep(
-        run, "secure", sec["jointflow-node"], "--rate", "8",
+        run, "secure", sec["jointflow-node"],
         before_gateway=lambda: recorders["granted"].wait_log(r"jointflow/angle: 1 publisher", 30))
     check("DDS Security on" in fusion.text(), "fusion did not report DDS Security")
     time.sleep(1.0)  # the granted recorder may still be taking the last angles

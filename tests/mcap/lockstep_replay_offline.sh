@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Lockstep through a recording: the bundled OpenAXES CSV runs through gateway -> fitter -> fusion
-# in lockstep (paced at 10x real time: the recorder is not one of the consumers the gateway waits
-# for, so an unpaced run on a loaded machine can outrun it) while jointflow-record records every
-# topic. Then
+# in lockstep, as fast as the services go, while jointflow-record records every topic and is
+# stopped for 2 s in the middle. The recorder
+# is not one of the consumers the gateway waits for; in lockstep the IMU and angle writers are
+# flow-controlled, so they wait for it instead of overwriting what it has not acknowledged (before,
+# this run had to be paced at 10x real time, or a loaded machine lost samples). Then
 #   1. export --csv of the recording gives jointflow-offline the same input as the original CSV
 #      (same angles, cmp), and export --angles equals the fusion service's own angle CSV;
 #   2. jointflow-replay --lockstep of the recorded IMU samples into a fresh fitter + fusion gives
@@ -16,7 +18,7 @@ sensor { id: "proximal" } sensor { id: "distal" }
 joint { id: "joint" proximal: "proximal" distal: "distal" }
 dds { domain_id: $domain profiles_file: "$src/deploy/jointflow-qos.xml" participant_profile: "jointflow_localhost" }
 mode: LOCKSTEP
-gateway { source: SOURCE_CSV rate: 10 csv { path: "$src/data/openaxes_circle-100.csv" t_sensor: "proximal" s_sensor: "distal" } }
+gateway { source: SOURCE_CSV csv { path: "$src/data/openaxes_circle-100.csv" t_sensor: "proximal" s_sensor: "distal" } }
 CFG
 pids=()
 cleanup() {
@@ -48,6 +50,12 @@ wait_log fitter ready
 wait_log fusion ready
 sleep 1  # let the recorder match the gateway's writer before the first sample
 start gateway "$bin/jointflow-gateway" -c cfg.pbtxt
+# Stall the recorder (SIGSTOP, 2 s) as soon as the samples flow: the run takes under a second, so
+# without flow control the writers' KEEP_LAST 2000 would overwrite thousands it never received.
+wait_log gateway "replaying"
+kill -STOP "$(cat rec.pid)"
+sleep 2
+kill -CONT "$(cat rec.pid)"
 wait_exit gateway
 wait_exit fitter
 wait_exit fusion

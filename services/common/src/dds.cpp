@@ -236,7 +236,7 @@ dds::DataReader* DdsNode::reader(TopicId t) {
   return r;
 }
 
-int replay_window_per_instance(int instances) {
+int flow_window_per_instance(int instances) {
   constexpr int kInFlight = 384;  // below the 512-message SHM port, with room for other traffic
   return std::clamp(kInFlight / std::max(instances, 1), 8, 128);
 }

@@ -35,11 +35,12 @@ class DdsNode {
 
   // What a writer does when some reliable reader has not acknowledged a whole history. The
   // services' deep KEEP_LAST histories drop the oldest: a live producer must not stall on a slow
-  // consumer (lockstep is flow-controlled on jointflow/progress instead). A writer given a
-  // flow-control window > 0 (jointflow-replay) becomes KEEP_ALL with at most that many unacknowledged samples per instance:
+  // consumer. A writer given a flow-control window > 0 (jointflow-replay; in lockstep mode the
+  // gateway's IMU writer and the fusion's angle writer, so that a recorder of a lockstep run gets
+  // everything too) becomes KEEP_ALL with at most that many unacknowledged samples per instance:
   // write() then waits for the readers (up to 1 s per call, then fails and the caller retries), so a
   // replay never makes a recorder lose samples. KEEP_LAST 1 topics and BEST_EFFORT writers are
-  // unchanged. The window must be small: see replay_window_per_instance().
+  // unchanged. The window must be small: see flow_window_per_instance().
   dds::DataWriter* writer(TopicId t, int flow_window_per_instance = 0);
   dds::DataReader* reader(TopicId t);
   dds::DomainParticipant* participant() { return participant_; }
@@ -58,14 +59,15 @@ class DdsNode {
   std::vector<dds::DataWriter*> writers_;  // emptied before deletion, see ~DdsNode
 };
 
-// The per-instance window of a flow-controlled writer that publishes `instances` keys in all.
+// The per-instance window of a flow-controlled writer that publishes `instances` keys in all
+// (every flow-controlled writer of the process together).
 // Everything in flight to a reader on this host sits in that reader's shared-memory port, 512
 // messages by default (Fast DDS 2.9). Past that the port drops messages, and repairing them from a
 // deep history is very slow. Measured (120,000 samples, 4 keys, --fast into jointflow-record):
 // 5.2 s with 128 per key (512 in flight), 23 s with 256, 527 s with 2000; 8 keys at 128: 20 s,
 // at 64: 5.0 s. Acknowledgements come once per heartbeat (20 ms), so throughput is about
 // instances x window / 20 ms: 384 in flight gives ~19,000 samples/s.
-int replay_window_per_instance(int instances);
+int flow_window_per_instance(int instances);
 
 // Waits until `w` is matched with at least `n` readers; false on timeout or shutdown.
 bool wait_for_readers(dds::DataWriter* w, int n, int timeout_ms);
