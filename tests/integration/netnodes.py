@@ -35,7 +35,10 @@ class NetNodes:
         self.created.append(self.ns[0])
         _ip("netns", "add", self.ns[1])
         self.created.append(self.ns[1])
-        _ip("link", "add", self.dev[0], "type", "veth", "peer", "name", self.dev[1])
+        r = _ip("link", "add", self.dev[0], "type", "veth", "peer", "name", self.dev[1], check=False)
+        if r.returncode != 0:
+            self.down()
+            raise TestSkipped(f"cannot create a veth pair here: {r.stderr.strip()}")
         for i in (0, 1):
             _ip("link", "set", self.dev[i], "netns", self.ns[i])
             _ip("-n", self.ns[i], "addr", "add", f"{self.addr[i]}/24", "dev", self.dev[i])
