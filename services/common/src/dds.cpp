@@ -161,11 +161,13 @@ DdsNode::~DdsNode() {
     // Waiting first matters: that slow deletion used to give late readers time to repair their
     // last samples, and a process that exits right after its last write (fusion --exit-at-end)
     // must still deliver them.
-    // A BEST_EFFORT writer gets no acknowledgement, and on shared memory a sample a reader has
-    // been told about but not yet read is lost once the writer releases it (clear_history, or the
-    // deletion itself): measured, the gateway's last samples and its end-of-stream marker were
-    // lost in 2 of 5 runs on a loaded machine. So the writer's samples stay alive for a grace
-    // period first.
+    // A BEST_EFFORT writer gets no acknowledgement, so it cannot know when its readers have its
+    // last samples. Measured: the gateway's end-of-stream marker (its last sample) was lost in 2
+    // of 5 runs on a loaded machine when the writer was deleted at once, in none since this grace
+    // period. Likely cause, not proven: the deletion, announced on the discovery channel,
+    // overtakes the last samples on the data channel, and a best-effort reader drops samples of a
+    // writer it no longer has matched (over shared memory, releasing the samples would lose them
+    // too).
     bool best_effort = false;
     for (auto* w : writers_) best_effort = best_effort || w->get_qos().reliability().kind == dds::BEST_EFFORT_RELIABILITY_QOS;
     if (best_effort) std::this_thread::sleep_for(kBestEffortGrace);
