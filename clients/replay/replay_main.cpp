@@ -166,46 +166,45 @@ class Publisher {
     return writers_[int(id)] != nullptr;
   }
   svc::dds::DataWriter* writer(svc::TopicId id) { return writers_[int(id)]; }
-  enum class Sent { Ok, BadPayload, NotWritten };
-  // Decodes and writes one sample; imu_seq = its ImuSample seq for lockstep gating (or -1).
-  // NotWritten: the writer's history is full of unacknowledged samples (it blocked 1 s) or DDS failed.
-  Sent publish(const Sample& s, std::int64_t& imu_seq) {
-    imu_seq = -1;
+  // Decodes and writes one sample, waiting for a reader that is a whole window behind
+  // (svc::write_flow_controlled); false when it does not decode or is not written.
+  bool publish(const Sample& s) {
     svc::dds::DataWriter* w = writers_[int(s.topic)];
     const int n = int(s.payload.size());
-    const auto sent = [](bool ok) { return ok ? Sent::Ok : Sent::NotWritten; };
+    const auto write = [&](void* m) { return svc::write_flow_controlled(w, m, &paused_s_); };
     switch (s.topic) {
       case svc::TopicId::Imu: {
         recording::ImuSample p;
-        if (!p.ParseFromArray(s.payload.data(), n)) return Sent::BadPayload;
+        if (!p.ParseFromArray(s.payload.data(), n)) return false;
         record::from_proto(p, imu_);
         if (restamp_) imu_.publish_ns(svc::monotonic_ns());
-        imu_seq = std::int64_t(imu_.seq());
-        return sent(w->write(&imu_));
+        return write(&imu_);
       }
       case svc::TopicId::Params:
       case svc::TopicId::Boundary: {
         recording::JointParameters p;
-        if (!p.ParseFromArray(s.payload.data(), n)) return Sent::BadPayload;
+        if (!p.ParseFromArray(s.payload.data(), n)) return false;
         record::from_proto(p, params_);
-        return sent(w->write(&params_));
+        return write(&params_);
       }
       case svc::TopicId::Angle: {
         recording::JointAngle p;
-        if (!p.ParseFromArray(s.payload.data(), n)) return Sent::BadPayload;
+        if (!p.ParseFromArray(s.payload.data(), n)) return false;
         record::from_proto(p, angle_);
         if (restamp_) angle_.publish_ns(svc::monotonic_ns());
-        return sent(w->write(&angle_));
+        return write(&angle_);
       }
       case svc::TopicId::Progress: {
         recording::Progress p;
-        if (!p.ParseFromArray(s.payload.data(), n)) return Sent::BadPayload;
+        if (!p.ParseFromArray(s.payload.data(), n)) return false;
         record::from_proto(p, progress_);
-        return sent(w->write(&progress_));
+        return write(&progress_);
       }
     }
-    return Sent::BadPayload;
+    return false;
   }
+  // Seconds spent waiting for slow readers so far.
+  double paused_s() const { return paused_s_; }
 
  private:
   bool restamp_;
@@ -214,6 +213,7 @@ class Publisher {
   msg::JointParameters params_;
   msg::JointAngle angle_;
   msg::Progress progress_;
+  double paused_s_ = 0;
 };
 
 int replay(const Options& o) {
@@ -286,7 +286,6 @@ int replay(const Options& o) {
   const double rate = o.fast ? 0.0 : o.rate;
   const std::uint64_t in_flight = cfg->max_in_flight();
   std::uint64_t published = 0, failed = 0;
-  double paused_s = 0;
   int pass = 0;
   do {
     const auto start = std::chrono::steady_clock::now();
@@ -303,32 +302,12 @@ int replay(const Options& o) {
         while (!(peek.flags() & 4u) && peek.seq() >= gate->min_processed() + in_flight && !svc::shutdown_requested())
           gate->wait(20);
       }
-      std::int64_t seq = -1;
-      auto r = pub.publish(s, seq);
-      if (r == Publisher::Sent::NotWritten) {
-        // A reader is behind by a whole history: wait for it rather than make it lose samples.
-        // A reader that has died is unmatched after its lease, and the write then goes through.
-        const auto t_stall = std::chrono::steady_clock::now();
-        bool warned = false;
-        while (r == Publisher::Sent::NotWritten && !svc::shutdown_requested() &&
-               svc::matched_readers(pub.writer(s.topic)) > 0) {
-          if (!warned && std::chrono::steady_clock::now() - t_stall > std::chrono::seconds(1)) {
-            spdlog::warn("{}: a reader has not acknowledged a full history; replay paused until it catches up",
-                         svc::topic_name(s.topic));
-            warned = true;
-          }
-          r = pub.publish(s, seq);  // blocks up to 1 s
-        }
-        const double paused = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_stall).count();
-        paused_s += paused;
-        if (warned) spdlog::info("{}: resumed after {:.1f} s", svc::topic_name(s.topic), paused);
-      }
-      if (r == Publisher::Sent::Ok) ++published;
+      if (pub.publish(s)) ++published;
       else ++failed;
     }
     ++pass;
     spdlog::info("pass {}: {} published, {} failed in {:.1f} s, {:.1f} s paused for slow readers", pass, published,
-                 failed, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), paused_s);
+                 failed, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), pub.paused_s());
   } while (o.loop && !svc::shutdown_requested());
   // Done only when every matched reader has everything (or has gone, or on SIGINT).
   for (const auto& [id, n] : counts) {

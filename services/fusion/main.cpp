@@ -145,26 +145,13 @@ class FusionService {
     angle_msg_.source_publish_ns(mt.publish_ns);
     angle_msg_.input_publish_ns(j.input_publish_ns);
     angle_msg_.publish_ns(monotonic_ns());
-    write_angle();
+    if (!write_flow_controlled(angle_, &angle_msg_)) ++angle_write_failures_;  // waits in lockstep
     ++j.outputs;
     if (csv_) csv_->write(id, out);
     if (print_every_ && out.index % print_every_ == 0)
       spdlog::info("[angle] joint={} t={:.3f} angle={:.2f} deg (gyro {:.2f}, acc {:.2f}) v{} {}", id,
                    out.t, out.angle * 180.0 / M_PI, out.angle_gyro * 180.0 / M_PI,
                    out.angle_acc * 180.0 / M_PI, out.params_version, to_string(out.status));
-  }
-
-  // In lockstep the angle writer is flow-controlled (KEEP_ALL): a write blocks up to 1 s when a
-  // reader is a whole window behind, then fails; retry while that reader is still there.
-  void write_angle() {
-    if (angle_->write(&angle_msg_)) return;
-    bool warned = false;
-    while (lockstep_ && !shutdown_requested() && matched_readers(angle_) > 0) {
-      if (!warned) spdlog::warn("a reader of jointflow/angle is a whole window behind: waiting for it");
-      warned = true;
-      if (angle_->write(&angle_msg_)) return;
-    }
-    ++angle_write_failures_;
   }
 
   void csv_flush() {

@@ -23,9 +23,6 @@ using namespace jointflow::svc;
 
 namespace {
 
-// After --wait-readers, how long a BEST_EFFORT IMU writer waits for the readers to match it too.
-constexpr int kBestEffortMatchSettleMs = 300;
-
 // Lockstep flow control: the slowest (consumer, joint) bounds what may be published.
 class ConsumerGate {
  public:
@@ -109,18 +106,8 @@ class Publisher {
   std::uint64_t failed() const { return failed_; }
 
  private:
-  // A flow-controlled (KEEP_ALL) writer blocks up to 1 s when a reader is a whole window behind,
-  // then fails: retry while that reader is still there, as jointflow-replay does.
   void write() {
-    if (w_->write(&m_)) return;
-    const bool flow_controlled = w_->get_qos().history().kind == svc::dds::KEEP_ALL_HISTORY_QOS;
-    bool warned = false;
-    while (flow_controlled && !shutdown_requested() && matched_readers(w_) > 0) {
-      if (!warned) spdlog::warn("a reader of jointflow/imu is a whole window behind: waiting for it");
-      warned = true;
-      if (w_->write(&m_)) return;
-    }
-    ++failed_;
+    if (!write_flow_controlled(w_, &m_)) ++failed_;
   }
   svc::dds::DataWriter* w_;
   msg::ImuSample m_;
@@ -136,12 +123,6 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
       spdlog::error("only {} of {} readers matched within {} ms", matched_readers(w), wait_readers, cfg.consumers_wait_ms());
       return 4;
     }
-    // Matching is not symmetric: the writer may see a reader before that reader has matched the
-    // writer, and a BEST_EFFORT reader drops what comes before (measured: the first sample was lost
-    // in 1 of 7 runs on a loaded machine). A RELIABLE writer repairs that; a best-effort one cannot
-    // know, so it waits a little longer.
-    if (w->get_qos().reliability().kind == svc::dds::BEST_EFFORT_RELIABILITY_QOS)
-      std::this_thread::sleep_for(std::chrono::milliseconds(kBestEffortMatchSettleMs));
   }
   std::unique_ptr<ConsumerGate> gate;
   const bool lockstep = cfg.lockstep();

@@ -20,9 +20,11 @@
 namespace jointflow::svc {
 namespace {
 
-constexpr int kMaxInstances = 256;
+constexpr int kMaxInstances = 256;  // joints / sensors per topic; Fast DDS defaults to 10
 // How long a BEST_EFFORT writer's samples stay alive at exit for readers still to read them.
-constexpr std::chrono::milliseconds kBestEffortGrace{500};  // joints / sensors per topic; Fast DDS defaults to 10
+constexpr std::chrono::milliseconds kBestEffortGrace{500};
+// After wait_for_readers, how long a BEST_EFFORT writer waits for the readers to match it too.
+constexpr std::chrono::milliseconds kBestEffortMatchSettle{300};
 
 struct TopicInfo {
   const char* name;
@@ -264,7 +266,33 @@ static bool wait_until(F ok, int timeout_ms) {
   return true;
 }
 bool wait_for_readers(dds::DataWriter* w, int n, int timeout_ms) {
-  return wait_until([&] { return matched_readers(w) >= n; }, timeout_ms);
+  if (!wait_until([&] { return matched_readers(w) >= n; }, timeout_ms)) return false;
+  // Matching is not symmetric: the writer may see a reader before that reader has matched the
+  // writer, and a BEST_EFFORT reader drops what comes before (measured: the gateway's first sample
+  // was lost in 1 of 7 runs on a loaded machine). A RELIABLE writer repairs that; a best-effort
+  // one cannot know, so it waits a little longer.
+  if (w->get_qos().reliability().kind == dds::BEST_EFFORT_RELIABILITY_QOS)
+    std::this_thread::sleep_for(kBestEffortMatchSettle);
+  return true;
+}
+
+bool write_flow_controlled(dds::DataWriter* w, void* sample, double* waited_s) {
+  if (w->write(sample)) return true;
+  // Only a KEEP_ALL writer (flow-controlled, see DdsNode::writer) fails because a reader is
+  // behind; anything else is a real failure.
+  if (w->get_qos().history().kind != dds::KEEP_ALL_HISTORY_QOS) return false;
+  const auto t0 = std::chrono::steady_clock::now();
+  bool ok = false, warned = false;
+  while (!ok && !shutdown_requested() && matched_readers(w) > 0) {
+    if (!warned)
+      spdlog::warn("{}: a reader is a whole window behind; waiting for it", w->get_topic()->get_name());
+    warned = true;
+    ok = w->write(sample);  // blocks up to max_blocking_time (1 s)
+  }
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (warned) spdlog::info("{}: resumed after {:.1f} s", w->get_topic()->get_name(), waited);
+  if (waited_s) *waited_s += waited;
+  return ok;
 }
 bool wait_for_writers(dds::DataReader* r, int n, int timeout_ms) {
   return wait_until([&] { return matched_writers(r) >= n; }, timeout_ms);

@@ -69,7 +69,15 @@ class DdsNode {
 // instances x window / 20 ms: 384 in flight gives ~19,000 samples/s.
 int flow_window_per_instance(int instances);
 
-// Waits until `w` is matched with at least `n` readers; false on timeout or shutdown.
+// Writes `sample`. A flow-controlled writer (KEEP_ALL, see DdsNode::writer) blocks up to 1 s when
+// a reliable reader is a whole window behind, then fails; this retries while a reader is still
+// matched (a dead one is unmatched after its lease), with one warning and an info on resuming.
+// False when the sample was not written. `waited_s`, if given, is increased by the time spent
+// retrying.
+bool write_flow_controlled(dds::DataWriter* w, void* sample, double* waited_s = nullptr);
+
+// Waits until `w` is matched with at least `n` readers; false on timeout or shutdown. A
+// BEST_EFFORT writer then waits 0.3 s more, for the readers to have matched it too.
 bool wait_for_readers(dds::DataWriter* w, int n, int timeout_ms);
 bool wait_for_writers(dds::DataReader* r, int n, int timeout_ms);
 int matched_readers(dds::DataWriter* w);
