@@ -26,9 +26,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 enable_testing()
 set(JOINTFLOW_DATA_DIR ${CMAKE_SOURCE_DIR}/data CACHE PATH "Bundled recordings")
 
-# Each part is optional at configure time so that the tree builds while parts are being written.
+# Dependency order: the core (no middleware), the generated types, then what is built on them.
 foreach(part core idl services clients tests bench)
-  if(EXISTS ${CMAKE_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
+  add_subdirectory(${part})
 endforeach()

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""jointflow multi-process integration tests (issue 3, section 5). One test per ctest entry:
+"""jointflow multi-process integration tests. One test per ctest entry:
     jointflow_it.py <test>
 Env: JF_BIN_DIR (built executables), JF_SOURCE_DIR (repo)."""
 import glob

@@ -11,6 +11,7 @@
 #      those same angles, bit for bit.
 # usage: lockstep_replay_offline.sh BIN_DIR SOURCE_DIR WORK_DIR DOMAIN
 set -euo pipefail
+source "$(dirname "$0")/checks.sh"
 bin=$(cd "$1" && pwd) src=$(cd "$2" && pwd) work=$3 domain=$4
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
 cat > cfg.pbtxt <<CFG
@@ -63,7 +64,7 @@ sleep 1
 kill -INT "$(cat rec.pid)"
 wait_exit rec
 "$bin/jointflow-record" info live.mcap | tee info.txt
-! grep -E "gaps [1-9]" info.txt
+expect_no_gaps info.txt
 
 "$bin/jointflow-record" export live.mcap --csv export.csv --joint joint --angles "recorded-{joint}.csv"
 "$bin/jointflow-offline" export.csv -o offline.csv -q

@@ -5,6 +5,7 @@
 # complete again.
 # usage: record_replay_roundtrip.sh BIN_DIR WORK_DIR DOMAIN
 set -euo pipefail
+source "$(dirname "$0")/checks.sh"
 bin=$(cd "$1" && pwd) work=$2 domain=$3
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
 cat > cfg.pbtxt <<CFG
@@ -53,13 +54,14 @@ kill -STOP "$(cat b.mcap.pid)"
 sleep 3
 kill -CONT "$(cat b.mcap.pid)"
 wait "$rp"
-grep -q "paused for slow readers" replay_b.log
+# The recorder was stopped 3 s: the flow-controlled replay must have waited for it (measured 2.0 s).
+expect_paused replay_b.log 1.0
 sleep 1
 stop b.mcap
 "$bin/mcap_payload_diff" a.mcap b.mcap jointflow/imu
 "$bin/jointflow-record" info b.mcap | tee info_b.txt
-grep -q "complete" info_b.txt
-! grep -E "gaps [1-9]" info_b.txt
+expect_state info_b.txt complete
+expect_no_gaps info_b.txt
 
 # SIGKILL mid-stream: the file is cut, readable, and recoverable.
 record k.mcap
@@ -71,8 +73,8 @@ kill -9 "$(cat k.mcap.pid)"
 kill -INT "$rp" 2>/dev/null || true
 for _ in $(seq 1 100); do kill -0 "$rp" 2>/dev/null || break; sleep 0.2; done
 "$bin/jointflow-record" info k.mcap | tee info_k.txt
-grep -q "TRUNCATED" info_k.txt
+expect_state info_k.txt TRUNCATED
 "$bin/jointflow-record" recover k.mcap k_fixed.mcap
 "$bin/jointflow-record" info k_fixed.mcap | tee info_kf.txt
-grep -q "complete" info_kf.txt
+expect_state info_kf.txt complete
 echo "round trip OK"

@@ -24,15 +24,19 @@ uptime_ticks=$(awk -v hz="$(getconf CLK_TCK)" '{printf "%d", $1 * hz}' /proc/upt
 kill -INT "$rec"
 wait "$rec"
 hz=$(getconf CLK_TCK)
-cpu_s=$(echo "scale=2; ($ut + $st) / $hz" | bc)
-wall_s=$(echo "scale=2; ($uptime_ticks - $start_ticks) / $hz" | bc)
 "$bin/jointflow-record" info rec.mcap > info.txt
 expected=$((sensors * rate * seconds))
-got=$(awk '$1 == "jointflow/imu" && $2 ~ /^imu/ {n += $3} END {print n}' info.txt)
+got=$(awk '$1 == "jointflow/imu" && $2 ~ /^imu/ {n += $3} END {print n + 0}' info.txt)
 missing=$(awk '$1 == "jointflow/imu" && $2 ~ /^imu/ {gsub(/[()]/, "", $0); for (i = 1; i <= NF; i++) if ($i == "missing") m += $(i + 1)} END {print m + 0}' info.txt)
 size=$(stat -c %s rec.mcap)
-"$bin/mcap_payload_diff" src.mcap rec.mcap jointflow/imu || true
-echo "samples expected $expected, recorded $got, sequence-missing $missing"
-echo "recorder CPU ${cpu_s} s over ${wall_s} s wall ($(echo "scale=1; 100 * $cpu_s / $wall_s" | bc) % of one core)"
-echo "file $(echo "scale=1; $size / 1048576" | bc) MiB ($size bytes, $(echo "scale=1; $size / $expected" | bc) B/sample)"
-grep -E "received|incomplete" rec.log || true
+identical=yes
+"$bin/mcap_payload_diff" src.mcap rec.mcap jointflow/imu || identical=no
+echo "samples expected $expected, recorded $got, sequence-missing $missing, payloads bit-identical: $identical"
+# Arithmetic in awk (bc is not installed by setup).
+awk -v ut="$ut" -v st="$st" -v hz="$hz" -v up="$uptime_ticks" -v t0="$start_ticks" 'BEGIN {
+  cpu = (ut + st) / hz; wall = (up - t0) / hz
+  printf "recorder CPU %.2f s over %.2f s wall (%.1f %% of one core)\n", cpu, wall, 100 * cpu / wall }'
+awk -v b="$size" -v n="$expected" 'BEGIN { printf "file %.1f MiB (%d bytes, %.1f B/sample)\n", b / 1048576, b, b / n }'
+grep -E "received|incomplete" rec.log || echo "(recorder log has no received/incomplete line)"
+# A measurement that lost samples or changed them is a failed measurement: exit non-zero.
+[ "$got" -eq "$expected" ] && [ "$missing" -eq 0 ] && [ "$identical" = yes ]
