@@ -39,27 +39,64 @@ grep -Eq '^[[:space:]]*mode:[[:space:]]*LOCKSTEP' "$cfg" && lockstep=1
 end_args=()
 [ "$lockstep" = 1 ] && end_args=(--exit-at-end)
 
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
+# Each service runs in its own process group (set -m while starting them), so a terminal's Ctrl-C
+# or `timeout` (which signal the whole foreground process group) reach only this script, which
+# forwards exactly one SIGINT to each service: a service never gets the signal twice.
+# If any service fails, the others are stopped and this script exits with the failing code.
+declare -A name_of=()   # pid -> program, for the processes still running
+stopping=0
+stop_all() {  # one SIGINT to each service still running, then wait for all of them
+  local p
+  if [ "$stopping" = 0 ]; then
+    stopping=1
+    for p in "${!name_of[@]}"; do kill -INT "$p" 2>/dev/null || true; done
+  fi
+  local rc
+  for p in "${!name_of[@]}"; do
+    rc=0
+    wait "$p" 2>/dev/null || rc=$?
+    [ "$rc" = 0 ] || echo "run-pipeline: ${name_of[$p]} exited with code $rc" >&2
+    unset "name_of[$p]"
+  done
 }
-trap cleanup EXIT
-trap 'exit 130' INT TERM
+on_signal() {
+  echo "run-pipeline: stopping (one SIGINT to each service)" >&2
+  stop_all
+  exit 130
+}
+trap on_signal INT TERM
+trap stop_all EXIT
+start() {  # start PROGRAM ARGS...: in the background, in a process group of its own
+  set -m
+  "$bin/$1" "${@:2}" &
+  set +m
+  name_of[$!]="$1"
+  last_pid=$!
+}
 
-"$bin/jointflow-fitter" -c "$cfg" --log-level warn "${end_args[@]}" & pids+=($!)
-"$bin/jointflow-fusion" -c "$cfg" --log-level "$lvl" "${fusion_args[@]}" "${end_args[@]}" & pids+=($!)
-fusion_pid=$!
+start jointflow-fitter -c "$cfg" --log-level warn "${end_args[@]}"
+start jointflow-fusion -c "$cfg" --log-level "$lvl" "${fusion_args[@]}" "${end_args[@]}"
+fusion_pid=$last_pid
 if [ -n "$webview_port" ]; then  # loopback only; stops with the pipeline
-  "$bin/jointflow-webview" -c "$cfg" --log-level warn --bind 127.0.0.1 --port "$webview_port" & pids+=($!)
+  start jointflow-webview -c "$cfg" --log-level warn --bind 127.0.0.1 --port "$webview_port"
 fi
 sleep 1  # let fitter and fusion subscribe (lockstep waits for them anyway)
 gw_args=(); [ "$lockstep" = 0 ] && gw_args=(--wait-readers 2)
-"$bin/jointflow-gateway" -c "$cfg" --log-level "$lvl" "${gw_args[@]}" "$@" & pids+=($!)
-gw_pid=$!
-if [ "$lockstep" = 1 ]; then
-  wait "$fusion_pid"
-else
-  wait "$gw_pid"   # finite sources end; UDP runs until Ctrl-C
-  sleep 1
-fi
+start jointflow-gateway -c "$cfg" --log-level "$lvl" "${gw_args[@]}" "$@"
+gw_pid=$last_pid
+# Lockstep ends when the fusion has written its last angle; live when the gateway's source ends
+# (UDP: never, until Ctrl-C). Any process failing first ends the run with its exit code.
+while [ "${#name_of[@]}" -gt 0 ]; do
+  done_pid=""
+  if wait -n -p done_pid "${!name_of[@]}"; then st=0; else st=$?; fi
+  [ -n "$done_pid" ] || continue  # interrupted by a signal (handled by on_signal)
+  prog="${name_of[$done_pid]}"
+  unset "name_of[$done_pid]"
+  if [ "$st" != 0 ]; then
+    echo "run-pipeline: $prog failed (exit code $st); stopping the others" >&2
+    stop_all
+    exit "$st"
+  fi
+  if [ "$lockstep" = 1 ] && [ "$done_pid" = "$fusion_pid" ]; then break; fi
+  if [ "$lockstep" = 0 ] && [ "$done_pid" = "$gw_pid" ]; then sleep 1; break; fi
+done

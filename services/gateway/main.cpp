@@ -301,7 +301,7 @@ int main(int argc, char** argv) {
   } else {
     rc = run_replay(*cfg, tab, rate >= 0 ? rate : g.rate(), *node, w, wait_readers);
   }
-  spdlog::info("shutting down{}", signal_received() ? " (signal)" : "");
+  spdlog::info("shutting down{}", shutdown_note());
   node.reset();
   return rc;
 }

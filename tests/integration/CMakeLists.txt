@@ -19,3 +19,20 @@ foreach(t ${JF_IT_TESTS})
     SKIP_RETURN_CODE 77
     ENVIRONMENT "JF_BIN_DIR=${CMAKE_BINARY_DIR}/bin;JF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endforeach()
+
+# One file per feature (issue 9): test_<file>.py <test>, each test with its own domain (120-129).
+set(JF_IT_FILE_TESTS clean_stop:pipeline_timeout clean_stop:double_signal
+                     launcher_failures:gateway_fails launcher_failures:usage_exit_codes)
+foreach(ft ${JF_IT_FILE_TESTS})
+  string(REPLACE ":" ";" parts ${ft})
+  list(GET parts 0 file)
+  list(GET parts 1 t)
+  add_test(NAME integration.${t}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${file}.py ${t})
+  set_tests_properties(integration.${t} PROPERTIES
+    LABELS integration
+    TIMEOUT 180
+    RUN_SERIAL TRUE
+    SKIP_RETURN_CODE 77
+    ENVIRONMENT "JF_BIN_DIR=${CMAKE_BINARY_DIR}/bin;JF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endforeach()

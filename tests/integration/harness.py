@@ -43,6 +43,22 @@ def shm_segments(domain=None):
     return out
 
 
+def kill_started_with(cfg):
+    """SIGKILL, by pid, the processes this test started with this (unique, temporary) config."""
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                with open(f"/proc/{d}/cmdline", "rb") as f:
+                    args = f.read().split(b"\0")
+            except OSError:
+                continue
+            if cfg.encode() in args:
+                try:
+                    os.kill(int(d), signal.SIGKILL)
+                except OSError:
+                    pass
+
+
 class Proc:
     """One executable with its log file; stopped by SIGINT (clean) or SIGKILL."""
 

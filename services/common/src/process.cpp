@@ -12,9 +12,31 @@ namespace {
 std::atomic<int> g_signals{0};
 std::atomic<bool> g_done{false};  // the program decided to stop (end of stream)
 
+void say(const char* text) {  // async-signal-safe
+  std::size_t n = 0;
+  while (text[n]) ++n;
+  [[maybe_unused]] const auto w = write(STDERR_FILENO, text, n);
+}
+
+// A terminal's Ctrl-C and GNU timeout signal the whole process group, and a launcher or an
+// operator may send one more: the second signal must not skip the clean shutdown (which deletes
+// the DDS entities and with them the /dev/shm segments). Only a third signal, or a clean shutdown
+// that takes longer than kShutdownTimeoutS, leaves at once.
 extern "C" void on_signal(int) {
-  // Second signal: the user insists; leave without cleanup (async-signal-safe _exit).
-  if (g_signals.fetch_add(1) >= 1) _exit(130);
+  const int n = g_signals.fetch_add(1) + 1;
+  if (n == 1) {
+    alarm(kShutdownTimeoutS);
+  } else if (n == 2) {
+    say("second stop signal: still shutting down cleanly; a third one exits at once\n");
+  } else {
+    say("third stop signal: exiting without cleanup (run `fastdds shm clean`)\n");
+    _exit(130);
+  }
+}
+
+extern "C" void on_alarm(int) {
+  say("clean shutdown took too long: exiting without cleanup (run `fastdds shm clean`)\n");
+  _exit(130);
 }
 }  // namespace
 
@@ -45,11 +67,21 @@ void install_shutdown_handlers() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  struct sigaction al {};
+  al.sa_handler = on_alarm;
+  sigemptyset(&al.sa_mask);
+  sigaction(SIGALRM, &al, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
 }
 
 bool shutdown_requested() { return g_signals.load() > 0 || g_done.load(); }
 bool signal_received() { return g_signals.load() > 0; }
+int signals_received() { return g_signals.load(); }
+std::string shutdown_note() {
+  const int n = g_signals.load();
+  if (n == 0) return "";
+  return n == 1 ? " (signal)" : " (" + std::to_string(n) + " signals)";
+}
 void request_shutdown() { g_done = true; }
 
 }  // namespace jointflow::svc

@@ -19,10 +19,18 @@ void add_common_options(CLI::App& app, CommonOptions& o, bool config_required = 
 // Sets up spdlog (stderr, "[time] [program] [level] msg"). Returns false on an unknown level.
 bool setup_logging(const std::string& program, const std::string& level);
 
-// SIGINT/SIGTERM set a flag that main loops poll; a second signal exits at once.
+// SIGINT/SIGTERM set a flag that main loops poll, and the program shuts down cleanly (DDS
+// entities deleted, no /dev/shm segment left). A second signal changes nothing (a terminal or
+// `timeout` signals the whole process group, and a launcher may forward one more); a third one,
+// or a clean shutdown still running kShutdownTimeoutS after the first signal, exits at once
+// (code 130, without cleanup). The timeout uses SIGALRM: programs calling this must not use alarm().
+constexpr unsigned kShutdownTimeoutS = 30;
 void install_shutdown_handlers();
 bool shutdown_requested();
 bool signal_received();
+int signals_received();
+// "" without a signal, " (signal)" after one, " (N signals)" after more: for the exit log line.
+std::string shutdown_note();
 void request_shutdown();
 
 // CLOCK_MONOTONIC in ns: comparable between processes on one host (latency stamps).
@@ -32,12 +40,13 @@ inline std::int64_t monotonic_ns() {
       .count();
 }
 
-// Runs CLI11 parsing with a clean message and exit code 2 on bad arguments.
-#define JF_PARSE_CLI(app, argc, argv)  \
-  try {                                \
-    (app).parse((argc), (argv));       \
-  } catch (const CLI::ParseError& e) { \
-    return (app).exit(e);              \
+// Runs CLI11 parsing with a clean message; --help/--version exit 0, every usage error exits 2
+// (CLI11's own codes, e.g. 105 for a missing -c file, are not part of jointflow's interface).
+#define JF_PARSE_CLI(app, argc, argv)             \
+  try {                                           \
+    (app).parse((argc), (argv));                  \
+  } catch (const CLI::ParseError& e) {            \
+    return (app).exit(e) == 0 ? 0 : 2;            \
   }
 
 }  // namespace jointflow::svc

@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+"""Failures that say so (issue 9, section 2): when the gateway fails in a lockstep run, every
+process stops and deploy/run-pipeline.sh exits with the gateway's exit code (it used to wait for
+the fusion forever); every executable exits 2 for a usage/config error such as `-c` naming a
+missing file (CLI11's own code was 105).
+    test_launcher_failures.py gateway_fails | usage_exit_codes
+Env: JF_BIN_DIR, JF_SOURCE_DIR."""
+import csv
+import os
+import signal
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from harness import BIN, DATA, SRC, TestFailure, check, kill_started_with, main, shm_segments  # noqa: E402
+
+PIPELINE = os.path.join(SRC, "deploy", "run-pipeline.sh")
+REC = os.path.join(DATA, "openaxes_circle-100.csv")
+
+
+def run_pipeline(run, cfg, name, timeout=60):
+    log_path = run.path(name + ".log")
+    env = dict(os.environ, JF_BIN=BIN, JF_PRINT_EVERY="0")
+    with open(log_path, "w") as log:
+        p = subprocess.Popen(["bash", PIPELINE, cfg], stdout=log, stderr=subprocess.STDOUT, env=env,
+                             start_new_session=True)
+        t0 = time.time()
+        try:
+            rc = p.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGKILL)
+            kill_started_with(cfg)  # the services have process groups of their own
+            run.killed = True
+            raise TestFailure(f"run-pipeline.sh still running after {timeout} s (hang):\n"
+                                 + open(log_path).read()[-3000:])
+    return rc, time.time() - t0, open(log_path).read()
+
+
+def gateway_alone_rc(run, cfg):
+    r = subprocess.run([os.path.join(BIN, "jointflow-gateway"), "-c", cfg], capture_output=True, text=True,
+                       timeout=60)
+    return r.returncode
+
+
+def g_units_csv(path):
+    """The bundled recording with its accelerometer columns in g (a common export mistake)."""
+    with open(REC) as f, open(path, "w", newline="") as out:
+        rows = csv.reader(f)
+        w = csv.writer(out)
+        head = next(rows)
+        w.writerow(head)
+        acc = [i for i, h in enumerate(head) if h.startswith("acc_")]
+        for r in rows:
+            for i in acc:
+                r[i] = repr(float(r[i]) / 9.81)
+            w.writerow(r)
+
+
+def t_gateway_fails(run):
+    cases = [("missing_csv", run.path("no-such.csv"))]
+    g_csv = run.path("in_g.csv")
+    g_units_csv(g_csv)
+    cases.append(("csv_in_g", g_csv))
+    for name, csv_path in cases:
+        cfg = run.config("LOCKSTEP", gateway=f'csv {{ path: "{csv_path}" t_sensor: "thigh" s_sensor: "shank" }}',
+                         name=f"{name}.pbtxt")
+        expected = gateway_alone_rc(run, cfg)
+        check(expected != 0, f"{name}: the gateway alone exited 0; this case does not fail")
+        rc, dt, text = run_pipeline(run, cfg, name)
+        print(f"{name}: gateway alone exits {expected}; run-pipeline.sh exited {rc} after {dt:.1f} s")
+        check(rc == expected, f"{name}: run-pipeline.sh exited {rc}, the gateway {expected}:\n{text[-2000:]}")
+        check("jointflow-gateway failed" in text, f"{name}: the launcher did not say which process failed")
+        check("exited with code" not in text, f"{name}: fitter/fusion did not stop cleanly:\n{text[-2000:]}")
+        time.sleep(0.3)
+        left = shm_segments(run.domain) - run.shm_before
+        check(not left, f"{name}: /dev/shm segments left: {sorted(left)}")
+
+
+def t_usage_exit_codes(run):
+    missing = run.path("no-such-config.pbtxt")
+    progs = ["jointflow-gateway", "jointflow-fitter", "jointflow-fusion", "jointflow-monitor",
+             "jointflow-webview", "jointflow-record", "jointflow-replay", "jointflow-imu-emulator"]
+    bad = []
+    for prog in progs:
+        exe = os.path.join(BIN, prog)
+        if not os.path.exists(exe):
+            print(f"{prog}: not built, skipped")
+            continue
+        r = subprocess.run([exe, "-c", missing], capture_output=True, text=True, timeout=30)
+        print(f"{prog} -c <missing>: exit {r.returncode}: {(r.stdout + r.stderr).strip().splitlines()[:1]}")
+        if r.returncode != 2:
+            bad.append(f"{prog}: {r.returncode}")
+        h = subprocess.run([exe, "--help"], capture_output=True, text=True, timeout=30)
+        if h.returncode != 0:
+            bad.append(f"{prog} --help: {h.returncode}")
+        u = subprocess.run([exe, "--no-such-option"], capture_output=True, text=True, timeout=30)
+        if u.returncode != 2:
+            bad.append(f"{prog} --no-such-option: {u.returncode}")
+    check(not bad, "usage errors must exit 2 (and --help 0): " + ", ".join(bad))
+
+
+TESTS = {
+    "gateway_fails": (t_gateway_fails, 122),
+    "usage_exit_codes": (t_usage_exit_codes, 123),
+}
+
+if __name__ == "__main__":
+    sys.exit(main(TESTS))
