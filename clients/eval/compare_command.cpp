@@ -112,7 +112,7 @@ int run_compare(int argc, char** argv) {
   app.add_option("--params", params_path, "params-out CSV of jointflow-offline (window-to-window parameter change)");
   app.add_flag("--axis-sign-invariant", sign_invariant, "count j and -j as the same axis in the parameter change");
   app.add_flag("--json", json, "print JSON instead of text");
-  CLI11_PARSE(app, argc, argv);
+  JF_EVAL_PARSE(app, argc, argv);
 
   if (!events.empty() && !parse_number_list(events, opt.events_s)) {
     std::cerr << "jointflow-eval: --events: not a comma-separated list of seconds: " << events << "\n";

@@ -135,7 +135,7 @@ int run_plot(int argc, char** argv) {
   heat->add_option("--title", hm_title, "figure title");
   heat->add_option("-o,--output", hm_out, "output file, .svg or .html")->required();
 
-  CLI11_PARSE(app, argc, argv);
+  JF_EVAL_PARSE(app, argc, argv);
 
   if (*timeline) return draw_series(tl, false, 0, 0, 0);
   if (*slip) return draw_series(sl, true, event_s, before_s, after_s);

@@ -121,7 +121,7 @@ int run_sweep(int argc, char** argv) {
   app.add_option("--csv", csv_out, "also write the cells as CSV to this file");
   app.add_option("--plot", plot_out, "also write the heatmaps to this .svg or .html file");
   app.add_flag("--json", json, "print JSON instead of text");
-  CLI11_PARSE(app, argc, argv);
+  JF_EVAL_PARSE(app, argc, argv);
 
   auto rec = io::read_interchange_csv(input);
   if (!rec) {

@@ -5,6 +5,7 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <spdlog/spdlog.h>
 
+#include <deque>
 #include <random>
 
 #include "jointflow/svc/config.hpp"
@@ -19,6 +20,7 @@ using namespace jointflow::svc;
 namespace {
 
 struct FitJoint {
+  explicit FitJoint(const FitterParams& p) : fitter(p) {}
   ParameterFitter fitter;
   std::uint64_t first_seq = 0;
   bool started = false;
@@ -26,6 +28,20 @@ struct FitJoint {
   std::uint64_t last_seq = 0;
   std::uint64_t updates = 0;
   std::uint64_t last_version = 0;
+  // Gateway timestamps of the last pushed pairs (index recent_base + k): an update names its
+  // boundary sample by this identity, which the fusion finds among its own samples.
+  std::deque<std::int64_t> recent_ts;
+  std::uint64_t recent_base = 0;
+  void remember(std::int64_t ts) {
+    recent_ts.push_back(ts);
+    if (recent_ts.size() > 256) {  // the boundary sample is at most a few samples old (derivative delay)
+      recent_ts.pop_front();
+      ++recent_base;
+    }
+  }
+  std::int64_t timestamp_of(std::uint64_t index) const {
+    return index >= recent_base && index - recent_base < recent_ts.size() ? recent_ts[index - recent_base] : 0;
+  }
 };
 
 }  // namespace
@@ -37,6 +53,11 @@ int main(int argc, char** argv) {
   bool exit_at_end = false;
   app.add_flag("--exit-at-end", exit_at_end,
                "Exit once every joint's stream has ended (default: keep serving the last parameters)");
+  std::int64_t strength = -1;
+  app.add_option("--strength", strength,
+                 "Ownership strength of this fitter's parameters (fail-over, live.fitter_failover); "
+                 "overrides live.fitter_strength")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{2147483647}));
   JF_PARSE_CLI(app, argc, argv);
   if (!setup_logging("fitter", co.log_level)) return 2;
   install_shutdown_handlers();
@@ -46,6 +67,7 @@ int main(int argc, char** argv) {
     spdlog::error("{}", cfg.status().message());
     return 2;
   }
+  if (strength >= 0) cfg.value().pb.mutable_live()->set_fitter_strength(static_cast<std::uint32_t>(strength));
   const bool lockstep = cfg->lockstep();
   auto node_r = DdsNode::create(*cfg, co.domain, "jointflow-fitter");
   if (!node_r) {
@@ -63,12 +85,15 @@ int main(int argc, char** argv) {
   const std::uint64_t session = std::random_device{}() | (std::uint64_t(std::random_device{}()) << 32);
   ImuInput input(*cfg);
   std::vector<FitJoint> fits;
-  for (const auto& j : cfg->joints) fits.push_back({ParameterFitter(j.params.fitter)});
+  for (const auto& j : cfg->joints) fits.emplace_back(j.params.fitter);
   ProgressReporter progress(progress_w, "fitter", cfg->progress_every());
   if (lockstep)
     for (const auto& j : cfg->joints) progress.publish(j.id, 0, false);
   spdlog::info("ready: {} joint(s), domain {}, {} mode, session {:016x}", cfg->joints.size(),
                node->domain(), lockstep ? "lockstep" : "live", session);
+  if (cfg->pb.live().fitter_failover())
+    spdlog::info("fail-over: parameters published with exclusive ownership, strength {}",
+                 cfg->pb.live().fitter_strength());
 
   msg::JointParameters m;
   auto publish = [&](std::size_t k, const ParamsUpdate& u) {
@@ -78,7 +103,7 @@ int main(int argc, char** argv) {
     m.session(session);
     m.first_seq(fits[k].first_seq);
     m.end_of_stream(false);
-    m.boundary_timestamp_ns(0);
+    m.boundary_timestamp_ns(fits[k].timestamp_of(u.boundary_sample));
     params->write(&m);
     if (boundary) boundary->write(&m);
     ++fits[k].updates;
@@ -110,6 +135,7 @@ int main(int argc, char** argv) {
           f.first_seq = p->seq;
         }
         f.last_seq = p->seq;
+        f.remember(p->timestamp_ns);
         if (auto u = f.fitter.push(p->s)) publish(k, *u);
         progress.processed(in.spec.id, p->seq);
       }
@@ -135,7 +161,7 @@ int main(int argc, char** argv) {
   // Let reliable readers get the last boundaries before the writers go away.
   params->wait_for_acknowledgments({2, 0});
   if (boundary) boundary->wait_for_acknowledgments({5, 0});
-  spdlog::info("shutting down{}", signal_received() ? " (signal)" : "");
+  spdlog::info("shutting down{}", shutdown_note());
   node.reset();
   return 0;
 }

@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 
+#include "jointflow/live_adoption.hpp"
 #include "jointflow/svc/angle_csv.hpp"
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/convert.hpp"
@@ -32,11 +33,20 @@ struct Meta {
   std::int64_t publish_ns;
 };
 
+LiveAdoptionParams live_params(const JointSpec& s, const LoadedConfig& cfg) {
+  LiveAdoptionParams p;
+  p.check_every = static_cast<std::uint64_t>(ParameterFitter(s.params.fitter).params().check_every);
+  p.stale_after_boundaries = cfg.stale_after_boundaries();
+  p.identity_window = static_cast<std::size_t>(std::max(s.params.fusion.history, 64));
+  return p;
+}
+
 struct FusionJoint {
-  explicit FusionJoint(const JointSpec& s)
+  FusionJoint(const JointSpec& s, const LoadedConfig& cfg)
       : fusion(s.params.fusion),
         // The fitter's own (sanitised) grid: a boundary ends at every check_every-th sample.
-        check_every(static_cast<std::uint64_t>(ParameterFitter(s.params.fitter).params().check_every)) {}
+        check_every(static_cast<std::uint64_t>(ParameterFitter(s.params.fitter).params().check_every)),
+        live(live_params(s, cfg)) {}
   AngleFusion fusion;
   std::uint64_t check_every;
   std::deque<Meta> meta;           // pushed samples not yet output
@@ -51,12 +61,11 @@ struct FusionJoint {
   std::deque<msg::JointParameters> boundaries;  // received, not yet adopted
   bool boundary_eos = false;
   // live
-  std::optional<msg::JointParameters> newest;   // newest received on jointflow/params
-  std::uint64_t adopted_session = 0;
-  std::uint64_t adopted_boundary = UINT64_MAX;
-  std::uint64_t version_offset = 0;   // keeps versions monotonic across fitter restarts
-  std::uint64_t last_local_version = 0;
-  bool any_adopted = false;
+  LiveAdoption live;                  // which parameters to adopt, and staleness (core)
+  std::uint64_t pushed = 0;           // pairs pushed: the local index of the next one
+  std::optional<std::uint64_t> last_received_session;
+  bool stale = false;                 // as last marked (logged on change)
+  bool ever_fresh = false;            // has been tracking with parameters since start
 };
 
 bool is_boundary(const FusionJoint& j, std::uint64_t index) { return (index + 1) % j.check_every == 0; }
@@ -76,7 +85,7 @@ class FusionService {
     } else {
       params_ = node.reader(TopicId::Params);
     }
-    for (const auto& j : cfg.joints) joints_.push_back(std::make_unique<FusionJoint>(j));
+    for (const auto& j : cfg.joints) joints_.push_back(std::make_unique<FusionJoint>(j, cfg));
     progress_ = std::make_unique<ProgressReporter>(progress_w_, "fusion", cfg.progress_every());
   }
   bool ok() const { return imu_ && angle_ && (lockstep_ ? boundary_ && progress_w_ : params_ != nullptr); }
@@ -104,6 +113,8 @@ class FusionService {
         j.last_seq = p->seq;
         j.meta.push_back({p->seq, p->timestamp_ns, p->publish_ns});
         j.input_publish_ns = p->publish_ns;
+        if (!lockstep_) j.live.sample(j.pushed, p->timestamp_ns);
+        ++j.pushed;
         if (auto out = j.fusion.push(p->s)) after_output(k, *out);
         progress_->processed(in.spec.id, p->seq);
         if (shutdown_requested()) break;
@@ -251,51 +262,37 @@ class FusionService {
       for (std::size_t k = 0; k < joints_.size(); ++k) {
         if (cfg_.joints[k].id != m.joint_id()) continue;
         auto& j = *joints_[k];
-        const bool new_session = !j.newest || j.newest->session() != m.session();
-        if (new_session)
+        if (j.last_received_session != m.session())
           spdlog::info("[received] joint={} session={:016x} version={} boundary={} status={} has_params={}",
                        m.joint_id(), m.session(), m.version(), m.boundary_index(),
                        to_string(static_cast<FitStatus>(m.status())), m.has_params() ? 1 : 0);
-        j.newest = m;
+        j.last_received_session = m.session();
+        j.live.receive({m.session(), m.boundary_timestamp_ns(), from_msg(m)});
       }
     }
   }
 
-  // Maps a fitter sample index onto this process's sample index through the gateway seq.
-  static std::int64_t to_local(const FusionJoint& j, const msg::JointParameters& m, std::int64_t idx) {
-    return idx + static_cast<std::int64_t>(m.first_seq()) - static_cast<std::int64_t>(j.first_seq);
-  }
-
+  // At the local boundary ending with sample b: core::LiveAdoption decides (by sample identity).
   void live_adopt(std::size_t k, std::uint64_t b) {
     auto& j = *joints_[k];
+    const auto& id = cfg_.joints[k].id;
     poll_params();
-    bool stale = true;
-    if (j.newest) {
-      const auto& m = *j.newest;
-      const std::int64_t lag = static_cast<std::int64_t>(b) - to_local(j, m, static_cast<std::int64_t>(m.boundary_sample()));
-      const bool fresh = lag <= static_cast<std::int64_t>(cfg_.stale_after_boundaries() * j.check_every);
-      const bool is_new = m.session() != j.adopted_session || m.boundary_index() != j.adopted_boundary;
-      if (is_new && m.has_params()) {
-        if (m.session() != j.adopted_session) {
-          j.version_offset = j.last_local_version;
-          j.adopted_session = m.session();
-          if (j.any_adopted) spdlog::info("joint {}: adopting parameters of a new fitter session {:016x}", cfg_.joints[k].id, m.session());
-        }
-        j.adopted_boundary = m.boundary_index();
-        ParamsUpdate u = from_msg(m);
-        u.version += j.version_offset;
-        u.boundary_sample = b;
-        if (u.slip_sample >= 0) u.slip_sample = to_local(j, m, u.slip_sample);
-        const std::int64_t ff = to_local(j, m, static_cast<std::int64_t>(u.fit_first_sample));
-        u.fit_first_sample = ff > 0 ? static_cast<std::uint64_t>(ff) : 0;
-        j.fusion.adopt(u);
-        j.last_local_version = std::max(j.last_local_version, u.version);
-        j.any_adopted = true;
-      }
-      // Stale: the fitter is quiet, or the parameters in use come from a fitter that has gone.
-      stale = !fresh || (j.any_adopted && m.session() != j.adopted_session);
+    const AdoptionDecision d = j.live.at_boundary(b);
+    if (d.adopt) {
+      if (d.new_session) spdlog::info("joint {}: adopting parameters of a new fitter session (version {}) at sample {}", id,
+                                      d.adopt->version, b + 1);
+      j.fusion.adopt(*d.adopt);
     }
-    j.fusion.mark_stale(stale);
+    if (d.stale != j.stale && j.live.any_adopted()) {
+      if (d.stale)
+        spdlog::warn("joint {}: angles stale from sample {} (no recent parameters from a fitter)", id, b + 1);
+      else
+        spdlog::info("joint {}: tracking {}from sample {} (fitter's boundary {} samples back)", id,
+                     j.ever_fresh ? "again " : "", b + 1, d.lag_samples);
+    }
+    j.ever_fresh = j.ever_fresh || (!d.stale && j.live.any_adopted());
+    j.stale = d.stale;
+    j.fusion.mark_stale(d.stale);
   }
 
   const LoadedConfig& cfg_;
@@ -365,7 +362,7 @@ int main(int argc, char** argv) {
     }
     if (svc.angle_write_failures()) spdlog::warn("{} angles could not be written to DDS", svc.angle_write_failures());
   }
-  spdlog::info("shutting down{}", signal_received() ? " (signal)" : "");
+  spdlog::info("shutting down{}", shutdown_note());
   csv.reset();
   node.reset();
   return rc;

@@ -22,7 +22,9 @@ endforeach()
 
 # One file per feature (issue 9): test_<file>.py <test>, each test with its own domain (120-129).
 set(JF_IT_FILE_TESTS clean_stop:pipeline_timeout clean_stop:double_signal
-                     launcher_failures:gateway_fails launcher_failures:usage_exit_codes)
+                     launcher_failures:gateway_fails launcher_failures:usage_exit_codes
+                     live_adoption:fitter_stopped live_adoption:gateway_and_fitter_restart
+                     failover:kill_primary)
 foreach(ft ${JF_IT_FILE_TESTS})
   string(REPLACE ":" ";" parts ${ft})
   list(GET parts 0 file)

@@ -97,6 +97,15 @@ def t_usage_exit_codes(run):
         u = subprocess.run([exe, "--no-such-option"], capture_output=True, text=True, timeout=30)
         if u.returncode != 2:
             bad.append(f"{prog} --no-such-option: {u.returncode}")
+    for prog in ["jointflow-offline", "jointflow-sim", "jointflow-eval"]:  # no -c: options only
+        exe = os.path.join(BIN, prog)
+        if not os.path.exists(exe):
+            print(f"{prog}: not built, skipped")
+            continue
+        u = subprocess.run([exe, "--no-such-option"], capture_output=True, text=True, timeout=30)
+        print(f"{prog} --no-such-option: exit {u.returncode}")
+        if u.returncode != 2:
+            bad.append(f"{prog} --no-such-option: {u.returncode}")
     check(not bad, "usage errors must exit 2 (and --help 0): " + ", ".join(bad))
 
 

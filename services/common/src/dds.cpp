@@ -113,6 +113,9 @@ Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int do
   }
   n->domain_ = domain_override >= 0 ? domain_override : cfg.pb.dds().domain_id();
   n->imu_best_effort_ = cfg.pb.dds().imu_best_effort();
+  auto failover = fitter_failover(cfg);
+  if (!failover) return failover.status();
+  n->failover_ = *failover;
   dds::DomainParticipantQos pq = factory->get_default_participant_qos();
   const auto& prof = cfg.pb.dds().participant_profile();
   if (!prof.empty()) {
@@ -121,6 +124,7 @@ Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int do
                              "' in '" + cfg.profiles_file + "'");
   }
   pq.name(name);
+  apply_fitter_failover(n->failover_, name, pq);
   LoadedConfig::Security sec = cfg.security;
   if (const auto at = sec.log_file.find("{process}"); at != std::string::npos)
     sec.log_file.replace(at, 9, name);  // one log per process when they share a config
@@ -218,6 +222,7 @@ dds::DataWriter* DdsNode::writer(TopicId t, int flow_window_per_instance) {
     spdlog::debug("{} writer: KEEP_ALL, at most {} unacknowledged per instance", info(t).name,
                   q.resource_limits().max_samples_per_instance);
   }
+  apply_fitter_failover(failover_, t, q);
   auto* w = pub_->create_datawriter(topic(t), q);
   if (!w) spdlog::error("cannot create writer on {}", info(t).name);
   else writers_.push_back(w);
@@ -235,6 +240,7 @@ dds::DataReader* DdsNode::reader(TopicId t) {
     q.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
     spdlog::info("jointflow/imu reader: BEST_EFFORT (dds.imu_best_effort)");
   }
+  apply_fitter_failover(failover_, t, q);
   auto* r = sub_->create_datareader(topic(t), q);
   if (!r) spdlog::error("cannot create reader on {}", info(t).name);
   return r;

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "jointflow/svc/config.hpp"
+#include "jointflow/svc/fitter_failover.hpp"
 
 namespace jointflow::svc {
 
@@ -51,6 +52,7 @@ class DdsNode {
   dds::Topic* topic(TopicId t);
   bool xml_ = false;
   bool imu_best_effort_ = false;  // config dds.imu_best_effort (live mode)
+  FitterFailover failover_;       // config live.fitter_failover (see fitter_failover.hpp)
   int domain_ = 0;
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* pub_ = nullptr;
