@@ -94,6 +94,8 @@ int main(int argc, char** argv) {
   if (cfg->pb.live().fitter_failover())
     spdlog::info("fail-over: parameters published with exclusive ownership, strength {}",
                  cfg->pb.live().fitter_strength());
+  else if (strength >= 0)
+    spdlog::warn("--strength has no effect without live {{ fitter_failover: true }}");
 
   msg::JointParameters m;
   auto publish = [&](std::size_t k, const ParamsUpdate& u) {

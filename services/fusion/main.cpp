@@ -8,6 +8,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <map>
@@ -37,7 +38,9 @@ LiveAdoptionParams live_params(const JointSpec& s, const LoadedConfig& cfg) {
   LiveAdoptionParams p;
   p.check_every = static_cast<std::uint64_t>(ParameterFitter(s.params.fitter).params().check_every);
   p.stale_after_boundaries = cfg.stale_after_boundaries();
-  p.identity_window = static_cast<std::size_t>(std::max(s.params.fusion.history, 64));
+  // The fusion history bounds how far back a fit range can be placed anyway; capped so that an
+  // absurd history cannot make the per-boundary search (linear, newest first) slow.
+  p.identity_window = static_cast<std::size_t>(std::clamp(s.params.fusion.history, 64, 65536));
   return p;
 }
 

@@ -16,7 +16,7 @@ from harness import check, main, read_angles, versions_change_only_at_boundaries
 
 RATE_HZ = 100
 CHECK_EVERY = 25          # core default: one boundary = 25 samples = 250 ms at 100 Hz
-LEASE_MS = 100
+LEASE_MS = 200           # live.fitter_lease_ms default
 
 
 def log_time(line, day):
@@ -29,7 +29,7 @@ def log_time(line, day):
 
 def t_kill_primary(run):
     cfg = run.config("LIVE", gateway=f"source: SOURCE_SIM rate: 1 sim {{ duration_s: 40 rate_hz: {RATE_HZ} }}",
-                     extra=f"live {{ fitter_failover: true fitter_lease_ms: {LEASE_MS} }}\n")
+                     extra="live { fitter_failover: true }\n")
     primary = run.start("primary", "jointflow-fitter", "-c", cfg, "--strength", "10")
     secondary = run.start("secondary", "jointflow-fitter", "-c", cfg, "--strength", "5")
     fusion = run.start("fusion", "jointflow-fusion", "-c", cfg, "--exit-at-end", "--angles-out", run.path("angles.csv"))
@@ -40,20 +40,34 @@ def t_kill_primary(run):
     primary.wait_log(r"\[params\] joint=knee version=2", 60)
     secondary.wait_log(r"\[params\] joint=knee version=2", 60)
     time.sleep(2.0)
+    # The fusion logs each change of the session it receives. Before the kill the primary must
+    # own the joint (the secondary may come first while the primary is still being matched).
     received = re.findall(r"\[received\] joint=knee session=([0-9a-f]{16})", fusion.text())
-    check(received == [sess_p], f"before the kill the fusion received sessions {received}; "
-                                f"expected only the primary's {sess_p} (exclusive ownership)")
+    check(received and received[-1] == sess_p, f"before the kill the fusion received sessions {received}; "
+                                               f"the last must be the primary's {sess_p} (exclusive ownership)")
+    switches_before = len(received) - 1
     run.killed = True
     primary.kill()
     t_kill = time.time()
-    m = fusion.wait_log(r".*adopting parameters of a new fitter session \(version (\d+)\) at sample (\d+)", 10)
     day = datetime.datetime.now().replace(hour=0, minute=0, second=0, microsecond=0)
+    rx = re.compile(r".*adopting parameters of a new fitter session \(version (\d+)\) at sample (\d+)")
+    m = None
+    end = time.time() + 10
+    while m is None and time.time() < end:
+        for line in fusion.text().splitlines():
+            mm = rx.match(line)
+            if mm and log_time(line, day) > t_kill:
+                m = mm
+                break
+        time.sleep(0.05)
+    check(m is not None, "the fusion did not adopt the secondary's parameters within 10 s of the kill")
     delay_ms = (log_time(m.group(0), day) - t_kill) * 1000.0
     check(gateway.wait_exit(90) == 0, "gateway failed")
     check(fusion.wait_exit(30) == 0, "fusion failed")
     check(secondary.stop() == 0, "secondary fitter did not stop cleanly")
     received = re.findall(r"\[received\] joint=knee session=([0-9a-f]{16})", fusion.text())
-    check(received == [sess_p, sess_s], f"sessions received: {received}; expected primary then secondary")
+    check(received[-1] == sess_s and received[-2] == sess_p, f"sessions received: {received}; "
+                                                             "expected the primary's, then the secondary's")
     rows = read_angles(run.path("angles.csv"))[1:]
     check(len(rows) == 40 * RATE_HZ, f"expected {40 * RATE_HZ} angles, got {len(rows)}")
     versions = [int(r[4]) for r in rows]
@@ -68,7 +82,7 @@ def t_kill_primary(run):
     boundary_ms = 1000.0 * CHECK_EVERY / RATE_HZ
     print(f"secondary's parameters adopted {delay_ms:.0f} ms after kill -9 of the primary "
           f"(lease {LEASE_MS} ms, boundary {boundary_ms:.0f} ms), version {m.group(1)} at sample "
-          f"{m.group(2)}; longest stale run {longest} samples")
+          f"{m.group(2)}; longest stale run {longest} samples; {switches_before} owner switch(es) before the kill")
     # The owner changes when the lease runs out; the secondary's next boundary is then adopted at
     # the fusion's next boundary: lease + 1 boundary (+ 100 ms for scheduling on a loaded machine).
     check(delay_ms <= LEASE_MS + boundary_ms + 100, f"adopted {delay_ms:.0f} ms after the kill")

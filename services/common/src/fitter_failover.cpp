@@ -13,7 +13,9 @@ Result<FitterFailover> fitter_failover(const LoadedConfig& cfg) {
   const auto& live = cfg.pb.live();
   f.enabled = live.fitter_failover();
   f.strength = live.fitter_strength();
-  if (live.fitter_lease_ms() != 0) f.lease_ms = live.fitter_lease_ms();
+  // Default 200 ms: measured on a 2-core machine loaded by parallel builds (load ~18), a 100 ms
+  // lease expired now and then for a live fitter (ownership went to the other one and back).
+  f.lease_ms = live.fitter_lease_ms() != 0 ? live.fitter_lease_ms() : 200;
   if (f.strength > 0x7fffffffu)
     return Status::invalid(cfg.path + ": live.fitter_strength: must be in 0..2147483647 (got " +
                            std::to_string(f.strength) + ")");
