@@ -36,7 +36,9 @@ def check_recovers(rows, what):
 
 
 def t_fitter_stopped(run):
-    cfg = run.config("LIVE", gateway=SIM)
+    # 90 s (9000 samples, 22.5 s): after SIGCONT the fitter works through its backlog
+    # (5 s measured on a 2-core machine loaded by parallel builds), stale until it has caught up.
+    cfg = run.config("LIVE", gateway="source: SOURCE_SIM rate: 4 sim { duration_s: 90 rate_hz: 100 }")
     fitter = run.start("fitter", "jointflow-fitter", "-c", cfg)
     fusion = run.start("fusion", "jointflow-fusion", "-c", cfg, "--exit-at-end", "--angles-out", run.path("angles.csv"))
     fitter.wait_log("ready")
@@ -52,7 +54,7 @@ def t_fitter_stopped(run):
     check(fusion.wait_exit(30) == 0, "fusion failed")
     check(fitter.stop() == 0, "fitter did not stop cleanly")
     rows = read_angles(run.path("angles.csv"))[1:]
-    check(len(rows) == 6000, f"expected 6000 angles, got {len(rows)}")
+    check(len(rows) == 9000, f"expected 9000 angles, got {len(rows)}")
     check_recovers(rows, "fitter stopped 6 s")
     check("tracking again" in fusion.text(), "the fusion did not log that it tracks again")
 
