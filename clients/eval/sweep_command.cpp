@@ -29,7 +29,7 @@ SweepCell run_cell(const io::InterchangeRecording& rec, int window, int order, c
   p.fitter.window = window;
   p.fitter.order = order;
   // The fusion keeps history for slip re-anchoring; it must cover a window.
-  p.fusion.history = std::max(p.fusion.history, 2 * window + 64);
+  p.fusion.history = std::max(2048, 2 * window + 64);
   const auto t0 = std::chrono::steady_clock::now();
   const PipelineRun run = run_pipeline(p, rec.samples);
   c.runtime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -74,15 +74,22 @@ int run(int argc, char** argv) {
     return fail(kExitUsage, buf);
   }
 
-  if (!opt.quiet && samples.size() < static_cast<std::size_t>(params.fitter.window))
+  // The sample counts the estimator will use: derived, as the fitter derives them, from the rate
+  // of the first time stamps (sample_rate.hpp).
+  std::vector<double> first_t;
+  for (std::size_t i = 0; i < samples.size() && i < static_cast<std::size_t>(kRateProbeSamples); ++i)
+    first_t.push_back(samples[i].t);
+  const double probe_rate = rate_from_timestamps(first_t.data(), first_t.size());
+  const FitterParams in_use = resolved_for_rate(params.fitter, probe_rate);
+  if (!opt.quiet && samples.size() < static_cast<std::size_t>(in_use.window))
     std::fprintf(stderr,
-                 "jointflow-offline: warning: the recording has %zu rows, fewer than --window %d: "
+                 "jointflow-offline: warning: the recording has %zu rows, fewer than the window (%d samples): "
                  "no window will be fitted and every angle will be nan\n",
-                 samples.size(), params.fitter.window);
+                 samples.size(), in_use.window);
 
   if (!opt.quiet && samples.size() > 1 && samples.back().t > samples.front().t) {
     const double rate = static_cast<double>(samples.size() - 1) / (samples.back().t - samples.front().t);
-    const std::string advice = window_duration_advice(params.fitter.window, rate);
+    const std::string advice = window_duration_advice(in_use.window, rate);
     if (!advice.empty()) std::fprintf(stderr, "jointflow-offline: warning: --%s\n", advice.c_str());
   }
 

@@ -31,7 +31,13 @@ int parse_command_line(int argc, char** argv, OfflineOptions& opt) {
   app.add_option("--acc-unit", opt.acc_unit, "Accelerometer unit in INPUT")
       ->check(CLI::IsMember({"m/s2", "g"}))
       ->capture_default_str();
-  app.add_option("--window", opt.window, "Samples per fitting window s_w (>= 10)")
+  app.add_option("--window", opt.window,
+                 "Samples per fitting window s_w (>= 10; the paper's 500 at 100 Hz); "
+                 "0 = --window-s at the data's rate")
+      ->capture_default_str();
+  app.add_option("--window-s", opt.window_s,
+                 "Seconds per fitting window when --window is 0, turned into samples at the rate of "
+                 "the first time stamps (5 s = the paper's 500 samples at 100 Hz)")
       ->capture_default_str();
   app.add_option("--order", opt.order, "EKF iterations per window (>= 1)")->capture_default_str();
   app.add_option("--hop", opt.hop, "Samples between scheduled fits (0 = window)")
@@ -84,9 +90,13 @@ bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvRe
   }
   read.repair = !opt.no_repair;
   read.check_units = !opt.no_unit_check;
-  if (opt.window < 10) {
-    error = "--window must be >= 10 samples (got " + std::to_string(opt.window) +
+  if (opt.window != 0 && opt.window < 10) {
+    error = "--window must be >= 10 samples, or 0 for --window-s (got " + std::to_string(opt.window) +
             "; the paper uses 500, below 100 the fit is poor)";
+    return false;
+  }
+  if (opt.window == 0 && !(opt.window_s >= 0.1 && opt.window_s <= 120.0)) {
+    error = "--window-s must be in [0.1, 120] s (got " + std::to_string(opt.window_s) + ")";
     return false;
   }
   if (opt.order < 1) {
@@ -103,6 +113,7 @@ bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvRe
   }
   FitterParams& f = pipeline.fitter;
   f.window = opt.window;
+  f.window_s = opt.window_s;
   f.order = opt.order;
   f.hop = opt.hop;
   if (opt.flexion_sign == "auto")
@@ -123,7 +134,12 @@ bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvRe
   }
   // The fusion keeps a history for slip re-anchoring and the zero reference that must cover a
   // window; only grown when needed so default runs match the services' default configuration.
-  pipeline.fusion.history = std::max(pipeline.fusion.history, opt.window);
+  // A window given in samples keeps the former fixed history (2048, or the window if longer); a
+  // window in seconds lets the fusion size its history at the data's rate, at least the window.
+  if (opt.window > 0)
+    pipeline.fusion.history = std::max(2048, opt.window);
+  else
+    pipeline.fusion.history_s = std::max(pipeline.fusion.history_s, opt.window_s);
   pipeline.fusion.acc_smoothing_s = opt.acc_smoothing_s;
   if (Status s = validate(pipeline.fusion); !s) {
     error = "invalid parameters: --acc-smoothing: " + s.message();

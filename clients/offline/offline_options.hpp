@@ -21,7 +21,8 @@ struct OfflineOptions {
   std::string params_out;  // empty: none
   std::string gyro_unit = "rad/s";
   std::string acc_unit = "m/s2";
-  int window = 500;
+  int window = 0;          // samples; 0 = window_s at the data's rate
+  double window_s = 5.0;   // s
   int order = 6;
   int hop = 0;
   double acc_smoothing_s = 0.3;  // s, FusionParams::acc_smoothing_s

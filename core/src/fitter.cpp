@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <numeric>
 
@@ -12,11 +13,25 @@
 namespace jointflow {
 
 Status validate(const FitterParams& p) {
-  if (p.window < 10) return Status::invalid("window must be >= 10 samples (got " + std::to_string(p.window) + ")");
+  if (p.window != 0 && p.window < 10)
+    return Status::invalid("window must be >= 10 samples, or 0 for window_s at the data's rate (got " +
+                           std::to_string(p.window) + ")");
+  if (p.window == 0 && !(p.window_s >= 0.1 && p.window_s <= 120.0))
+    return Status::invalid("window_s must be in [0.1, 120] s (got " + std::to_string(p.window_s) + ")");
   if (p.order < 1) return Status::invalid("order must be >= 1 (got " + std::to_string(p.order) + ")");
   if (p.hop < 0) return Status::invalid("hop must be >= 0 (got " + std::to_string(p.hop) + ")");
-  if (p.hop > p.window * 100) return Status::invalid("hop is more than 100 windows");
-  if (p.check_every < 1) return Status::invalid("check_every must be >= 1");
+  if (p.window > 0 && p.hop > p.window * 100) return Status::invalid("hop is more than 100 windows");
+  if (p.check_every < 0) return Status::invalid("check_every must be >= 1, or 0 for check_s at the data's rate");
+  if (p.check_every == 0 && !(p.check_s > 0.0 && p.check_s <= 60.0))
+    return Status::invalid("check_s must be in (0, 60] s (got " + std::to_string(p.check_s) + ")");
+  // Until the rate is known no boundary may fall: a grid derived from the rate has at least
+  // kRateProbeSamples samples per block, and so must any given block when the window is derived.
+  if (needs_rate(p) && p.hop > 0 && p.hop < kRateProbeSamples)
+    return Status::invalid("hop below " + std::to_string(kRateProbeSamples) +
+                           " samples needs window and check_every given in samples");
+  if (needs_rate(p) && p.check_every > 0 && p.check_every < kRateProbeSamples)
+    return Status::invalid("check_every below " + std::to_string(kRateProbeSamples) +
+                           " samples needs the window given in samples");
   if (!(p.ekf_q > 0 && p.ekf_r > 0 && p.ekf_p0 > 0)) return Status::invalid("EKF q, r, p0 must be > 0");
   if (p.flexion_sign < -1 || p.flexion_sign > 1) return Status::invalid("flexion_sign must be -1, 0 or +1");
   if (!(p.slip_settle_s >= 0.0 && p.slip_settle_s <= 5.0)) return Status::invalid("slip_settle_s must be in [0, 5] s");
@@ -37,30 +52,80 @@ std::string window_duration_advice(int window, double rate_hz) {
   return buf;
 }
 
+bool needs_rate(const FitterParams& p) { return p.window == 0 || p.check_every == 0; }
+
 namespace {
-FitterParams sanitised(FitterParams p) {
-  // The boundary grid must contain every window boundary: check_every has to divide hop.
-  p.check_every = std::gcd(std::max(1, p.check_every), p.effective_hop());
+// The divisor of n (>= min_d) nearest to target; n itself when none is >= min_d.
+int divisor_near(int n, int target, int min_d) {
+  int best = n;
+  for (int d = min_d; d <= n; ++d)
+    if (n % d == 0 && std::abs(d - target) < std::abs(best - target)) best = d;
+  return best;
+}
+}  // namespace
+
+FitterParams resolved_for_rate(const FitterParams& given, double rate_hz) {
+  FitterParams p = given;
+  const bool grid_from_rate = p.check_every == 0;
+  if (grid_from_rate) p.check_every = samples_for(p.check_s, rate_hz, kRateProbeSamples);
+  if (p.window == 0) {
+    // Whole check blocks, so that every scheduled window ends on the grid.
+    const long blocks = std::max(1L, std::lround(p.window_s * rate_hz / p.check_every));
+    p.window = static_cast<int>(std::max(10L, std::min(blocks * p.check_every, 1000000000L)));
+  }
+  const int hop = p.effective_hop();
+  if (hop % p.check_every != 0) {
+    // The boundary grid must contain every window boundary: check_every has to divide hop.
+    p.check_every = grid_from_rate ? divisor_near(hop, p.check_every, kRateProbeSamples)
+                                   : std::gcd(std::max(1, p.check_every), hop);
+  }
   return p;
 }
+
+namespace {
 EkfConfig ekf_config(const FitterParams& p) { return {p.axial_weight, p.order, p.ekf_q, p.ekf_r, p.ekf_p0}; }
 bool finite(const JointParams& p) {
   return p.j_t.allFinite() && p.j_s.allFinite() && p.o_t.allFinite() && p.o_s.allFinite();
 }
 }  // namespace
 
-ParameterFitter::ParameterFitter(const FitterParams& params)
-    : p_(sanitised(params)), s_(static_cast<std::size_t>(p_.window + 4 * p_.check_every + 16)) {}
+ParameterFitter::ParameterFitter(const FitterParams& params) : given_(params), p_(params), s_(1) {
+  // All counts given in samples: nothing to wait for (the rate does not matter).
+  if (!needs_rate(given_)) resolve_rate(kFallbackRateHz);
+}
+
+// Fills in the sample counts and sizes the window ring. Samples derived before the rate was
+// known are replayed; no boundary can fall among them (validate: blocks >= kRateProbeSamples).
+void ParameterFitter::resolve_rate(double rate_hz) {
+  p_ = resolved_for_rate(given_, rate_hz);
+  resolved_ = true;
+  s_.window = SampleWindow(static_cast<std::size_t>(p_.window + 4 * p_.check_every + 16));
+  std::vector<DerivedSample> early;
+  early.swap(s_.before_rate);
+  for (const DerivedSample& d : early) on_sample(d);
+}
 
 std::optional<ParamsUpdate> ParameterFitter::push(const ImuPairSample& s) {
   ++s_.pushed;
   const std::optional<DerivedSample> d = s_.delay.push(s);
+  if (!resolved_) {
+    s_.rate.push(s.t);
+    if (s_.rate.ready()) resolve_rate(s_.rate.rate_hz());
+  }
   if (!d) return std::nullopt;
+  if (!resolved_) {
+    s_.before_rate.push_back(*d);
+    return std::nullopt;
+  }
   return on_sample(*d);
 }
 
 std::vector<ParamsUpdate> ParameterFitter::finish() {
   std::vector<ParamsUpdate> out;
+  if (!resolved_) {  // a stream shorter than the probe
+    s_.rate.finish();
+    resolve_rate(s_.rate.rate_hz());
+  }
   for (const DerivedSample& d : s_.delay.finish())
     if (auto u = on_sample(d)) out.push_back(*u);
   return out;

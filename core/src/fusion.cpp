@@ -44,21 +44,50 @@ Status validate(const FusionParams& p) {
   if (!(p.adaptive_r_tau_s >= 0)) return Status::invalid("adaptive_r_tau_s must be >= 0 s");
   if (!(p.acc_smoothing_s >= 0 && p.acc_smoothing_s <= 5.0))
     return Status::invalid("acc_smoothing_s must be in [0, 5] s (got " + std::to_string(p.acc_smoothing_s) + ")");
-  if (p.history < 64) return Status::invalid("history must be >= 64 samples");
+  if (p.history != 0 && p.history < 64) return Status::invalid("history must be >= 64 samples, or 0 for history_s");
+  if (p.history == 0 && !(p.history_s >= 1.0 && p.history_s <= 600.0))
+    return Status::invalid("history_s must be in [1, 600] s (got " + std::to_string(p.history_s) + ")");
   return Status::ok();
 }
 
+namespace {
+constexpr int kMinAutoHistory = 2048;  // samples, the former fixed default
+}  // namespace
+
 AngleFusion::AngleFusion(const FusionParams& params)
     : p_(params),
-      s_(static_cast<std::size_t>(std::max(params.history, 64)), params.ckf_q, params.ckf_r, params.ckf_p0) {}
+      s_(static_cast<std::size_t>(params.history > 0 ? std::max(params.history, 64) : kMinAutoHistory), params.ckf_q,
+         params.ckf_r, params.ckf_p0) {}
+
+// history == 0: once the rate is known, grow the rings to history_s (never below 2048). Only the
+// first few samples exist then, and no parameters (no boundary falls before the rate is known).
+void AngleFusion::size_history(double rate_hz) {
+  if (p_.history > 0) return;
+  const std::size_t want = static_cast<std::size_t>(samples_for(p_.history_s, rate_hz, kMinAutoHistory));
+  if (want <= s_.history.capacity()) return;
+  SampleWindow grown(want);
+  if (s_.any_output)
+    for (std::uint64_t k = s_.history.first_available(); k <= s_.last_index; ++k) grown.append(s_.history.at(k));
+  std::vector<double> angles(want, std::numeric_limits<double>::quiet_NaN());
+  if (s_.any_output)
+    for (std::uint64_t k = s_.history.first_available(); k <= s_.last_index; ++k)
+      angles[k % want] = s_.out_angle[k % s_.out_angle.size()];
+  s_.history = std::move(grown);
+  s_.out_angle = std::move(angles);
+}
 
 std::optional<AngleOutput> AngleFusion::push(const ImuPairSample& s) {
+  if (!s_.rate.ready()) {
+    s_.rate.push(s.t);
+    if (s_.rate.ready()) size_history(s_.rate.rate_hz());
+  }
   const std::optional<DerivedSample> d = s_.delay.push(s);
   if (!d) return std::nullopt;
   return process(*d);
 }
 
 std::vector<AngleOutput> AngleFusion::finish() {
+  if (!s_.rate.ready()) s_.rate.finish();
   std::vector<AngleOutput> out;
   for (const DerivedSample& d : s_.delay.finish()) out.push_back(process(d));
   return out;
@@ -66,6 +95,7 @@ std::vector<AngleOutput> AngleFusion::finish() {
 
 std::optional<AngleOutput> AngleFusion::finish_next() {
   if (s_.pending_tail.empty() && !s_.tail_taken) {
+    if (!s_.rate.ready()) s_.rate.finish();
     s_.pending_tail = s_.delay.finish();
     s_.tail_taken = true;
   }

@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
     if (u.kind == BoundaryKind::Window && u.window_index == 0 && u.fit_last_sample > u.fit_first_sample &&
         u.t_end > u.t_begin) {
       const double rate = static_cast<double>(u.fit_last_sample - u.fit_first_sample) / (u.t_end - u.t_begin);
-      const std::string advice = window_duration_advice(spec.params.fitter.window, rate);
+      const std::string advice = window_duration_advice(fits[k].fitter.params().window, rate);
       if (!advice.empty()) spdlog::warn("joint {}: fitter.{}", spec.id, advice);
     }
     if (u.kind == BoundaryKind::Window && u.status != FitStatus::Held && u.has_params)

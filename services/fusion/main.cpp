@@ -33,12 +33,13 @@ struct Meta {
 };
 
 struct FusionJoint {
-  explicit FusionJoint(const JointSpec& s)
-      : fusion(s.params.fusion),
-        // The fitter's own (sanitised) grid: a boundary ends at every check_every-th sample.
-        check_every(static_cast<std::uint64_t>(ParameterFitter(s.params.fitter).params().check_every)) {}
+  explicit FusionJoint(const JointSpec& s) : fusion(s.params.fusion), fitter_params(s.params.fitter) {}
   AngleFusion fusion;
-  std::uint64_t check_every;
+  FitterParams fitter_params;
+  // The fitter's own grid: a boundary ends at every check_every-th sample. Derived, as the fitter
+  // derives it, from the rate of the stream's first time stamps (sample_rate.hpp); 0 until the
+  // fusion has seen them (no boundary can fall before).
+  std::uint64_t check_every = 0;
   std::deque<Meta> meta;           // pushed samples not yet output
   std::uint64_t meta_base = 0;     // output index of meta.front()
   bool started = false;
@@ -59,7 +60,17 @@ struct FusionJoint {
   bool any_adopted = false;
 };
 
-bool is_boundary(const FusionJoint& j, std::uint64_t index) { return (index + 1) % j.check_every == 0; }
+bool is_boundary(FusionJoint& j, std::uint64_t index) {
+  if (j.check_every == 0) {
+    if (!needs_rate(j.fitter_params))
+      j.check_every = static_cast<std::uint64_t>(resolved_for_rate(j.fitter_params, kFallbackRateHz).check_every);
+    else if (j.fusion.rate_known())
+      j.check_every = static_cast<std::uint64_t>(resolved_for_rate(j.fitter_params, j.fusion.rate_hz()).check_every);
+    else
+      return false;
+  }
+  return (index + 1) % j.check_every == 0;
+}
 
 class FusionService {
  public:

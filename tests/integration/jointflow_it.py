@@ -35,7 +35,19 @@ def lockstep_pipeline(run, csv_sources, joints, sensors):
     return gateway, fitter, fusion
 
 
-def check_lockstep_joint(run, fitter, fusion, joint, csv_in):
+def grid_samples(csv_in):
+    """The fitter's default check grid for this file: 0.25 s at the rate of its first 8 time
+    stamps (25 samples at 100 Hz, 31 at 125 Hz; both divide the default window there)."""
+    with open(csv_in) as f:
+        hdr = f.readline().strip().split(",")
+        ti = hdr.index("t")
+        t = [float(f.readline().split(",")[ti]) for _ in range(8)]
+    dt = sorted(b - a for a, b in zip(t, t[1:]))[3]
+    return max(8, round(0.25 / dt))
+
+
+def check_lockstep_joint(run, fitter, fusion, joint, csv_in, check_every=None):
+    check_every = check_every or grid_samples(csv_in)
     rows = read_angles(run.path(f"angles-{joint}.csv"))
     n = len(rows) - 1
     ref = offline(run, csv_in, f"offline-{joint}.csv")
@@ -45,9 +57,9 @@ def check_lockstep_joint(run, fitter, fusion, joint, csv_in):
     check(m and int(m.group(1)) == n and m.group(2) == "0", f"{joint}: fusion did not publish every angle")
     # Every boundary (each window and each check between) has its parameters published.
     m = re.search(rf"joint {joint}: end of stream after (\d+) samples, (\d+) boundaries published", fitter.text())
-    check(m and int(m.group(1)) == n and int(m.group(2)) == n // 25,
-          f"{joint}: expected {n // 25} boundaries, fitter says {m.groups() if m else None}")
-    err = versions_change_only_at_boundaries(rows)
+    check(m and int(m.group(1)) == n and int(m.group(2)) == n // check_every,
+          f"{joint}: expected {n // check_every} boundaries, fitter says {m.groups() if m else None}")
+    err = versions_change_only_at_boundaries(rows, check_every)
     check(err is None, f"{joint}: {err}")
     check(same_file(run.path(f"angles-{joint}.csv"), ref), f"{joint}: lockstep output differs from jointflow-offline")
     versions = {r[4] for r in rows[1:]}
@@ -57,6 +69,8 @@ def check_lockstep_joint(run, fitter, fusion, joint, csv_in):
 def t_lockstep_recording(run):
     _, fitter, fusion = lockstep_pipeline(run, [(REC, "thigh", "shank")], [("knee", "thigh", "shank")],
                                           ("thigh", "shank"))
+    # 125 Hz: the grid derived from the rate is 31 samples (0.25 s), the window 620.
+    check(grid_samples(REC) == 31, "openaxes_circle-100 is a 125 Hz recording")
     check_lockstep_joint(run, fitter, fusion, "knee", REC)
 
 

@@ -270,7 +270,7 @@ TEST_F(OfflineCli, RingRecordingOneRowPerInputRowAndWindowRows) {
   std::size_t windows = 0;
   for (std::size_t i = 1; i < params.size(); ++i)
     if (split(params[i])[kind_col] == "window") ++windows;
-  EXPECT_EQ(windows, rows / 500);
+  EXPECT_EQ(windows, rows / 200);  // the default window: 5 s = 200 samples at the recording's 40 Hz
 }
 
 TEST_F(OfflineCli, StdoutByDefaultAndDeterministic) {
@@ -379,7 +379,7 @@ TEST_F(OfflineCli, SlipRefitsAreListed) {
     prev_version = version;
   }
   EXPECT_EQ(refits, reported);
-  EXPECT_EQ(windows, s.size() / 500);
+  EXPECT_EQ(windows, s.size() / 200);  // 5 s windows at 40 Hz
   EXPECT_EQ(lines_of(slurp(path("o.csv"))).size(), s.size() + 1);
 }
 

@@ -55,7 +55,8 @@ TEST(Pipeline, OneOutputPerSampleAndOneUpdatePerBoundary) {
   const auto run = jf::run_pipeline(pp, s.samples);
   ASSERT_EQ(run.angles.size(), s.samples.size());
   for (std::size_t i = 0; i < run.angles.size(); ++i) EXPECT_EQ(run.angles[i].index, i);
-  const std::size_t boundaries = s.samples.size() / static_cast<std::size_t>(pp.fitter.check_every);
+  // 100 Hz: the check grid is 0.25 s = 25 samples.
+  const std::size_t boundaries = s.samples.size() / 25u;
   ASSERT_EQ(run.updates.size(), boundaries);
   std::uint64_t last_version = 0;
   for (std::size_t b = 0; b < run.updates.size(); ++b) {

@@ -1,5 +1,7 @@
 // Accuracy on the bundled real recordings (issue target: RMSE <= 1.5 deg, r >= 0.998 after
-// removing one constant offset, either sign, excluding the first 8 s).
+// removing one constant offset, either sign, excluding the first 8 s). Each recording is bound
+// 0.05 deg above its measured RMSE (docs/ACCURACY.md: 0.53 / 0.47 / 0.43 deg with the 5 s window
+// at the data's rate) and r 0.0001 below the measured 0.99992-0.99993.
 #include <gtest/gtest.h>
 
 #include "jointflow/eval/report.hpp"
@@ -8,10 +10,14 @@
 
 namespace jf = jointflow;
 
-class RealRecording : public ::testing::TestWithParam<const char*> {};
+struct Recording {
+  const char* file;
+  double max_rmse_deg;
+};
+class RealRecording : public ::testing::TestWithParam<Recording> {};
 
 TEST_P(RealRecording, MeetsAccuracyTarget) {
-  const std::string path = std::string(JOINTFLOW_DATA_DIR) + "/" + GetParam();
+  const std::string path = std::string(JOINTFLOW_DATA_DIR) + "/" + GetParam().file;
   auto rec = jf::io::read_interchange_csv(path);
   ASSERT_TRUE(rec.is_ok()) << rec.status().message();
   const auto run = jf::run_pipeline(jf::PipelineParams{}, rec->samples);
@@ -27,12 +33,13 @@ TEST_P(RealRecording, MeetsAccuracyTarget) {
   opt.allow_sign_flip = true;
   auto rep = jf::eval::evaluate(est, ref, opt);
   ASSERT_TRUE(rep.is_ok()) << rep.status().message();
-  EXPECT_LE(rep->fit.rmse_deg, 1.5) << GetParam();
-  EXPECT_GE(rep->pearson_r, 0.998) << GetParam();
+  EXPECT_LE(rep->fit.rmse_deg, GetParam().max_rmse_deg) << GetParam().file;
+  EXPECT_GE(rep->pearson_r, 0.9998) << GetParam().file;
   RecordProperty("rmse_deg", std::to_string(rep->fit.rmse_deg));
   RecordProperty("pearson_r", std::to_string(rep->pearson_r));
 }
 
 INSTANTIATE_TEST_SUITE_P(Bundled, RealRecording,
-                         ::testing::Values("openaxes_circle-100.csv", "openaxes_circle-150.csv",
-                                           "ring_t2_rigid_34.csv"));
+                         ::testing::Values(Recording{"openaxes_circle-100.csv", 0.58},
+                                           Recording{"openaxes_circle-150.csv", 0.52},
+                                           Recording{"ring_t2_rigid_34.csv", 0.48}));

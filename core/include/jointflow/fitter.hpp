@@ -15,6 +15,7 @@
 
 #include "jointflow/fitter_state.hpp"
 #include "jointflow/params_update.hpp"
+#include "jointflow/sample_rate.hpp"
 #include "jointflow/sample_window.hpp"
 #include "jointflow/types.hpp"
 #include "jointflow/window_fit.hpp"
@@ -31,7 +32,12 @@ struct ZeroReference {
 
 struct FitterParams {
   // --- Paper parameters (Algorithm 2/3) ---
-  int window = 500;         // s_w, samples per window (paper: 500)
+  // s_w, samples per window (paper: 500). 0 = `window_s` at the data's rate (sample_rate.hpp),
+  // rounded to whole check blocks: the paper's 500 samples are 5 s at its 100 Hz, and at 1 kHz
+  // 500 samples are 0.5 s, less than a stride (measured: 23.9 deg RMSE and 100 false slip refits
+  // on simulated gait, 0.65 deg with 5000). Give it in samples for paper fidelity.
+  int window = 0;
+  double window_s = 5.0;    // s, the window when `window` is 0
   int order = 6;            // EKF iterations per window (paper: 6)
   int hop = 0;              // samples between scheduled fits; 0 = window (paper)
   double ekf_q = 1e-3;      // Q = q I, process noise per iteration (paper: 1e-3)
@@ -56,7 +62,10 @@ struct FitterParams {
   // angular velocity and acceleration above the gait band, and |g x j| of a noisy g is biased up;
   // with 1 deg RMS wobble the axis error fell from ~20 deg to ~4 deg. 0 = raw signals.
   double axis_smoothing_s = 0.04;     // rad/s per m/s^2, see EkfConfig::axial_weight (0 = paper)
-  int check_every = 25;          // samples between slip checks (boundary grid); must divide hop
+  // Samples between slip checks (the boundary grid); must divide hop. 0 = `check_s` at the data's
+  // rate, at least kRateProbeSamples, adjusted to a divisor of hop (25 at 100 Hz, 250 at 1 kHz).
+  int check_every = 0;
+  double check_s = 0.25;         // s, the check block when `check_every` is 0
   double min_gyro_rms = 0.05;    // rad/s, each sensor, below which a window is "standing still"
   double min_axis_info = 1e-8;   // (rad/s)^2, smallest eigenvalue of H^T H / N for j: a first fit
                                  // or slip refit below it is not informative (one-axis motion).
@@ -81,12 +90,22 @@ struct FitterParams {
   int flexion_sign = 0;          // 0 = auto, +1 / -1 forces the sign convention
   ZeroReference zero;            // used by the auto flexion sign when a neutral pose is known
 
+  // Valid once the sample counts are known (resolved_for_rate, or all given in samples).
   int effective_hop() const { return hop > 0 ? hop : window; }
   int effective_min_refit() const { return slip_min_refit > 0 ? slip_min_refit : window / 3; }
 };
 
 // Checks a parameter set; the CLIs and the config loader report its message.
 Status validate(const FitterParams& p);
+
+// True when some sample count is a duration to be turned into samples at the data's rate.
+bool needs_rate(const FitterParams& p);
+// The parameters with every sample count filled in for data at rate_hz (window and check_every
+// from window_s and check_s when 0; check_every made a divisor of the hop). Without needs_rate
+// only the check grid is adjusted to divide the hop (as it always was). The fitter and the
+// fusion service call this with the same rate from the same first samples, so they agree on the
+// grid (sample_rate.hpp).
+FitterParams resolved_for_rate(const FitterParams& p, double rate_hz);
 
 // The window is in samples (the paper's 500 are 5 s at its 100 Hz). At other rates the same
 // count covers another duration: at 1 kHz 0.5 s, less than a stride, and the fits then chase
@@ -106,13 +125,16 @@ class ParameterFitter {
   // End of stream: returns the updates of the boundaries whose look-ahead never arrived.
   std::vector<ParamsUpdate> finish();
 
+  // The parameters in use: sample counts are filled in once the rate is known (rate_known()).
   const FitterParams& params() const { return p_; }
+  bool rate_known() const { return resolved_; }
   std::uint64_t samples_pushed() const { return s_.pushed; }
   // Everything the fitter has changed since construction (buffers, estimate, slip detection).
   const FitterState& state() const { return s_; }
 
  private:
   std::optional<ParamsUpdate> on_sample(const DerivedSample& d);
+  void resolve_rate(double rate_hz);
   ParamsUpdate process_boundary(std::uint64_t b);
   void monitor_slip(std::uint64_t b);
   std::int64_t slip_change_point(const JointParams& old_p, const JointParams& new_p,
@@ -129,7 +151,9 @@ class ParameterFitter {
   Span span(std::uint64_t first, std::uint64_t last) const;
   double zero_interval_mean(const JointParams& p) const;
 
-  FitterParams p_;
+  FitterParams given_;    // as constructed (durations not yet in samples)
+  FitterParams p_;        // in use; sample counts filled in once resolved_
+  bool resolved_ = false;
   FitterState s_;
 };
 

@@ -8,6 +8,7 @@
 
 #include "jointflow/gyro_derivative.hpp"
 #include "jointflow/params_update.hpp"
+#include "jointflow/sample_rate.hpp"
 #include "jointflow/sample_window.hpp"
 #include "jointflow/types.hpp"
 
@@ -28,6 +29,8 @@ struct FitterState {
 
   // --- Sample buffers ---
   DerivativeDelayLine delay;                  // 2-sample look-ahead of the gyro derivative
+  RateProbe rate;                             // the data's rate from the first time stamps
+  std::vector<DerivedSample> before_rate;     // samples derived before the rate was known
   SampleWindow window;                        // last samples with derivatives (ring)
   std::vector<DerivedSample> zero_samples;    // samples inside the zero-reference interval
 

@@ -47,7 +47,10 @@ struct FusionParams {
   // single-sample angle.
   double acc_smoothing_s = 0.3;
   ZeroReference zero;    // optional neutral pose making the output absolute
-  int history = 2048;    // samples kept for slip re-anchoring and the zero reference (>= window)
+  // Samples kept for slip re-anchoring and the zero reference (>= window). 0 = `history_s` at the
+  // data's rate (sample_rate.hpp), at least 2048 (the former fixed default: 20 s at 100 Hz).
+  int history = 0;
+  double history_s = 20.0;  // s, the history when `history` is 0
 };
 
 // Checks a parameter set; the CLIs and the config loader report its message.
@@ -87,11 +90,16 @@ class AngleFusion {
   void adopt(const ParamsUpdate& u);
   void mark_stale(bool stale) { s_.stale = stale; }
   std::uint64_t params_version() const { return s_.version; }
+  // The data's rate measured from the first time stamps, as the fitter measures it; the fusion
+  // service derives the fitter's boundary grid from it (resolved_for_rate).
+  bool rate_known() const { return s_.rate.ready(); }
+  double rate_hz() const { return s_.rate.rate_hz(); }
   // Everything the fusion has changed since construction (buffers, parameters in use, filter).
   const FusionState& state() const { return s_; }
 
  private:
   AngleOutput process(const DerivedSample& d);
+  void size_history(double rate_hz);
   double accel_angle(const DerivedSample& d) const;  // raw signed angle in the current basis
   void reanchor_after_slip(std::int64_t slip_sample, std::uint64_t fit_first);
   void try_settle_zero(double t_now);

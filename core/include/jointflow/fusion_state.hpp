@@ -12,6 +12,7 @@
 #include "jointflow/gyro_derivative.hpp"
 #include "jointflow/params_update.hpp"
 #include "jointflow/plane_basis.hpp"
+#include "jointflow/sample_rate.hpp"
 #include "jointflow/sample_window.hpp"
 #include "jointflow/types.hpp"
 
@@ -25,6 +26,7 @@ struct FusionState {
 
   // --- Sample buffers ---
   DerivativeDelayLine delay;        // 2-sample look-ahead of the gyro derivative
+  RateProbe rate;                   // the data's rate from the first time stamps (history size)
   SampleWindow history;             // past samples: slip re-anchoring, zero reference
   std::vector<double> out_angle;    // rad, ring of past output angles (before the zero offset)
 

@@ -79,6 +79,8 @@ void apply(const config::FitterConfig& c, FitterParams& f) {
   if (c.has_slip_blocks()) f.slip_blocks = c.slip_blocks();
   if (c.has_slip_min_refit()) f.slip_min_refit = c.slip_min_refit();
   if (c.has_flexion_sign()) f.flexion_sign = c.flexion_sign();
+  if (c.has_window_s()) f.window_s = c.window_s();
+  if (c.has_check_s()) f.check_s = c.check_s();
 }
 
 void apply(const config::FusionConfig& c, FusionParams& f) {
@@ -89,6 +91,7 @@ void apply(const config::FusionConfig& c, FusionParams& f) {
   if (c.has_acc_smoothing_s()) f.acc_smoothing_s = c.acc_smoothing_s();
   if (c.has_adaptive_r_tau_s()) f.adaptive_r_tau_s = c.adaptive_r_tau_s();
   if (c.has_min_in_plane_acc()) f.min_in_plane_acc = c.min_in_plane_acc();
+  if (c.has_history_s()) f.history_s = c.history_s();
 }
 
 // The core's own validation, so the services accept exactly what jointflow-offline accepts.
@@ -190,9 +193,15 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
       return Status::invalid((own ? loc.at(t, j, "fusion") : loc.at(&tree, c, "fusion")) + ": " +
                              (own ? jn + ".fusion." : std::string("fusion.")) + fs.message());
     }
-    if (spec.params.fusion.history < spec.params.fitter.window)
+    // As jointflow-offline: a window in samples keeps at least 2048 samples (or the window) of
+    // history unless the history is given; a window in seconds at least that many seconds.
+    FusionParams& fu = spec.params.fusion;
+    const FitterParams& fi = spec.params.fitter;
+    if (fu.history == 0 && fi.window > 0) fu.history = std::max(2048, fi.window);
+    if (fu.history == 0 && fi.window == 0) fu.history_s = std::max(fu.history_s, fi.window_s);
+    if (fu.history > 0 && fi.window > 0 && fu.history < fi.window)
       return Status::invalid(loc.at(&tree, c, "fusion") + ": fusion.history: must be >= window (" +
-                             std::to_string(spec.params.fitter.window) + ")");
+                             std::to_string(fi.window) + ")");
     out.joints.push_back(spec);
   }
   if (c.dds().domain_id() < 0 || c.dds().domain_id() > 232) {
