@@ -93,12 +93,12 @@ def case_rates(args):
 
 
 def case_start(args):
-    print("start: 4 s standing, then gait; first angle after motion starts (s); first 4 s after "
+    print("start: 6 s standing, then gait; first angle after motion starts (s); first 4 s after "
           "the first fit RMS / max (deg) against the offset of the rest")
     for rate in (40, 100, 1000):
         cells = []
         for seed in args.seeds:
-            standing = 4.0
+            standing = 6.0
             t, e, g, _ = estimate(args, ["--rate", str(rate), "--duration", "40", "--seed", str(seed),
                                          "--standing", str(standing), "--gyr-noise", "0.01",
                                          "--acc-noise", "0.05"] + args.wobble, "start%d_%d" % (rate, seed))

@@ -35,6 +35,11 @@ Status validate(const FitterParams& p) {
   if (!(p.ekf_q > 0 && p.ekf_r > 0 && p.ekf_p0 > 0)) return Status::invalid("EKF q, r, p0 must be > 0");
   if (p.flexion_sign < -1 || p.flexion_sign > 1) return Status::invalid("flexion_sign must be -1, 0 or +1");
   if (!(p.slip_settle_s >= 0.0 && p.slip_settle_s <= 5.0)) return Status::invalid("slip_settle_s must be in [0, 5] s");
+  if (p.slip_min_refit < 0) return Status::invalid("slip_min_refit must be >= 0 samples");
+  if (p.slip_min_refit == 0 && !(p.slip_min_refit_s > 0.0 && p.slip_min_refit_s <= 60.0))
+    return Status::invalid("slip_min_refit_s must be in (0, 60] s");
+  if (!(p.fast_start_s >= 0.0 && p.fast_start_s <= 120.0)) return Status::invalid("fast_start_s must be in [0, 120] s");
+  if (!(p.fast_start_min_info >= 0.0)) return Status::invalid("fast_start_min_info must be >= 0");
   if (p.zero.enabled && !(p.zero.t1 > p.zero.t0)) return Status::invalid("zero reference needs t0 < t1");
   return Status::ok();
 }
@@ -188,7 +193,7 @@ ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
   if (s_.slip.start >= 0) {
     const std::uint64_t first = static_cast<std::uint64_t>(s_.slip.fit_first);
     const std::uint64_t len = b >= first ? b - first + 1 : 0;
-    if (len >= static_cast<std::uint64_t>(p_.effective_min_refit())) {
+    if (len >= s_.slip.min_refit) {
       const Span sw = span(first, b);
       const SampleSpan& w = sw.ptrs;
       const double old_rms = axis_rms(w, s_.current.j_t, s_.current.j_s);
@@ -200,6 +205,7 @@ ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
         if (trial.cost_j < 0.5 * old_rms) {
           trial.status = FitStatus::SlipRefit;
           trial.slip_sample = slip_change_point(before, s_.current, b);
+          s_.slip.change_point = trial.slip_sample;
           s_.last_status = FitStatus::SlipRefit;
           s_.slip.post_slip_first = s_.slip.fit_first;
           s_.slip.last_refit_len = len;
@@ -231,6 +237,9 @@ ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
       ParamsUpdate trial = u;
       if (fit_range(first, b, FitMode::Regular, trial)) {
         trial.status = FitStatus::SlipRefit;
+        // Same slip: the fusion turns its pre-slip basis again with these better parameters and
+        // re-anchors over the longer post-slip span (AngleFusion::adopt).
+        trial.slip_sample = s_.slip.change_point;
         s_.last_status = FitStatus::SlipRefit;
         s_.slip.last_refit_len = len;
         return trial;
@@ -238,9 +247,13 @@ ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
     }
   }
 
+  // 3. Fast start: a first fit before the first window, then refits on the growing span.
+  if (!is_window && s_.slip.start < 0 && p_.fast_start_s > 0.0)
+    if (auto fs = fast_start(b, u)) return *fs;
+
   if (!is_window) return u;
 
-  // 3. The scheduled window: the last s_w samples (never reaching back before a slip).
+  // 4. The scheduled window: the last s_w samples (never reaching back before a slip).
   std::uint64_t first = b + 1 >= window ? b + 1 - window : 0;
   if (s_.slip.post_slip_first >= 0) first = std::max(first, static_cast<std::uint64_t>(s_.slip.post_slip_first));
   if (s_.slip.start >= 0) {
@@ -251,9 +264,47 @@ ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
   }
   const FitMode mode = s_.has_params ? FitMode::Regular : FitMode::First;
   u.status = s_.has_params ? FitStatus::Held : FitStatus::Initialising;  // unless the fit says so
-  fit_range(first, b, mode, u);
+  const bool fitted = fit_range(first, b, mode, u);
   s_.last_status = u.status;
+  if (mode == FitMode::First && fitted) s_.settle_until = static_cast<std::int64_t>(b + window);
   return u;
+}
+
+// Before the first parameters: a first fit on the last (at most `window`) samples once
+// fast_start_s of them exist and both sensors move, kept only if informative enough for its
+// length. After any first fit, for one window: a regular refit on the last (at most `window`)
+// samples at every check boundary (carried covariance, improvement test), so the parameters of
+// a short first span are replaced as soon as more motion says better, instead of lasting a whole
+// window (the transient after the first fit).
+std::optional<ParamsUpdate> ParameterFitter::fast_start(std::uint64_t b, const ParamsUpdate& u) {
+  const std::uint64_t window = static_cast<std::uint64_t>(p_.window);
+  const std::uint64_t n = b + 1;
+  const std::uint64_t first = n >= window ? n - window : 0;
+  if (!s_.has_params) {
+    const double dt = b > s_.window.first_available()
+                          ? (s_.window.at(b).s.t - s_.window.at(s_.window.first_available()).s.t) /
+                                static_cast<double>(b - s_.window.first_available())
+                          : 0.0;
+    if (!(dt > 0.0) || static_cast<double>(n) * dt < p_.fast_start_s) return std::nullopt;
+    // Cheap motion test on the last fast_start_s before the multi-start.
+    const std::uint64_t recent = std::min<std::uint64_t>(n, static_cast<std::uint64_t>(std::lround(p_.fast_start_s / dt)));
+    const Span sr = span(b + 1 - recent, b);
+    double rt = 0.0, rs = 0.0;
+    gyro_rms(sr.ptrs, &rt, &rs);
+    if (std::min(rt, rs) < p_.min_gyro_rms) return std::nullopt;
+    ParamsUpdate trial = u;
+    if (!fit_range(first, b, FitMode::First, trial, p_.fast_start_min_info)) return std::nullopt;
+    s_.last_status = trial.status;
+    s_.settle_until = static_cast<std::int64_t>(b + window);
+    return trial;
+  }
+  if (static_cast<std::int64_t>(b) > s_.settle_until) return std::nullopt;
+  ParamsUpdate trial = u;
+  if (fit_range(first, b, FitMode::Regular, trial)) {
+    s_.last_status = trial.status;
+    return trial;
+  }
+  return std::nullopt;
 }
 
 // The sample from which the new parameters explain the data better than the old ones: the
@@ -311,11 +362,17 @@ void ParameterFitter::monitor_slip(std::uint64_t b) {
     std::int64_t skip = static_cast<std::int64_t>(ce);
     if (dt > 0.0) skip = std::max(skip, static_cast<std::int64_t>(std::lround(p_.slip_settle_s / dt)));
     s_.slip.fit_first = s_.slip.elevated_first + skip;
+    // In seconds like the settle time (measured on the same samples).
+    s_.slip.min_refit = static_cast<std::uint64_t>(p_.slip_min_refit);
+    if (p_.slip_min_refit == 0)
+      s_.slip.min_refit = dt > 0.0 ? static_cast<std::uint64_t>(std::max(1L, std::lround(p_.slip_min_refit_s / dt)))
+                                   : static_cast<std::uint64_t>(p_.window / 3);
   }
 }
 
 bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode mode,
-                                ParamsUpdate& u) {
+                                ParamsUpdate& u, double min_info) {
+  if (min_info < 0.0) min_info = p_.min_axis_info;
   const Span sw = span(first, last);
   const SampleSpan& w = sw.ptrs;
   if (w.empty()) {
@@ -405,7 +462,7 @@ bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode
   // Regular windows start from the carried covariance, which holds what earlier windows said about
   // the weak directions; the improvement test above keeps them from wandering. The first fit and
   // slip refits have no such prior and must be informative on their own.
-  if (mode != FitMode::Regular && af.min_info < p_.min_axis_info) {
+  if (mode != FitMode::Regular && af.min_info < min_info) {
     u.note = "low excitation: axis not observable (motion about one axis only)";
     return false;
   }

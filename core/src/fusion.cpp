@@ -216,9 +216,26 @@ void AngleFusion::adopt(const ParamsUpdate& u) {
     // angle over the fitted samples still in the history.
     const JointParams old = s_.current;
     const PlaneBasis old_t = s_.basis_t, old_s = s_.basis_s;
-    s_.basis_t = s_.basis_t.carried_to(u.params.j_t);
-    s_.basis_s = s_.basis_s.carried_to(u.params.j_s);
-    if (!(u.status == FitStatus::SlipRefit && u.slip_sample >= 0) && s_.any_output) {
+    const bool slip = u.status == FitStatus::SlipRefit && u.slip_sample >= 0;
+    if (slip && u.slip_sample != s_.slip_sample) {  // a new slip: remember what was before it
+      s_.slip_sample = u.slip_sample;
+      s_.pre_slip = old;
+      s_.pre_slip_t = old_t;
+      s_.pre_slip_s = old_s;
+      s_.pre_slip_acc_offset = s_.acc_offset;
+    }
+    // After a slip: turn the pre-slip basis with the sensor (PlaneBasis::rotated_to), which keeps
+    // the accelerometer angle's zero through the slip; each refit of the same slip turns it
+    // again from the pre-slip basis with its better axes.
+    if (slip) {
+      s_.basis_t = s_.pre_slip_t.rotated_to(s_.pre_slip.j_t, u.params.j_t);
+      s_.basis_s = s_.pre_slip_s.rotated_to(s_.pre_slip.j_s, u.params.j_s);
+      s_.acc_offset = s_.pre_slip_acc_offset;
+    } else {
+      s_.basis_t = s_.basis_t.carried_to(u.params.j_t);
+      s_.basis_s = s_.basis_s.carried_to(u.params.j_s);
+    }
+    if (!slip && s_.any_output) {
       std::complex<double> m(0.0, 0.0);
       const std::uint64_t first = std::max<std::uint64_t>(u.fit_first_sample, s_.history.first_available());
       for (std::uint64_t k = first; k <= std::min<std::uint64_t>(u.fit_last_sample, s_.last_index); ++k) {
@@ -243,50 +260,72 @@ void AngleFusion::adopt(const ParamsUpdate& u) {
     reanchor_after_slip(u.slip_sample, u.fit_first_sample);
 }
 
-// After a slip the old parameters were wrong from the slip on, so the gyro angle and the
-// accelerometer zero since then cannot be trusted. The joint angle itself is continuous, and the
-// output just before the slip was right: re-integrate the gyro angle from there with the new
-// parameters over the buffered samples, and choose the accelerometer offset that makes the new
-// accelerometer angle agree with it on the post-slip samples. The output then keeps its pre-slip
-// zero, up to the gyro drift over a few seconds.
+// After a slip the old parameters were wrong from the slip on, so the gyro angle since then
+// cannot be trusted. The joint angle itself is continuous, and the output just before the slip
+// was right: re-integrate the gyro angle from there with the new parameters over the buffered
+// samples. The accelerometer angle keeps its zero by itself (the plane basis turned with the
+// sensor, PlaneBasis::rotated_to), so it stays the reference: the filter restarts at the mean
+// difference between it and the re-integrated gyro angle over the post-slip samples.
+//
+// The former re-anchoring did the opposite: it moved the accelerometer zero onto the re-integrated
+// gyro angle, which carries the error of integrating through the slip motion with parameters
+// that are right only after it, and of 1-2 s of single-sample accelerometer angles (tens of
+// degrees off under soft-tissue wobble); that error then stayed in the zero for good (issue 13:
+// 1.3-2.7 deg). The difference is taken from the angle the filter tracks (the gyro-compensated
+// mean over acc_smoothing_s), replayed over the post-slip samples, which also leaves the
+// smoothing span filled with samples integrated with the new parameters.
 void AngleFusion::reanchor_after_slip(std::int64_t slip_sample, std::uint64_t fit_first) {
   if (slip_sample < 1 || !s_.any_output) return;
   const std::uint64_t ks = static_cast<std::uint64_t>(slip_sample);
   if (ks - 1 < s_.history.first_available() || ks > s_.last_index) return;
   const double a0 = s_.out_angle[(ks - 1) % s_.out_angle.size()];
   if (!std::isfinite(a0)) return;
+  const bool smooth = s_.smooth_len > 1;
   double g = a0;
   double prev_rate = relative_rate(s_.history.at(ks - 1).s, s_.current);
   double prev_t = s_.history.at(ks - 1).s.t;
-  std::complex<double> mean_diff(0.0, 0.0);
-  double raw_prev = 0.0;
-  bool first = true;
+  std::complex<double> mean_diff(0.0, 0.0);  // of accelerometer angle - gyro angle
+  double raw_last = 0.0;
+  if (smooth) s_.smooth_count = 0;  // smooth_push resets the span's frames and sums
   for (std::uint64_t k = ks; k <= s_.last_index; ++k) {
     const DerivedSample& d = s_.history.at(k);
     const double rate = relative_rate(d.s, s_.current);
-    g += 0.5 * (rate + prev_rate) * (d.s.t - prev_t);
+    const double dt = d.s.t - prev_t;
+    g += 0.5 * (rate + prev_rate) * dt;
     prev_rate = rate;
     prev_t = d.s.t;
-    const double raw = accel_angle(d);
-    raw_prev = first ? raw : unwrap_near(raw, raw_prev);
-    first = false;
-    if (k >= fit_first) mean_diff += std::polar(1.0, g - raw_prev);
+    raw_last = accel_angle(d);
+    if (smooth) {
+      smooth_push(d, joint_centre_acceleration(d.s.acc_t, d.s.gyr_t, d.dgyr_t, s_.current.o_t),
+                  joint_centre_acceleration(d.s.acc_s, d.s.gyr_s, d.dgyr_s, s_.current.o_s), g, dt);
+      double z_raw = 0.0, z_gyro = 0.0;
+      if (smoothed_raw(&z_raw, &z_gyro, fit_first)) mean_diff += std::polar(1.0, z_raw + s_.acc_offset - z_gyro);
+    } else if (k >= fit_first) {
+      mean_diff += std::polar(1.0, raw_last + s_.acc_offset - g);
+    }
   }
   if (std::abs(mean_diff) == 0.0) return;
-  const double offset = std::arg(mean_diff);
+  const double dx = std::arg(mean_diff);
   s_.gyro_angle = g;
   s_.prev_rate = prev_rate;
   s_.prev_t = prev_t;
-  s_.acc_offset = offset;
-  s_.acc_angle = unwrap_near(raw_prev + offset, g);
-  s_.acc_offset += s_.acc_angle - (raw_prev + offset);  // keep the unwrapped branch
-  s_.ckf.set_estimate(0.0);
-  // The buffered gyro angles belong to the old integration: refill the smoothing span from here.
-  if (s_.smooth_len > 1) {
-    s_.smooth_count = 0;
-    s_.sum_at.setZero();
-    s_.sum_as.setZero();
-  }
+  s_.acc_angle = unwrap_near(raw_last + s_.acc_offset, g + dx);
+  s_.ckf.set_estimate(dx);
+}
+
+// The smoothed accelerometer angle without the offset and the gyro angle at the span's centre,
+// when the span is full and its centre sample is at or after `from`.
+bool AngleFusion::smoothed_raw(double* raw, double* gyro, std::uint64_t from) const {
+  const std::size_t len = s_.smooth_len;
+  if (s_.smooth_count < len) return false;
+  const auto& centre = s_.smooth_ring[(s_.smooth_count - 1 - len / 2) % len];
+  if (centre.index < from) return false;
+  const double n = static_cast<double>(len);
+  const Eigen::Vector2d mt = s_.basis_t.project(centre.qt.conjugate() * s_.sum_at / n);
+  const Eigen::Vector2d ms = s_.basis_s.project(centre.qs.conjugate() * s_.sum_as / n);
+  *raw = signed_plane_angle(mt, ms);
+  *gyro = centre.gyro_angle;
+  return true;
 }
 
 // Appends one sample to the smoothing span: its orientation since the span's reset (gyro

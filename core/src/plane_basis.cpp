@@ -40,6 +40,23 @@ PlaneBasis PlaneBasis::carried_to(const Vec3& j_in) const {
   return b;
 }
 
+PlaneBasis PlaneBasis::rotated_to(const Vec3& j_old_in, const Vec3& j_new_in) const {
+  const Vec3 a = j_old_in.normalized(), b = j_new_in.normalized();
+  const double c = a.dot(b);
+  if (!valid || !(c > -0.9)) return carried_to(b);
+  // Rodrigues for the rotation taking a to b: R = I + [k]x + [k]x^2 / (1 + c), k = a x b.
+  const Vec3 k = a.cross(b);
+  auto turn = [&](const Vec3& v) { return Vec3(v + k.cross(v) + k.cross(k.cross(v)) / (1.0 + c)); };
+  Vec3 x_new = turn(x);
+  x_new -= x_new.dot(b) * b;  // rounding only
+  if (x_new.norm() < 1e-9) return carried_to(b);
+  PlaneBasis out;
+  out.x = x_new.normalized();
+  out.y = b.cross(out.x);
+  out.valid = true;
+  return out;
+}
+
 double signed_plane_angle(const Eigen::Vector2d& u_t, const Eigen::Vector2d& u_s) {
   const double cross = u_t.x() * u_s.y() - u_t.y() * u_s.x();
   const double dot = u_t.dot(u_s);

@@ -1,7 +1,8 @@
 // Accuracy on the bundled real recordings (issue target: RMSE <= 1.5 deg, r >= 0.998 after
 // removing one constant offset, either sign, excluding the first 8 s). Each recording is bound
-// 0.05 deg above its measured RMSE (docs/ACCURACY.md: 0.53 / 0.47 / 0.43 deg with the 5 s window
-// at the data's rate) and r 0.0001 below the measured 0.99992-0.99993.
+// 0.05 deg above its measured RMSE (docs/ACCURACY.md: 0.47 / 0.47 / 0.40 deg with the 5 s window
+// at the data's rate and the refits after the first fit) and r 0.0001 below the measured
+// 0.99993-0.99995.
 #include <gtest/gtest.h>
 
 #include "jointflow/eval/report.hpp"
@@ -40,6 +41,6 @@ TEST_P(RealRecording, MeetsAccuracyTarget) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Bundled, RealRecording,
-                         ::testing::Values(Recording{"openaxes_circle-100.csv", 0.58},
+                         ::testing::Values(Recording{"openaxes_circle-100.csv", 0.52},
                                            Recording{"openaxes_circle-150.csv", 0.52},
-                                           Recording{"ring_t2_rigid_34.csv", 0.48}));
+                                           Recording{"ring_t2_rigid_34.csv", 0.45}));

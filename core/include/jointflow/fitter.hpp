@@ -81,18 +81,33 @@ struct FitterParams {
   double slip_ratio = 4.0;
   double slip_floor = 0.15;      // rad/s
   int slip_blocks = 3;
-  int slip_min_refit = 0;        // samples of post-slip data before the first refit; 0 = window/3
+  // Samples of post-slip data (after slip_settle_s) before the first slip refit; 0 =
+  // slip_min_refit_s at the data's rate. Formerly window/3 (1.7 s), which put the recovery at
+  // 2.9 s after the slip; the refit is retried each check block until it is accepted.
+  int slip_min_refit = 0;
+  double slip_min_refit_s = 0.75;  // s
   // s, from the start of a detected slip, left out of the refit: the slip motion itself (the
   // simulator's slips take 0.2 s). At least one check block. In seconds, not samples, so that a
   // 200 Hz or 1 kHz stream skips the same motion (one 25-sample block is only 0.125 s at 200 Hz,
   // and the refit then saw the end of the slip, was rejected, and the slip was found 1 s late).
   double slip_settle_s = 0.25;
+  // Fast start (not in the paper): before the first parameters, a first fit is tried at every
+  // check boundary once `fast_start_s` of data exist, on the last window's worth of samples (at
+  // most `window`), and kept when its axis information reaches `fast_start_min_info`. After any
+  // first fit, for one window, the last window's samples are refitted at every check boundary
+  // (improvement-gated), so the parameters of a short first span do not last a whole window.
+  // The paper's first angle comes after one full window (5 s; 12.5 s at 40 Hz with 500 samples)
+  // of motion. 0 = off (neither).
+  double fast_start_s = 1.5;
+  // (rad/s)^2, smallest eigenvalue of H^T H / N a first fit on less than a window needs (a full
+  // window needs only min_axis_info). Simulated gait: 0.5-1.5; the OpenAXES robot windows
+  // 7e-8..6e-5, which therefore wait for a full window as before.
+  double fast_start_min_info = 0.05;
   int flexion_sign = 0;          // 0 = auto, +1 / -1 forces the sign convention
   ZeroReference zero;            // used by the auto flexion sign when a neutral pose is known
 
   // Valid once the sample counts are known (resolved_for_rate, or all given in samples).
   int effective_hop() const { return hop > 0 ? hop : window; }
-  int effective_min_refit() const { return slip_min_refit > 0 ? slip_min_refit : window / 3; }
 };
 
 // Checks a parameter set; the CLIs and the config loader report its message.
@@ -141,7 +156,9 @@ class ParameterFitter {
                                  std::uint64_t b) const;
   enum class FitMode { First, Regular, Slip };
   // Fits [first, last]; fills u and returns true when the fit was accepted and installed.
-  bool fit_range(std::uint64_t first, std::uint64_t last, FitMode mode, ParamsUpdate& u);
+  // min_info: the information a First / Slip fit needs (default min_axis_info).
+  bool fit_range(std::uint64_t first, std::uint64_t last, FitMode mode, ParamsUpdate& u, double min_info = -1.0);
+  std::optional<ParamsUpdate> fast_start(std::uint64_t b, const ParamsUpdate& u);
   // A copy of samples [first, last] with smoothed gyros, and pointers to it.
   struct Span {
     std::vector<DerivedSample> data;

@@ -22,6 +22,8 @@ struct SlipState {
   std::int64_t fit_first = -1;        // sample: first sample the slip refit may use
   std::int64_t post_slip_first = -1;  // sample: windows never reach back before it
   std::uint64_t last_refit_len = 0;   // samples in the last post-slip refit (doubling schedule)
+  std::uint64_t min_refit = 0;        // samples of post-slip data the first refit needs
+  std::int64_t change_point = -1;     // sample: where the last slip refit's parameters took over
 };
 
 struct FitterState {
@@ -48,6 +50,8 @@ struct FitterState {
   double baseline_cost_j = 0.0;    // rad/s, RMS e_j of the last accepted fit
 
   SlipState slip;
+  // Fast start: after the first fit, refits at every check boundary up to this sample.
+  std::int64_t settle_until = -1;
 };
 
 }  // namespace jointflow

@@ -106,6 +106,7 @@ class AngleFusion {
   std::size_t smoothing_length() const;
   void smooth_push(const DerivedSample& d, const Vec3& at, const Vec3& as, double gyro_angle, double dt);
   bool smoothed_measurement(double* z_acc, double* z_gyro, double* in_plane) const;
+  bool smoothed_raw(double* raw, double* gyro, std::uint64_t from) const;
   void smooth_prefill();
   void smooth_recompute();
 

@@ -70,6 +70,12 @@ struct FusionState {
   Vec3 prev_gyr_t = Vec3::Zero(), prev_gyr_s = Vec3::Zero();  // rad/s, previous sample's gyros
   bool smooth_started = false;      // the first smoothed measurement has (re)started the filter
 
+  // --- The last slip: what the refits of the same slip turn and re-anchor from ---
+  std::int64_t slip_sample = -1;    // sample of the slip (ParamsUpdate::slip_sample), -1 = none
+  JointParams pre_slip;             // parameters in use before it
+  PlaneBasis pre_slip_t, pre_slip_s;
+  double pre_slip_acc_offset = 0.0; // rad
+
   // --- Zero reference ---
   bool zero_settled = false;
   double zero_offset = 0.0;         // rad, added to every output once settled

@@ -15,6 +15,13 @@ struct PlaneBasis {
   static PlaneBasis initial(const Vec3& j);
   // Basis for the new axis j keeping x as close as possible to the previous x.
   PlaneBasis carried_to(const Vec3& j) const;
+  // Basis for the new axis j_new turned by the smallest rotation taking j_old to j_new. A sensor
+  // slip turns the sensor about an axis across the hinge (a strap turning about the segment's
+  // long axis): that rotation is then exactly the smallest one between the old and the new j, so
+  // the turned basis points where the old one pointed on the segment and the accelerometer angle
+  // keeps its zero. Projecting instead (carried_to) distorts the in-plane direction by up to the
+  // slip angle's cosine (12 deg for a 50 deg slip). Falls back to carried_to for opposite axes.
+  PlaneBasis rotated_to(const Vec3& j_old, const Vec3& j_new) const;
   // (a.x, a.y)
   Eigen::Vector2d project(const Vec3& a) const { return {a.dot(x), a.dot(y)}; }
 };
