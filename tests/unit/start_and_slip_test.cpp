@@ -1,0 +1,141 @@
+// Issue 13 items 5 (fast start) and 4 (zero kept through slips) on simulated gait with truth.
+// Seeds 5-6 were not used while choosing the changes (bench/accuracy_bench.py ran seeds 21-22
+// and 31-32); the bounds sit a stated margin above the values measured here.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <algorithm>
+#include <deque>
+
+#include <Eigen/Geometry>
+
+#include "jointflow/pipeline.hpp"
+#include "jointflow/plane_basis.hpp"
+#include "jointflow/sim/simulate.hpp"
+
+namespace jf = jointflow;
+
+namespace {
+struct SimRun {
+  jf::sim::SimResult sim;
+  jf::PipelineRun run;
+  double err(std::size_t i) const { return run.angles[i].angle * 180.0 / M_PI - sim.angle_deg[i]; }
+  double t(std::size_t i) const { return sim.samples[i].t; }
+  double mean_err(double t0, double t1) const {
+    double m = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i < run.angles.size(); ++i)
+      if (t(i) >= t0 && t(i) < t1 && std::isfinite(run.angles[i].angle)) {
+        m += err(i);
+        ++n;
+      }
+    return n ? m / n : NAN;
+  }
+};
+
+SimRun simulate_and_run(jf::sim::SimParams sp) {
+  sp.gyr_noise = 0.01;
+  sp.acc_noise = 0.05;
+  auto r = jf::sim::simulate(sp);
+  EXPECT_TRUE(r.is_ok()) << r.status().message();
+  SimRun out{std::move(r).value(), {}};
+  out.run = jf::run_pipeline(jf::PipelineParams{}, out.sim.samples);
+  for (const auto& a : out.run.angles)
+    if (std::isfinite(a.angle)) EXPECT_TRUE(std::isfinite(a.angle_gyro));
+  return out;
+}
+
+// Seconds from the slip until the trailing 1-s RMS error against the pre-slip offset stays < 2 deg.
+double recovery_s(const SimRun& r, double t_slip, double pre) {
+  std::deque<std::pair<double, double>> win;
+  double sum = 0.0, last_bad = t_slip;
+  for (std::size_t i = 0; i < r.run.angles.size(); ++i) {
+    if (r.t(i) < t_slip) continue;
+    const double e = r.err(i) - pre;
+    win.emplace_back(r.t(i), e * e);
+    sum += e * e;
+    while (win.front().first <= r.t(i) - 1.0) {
+      sum -= win.front().second;
+      win.pop_front();
+    }
+    if (r.t(i) >= t_slip + 1.0 && std::sqrt(sum / win.size()) >= 2.0) last_bad = r.t(i);
+  }
+  return last_bad - t_slip;
+}
+}  // namespace
+
+// 6 s standing, then gait. Measured (seed 5): first angle 1.50 s after motion starts at 40 Hz and
+// 1 kHz; first 4 s after the first fit 0.16 deg RMS at 40 Hz, 1.29 deg at 1 kHz. Without the fast
+// start the first angle comes with the first full window after the stand (4 s into the motion at
+// 100 Hz, 6.5 s at 40 Hz with the former 500-sample window). Bounds: +0.1 s, +0.09 / +0.16 deg.
+TEST(FastStart, FirstAngleWithinTwoSecondsOfMotionAndNoTransient) {
+  for (double rate : {40.0, 1000.0}) {
+    jf::sim::SimParams sp;
+    sp.seed = 5;
+    sp.rate_hz = rate;
+    sp.duration_s = rate > 500 ? 20.0 : 30.0;
+    sp.standing_s = 6.0;
+    const SimRun r = simulate_and_run(sp);
+    std::size_t first = 0;
+    while (first < r.run.angles.size() && !std::isfinite(r.run.angles[first].angle)) ++first;
+    ASSERT_LT(first, r.run.angles.size());
+    const double tf = r.t(first);
+    EXPECT_LE(tf - sp.standing_s, 1.6) << rate << " Hz";
+    // Error of the first 4 s against the offset of the rest of the run.
+    const double rest = r.mean_err(tf + 4.0, 1e9);
+    double se = 0.0;
+    int n = 0;
+    for (std::size_t i = first; i < r.run.angles.size() && r.t(i) < tf + 4.0; ++i) {
+      const double e = r.err(i) - rest;
+      se += e * e;
+      ++n;
+    }
+    const double transient = std::sqrt(se / n);
+    RecordProperty(rate > 500 ? "transient_1khz_deg" : "transient_40hz_deg", std::to_string(transient));
+    if (rate < 500) EXPECT_LT(transient, 0.25) << "40 Hz";
+    else EXPECT_LT(transient, 1.45) << "1 kHz";
+  }
+}
+
+// A 50 deg thigh slip and a -35 deg shank slip at 30 s, 100 Hz: the zero after the slip (mean
+// error 10 s after) against the zero before it, and the recovery time. Measured (seeds 5, 6):
+// shifts -0.17..+0.03 deg, recovery 1.92-2.36 s (before issue 13 on seeds 21-22: shifts up to
+// 0.56 deg, 2.94-2.96 s). Bounds: |shift| < 0.3 deg, recovery < 2.5 s.
+TEST(SlipZero, ZeroKeptAndRecoveredWithinTwoAndAHalfSeconds) {
+  struct Case { jf::sim::Sensor sensor; double deg; };
+  for (std::uint64_t seed : {5u, 6u}) {
+    for (const Case c : {Case{jf::sim::Sensor::T, 50.0}, Case{jf::sim::Sensor::T, -50.0},
+                         Case{jf::sim::Sensor::S, -35.0}}) {
+      jf::sim::SimParams sp;
+      sp.seed = seed;
+      sp.duration_s = 50.0;
+      sp.slips.push_back({30.0, c.sensor, c.deg, 0.2});
+      const SimRun r = simulate_and_run(sp);
+      const double pre = r.mean_err(20.0, 30.0);
+      const double post = r.mean_err(40.0, 50.0);
+      const double rec = recovery_s(r, 30.0, pre);
+      const std::string what = "seed " + std::to_string(seed) + " slip " + std::to_string(c.deg);
+      RecordProperty("shift_" + std::to_string(seed) + "_" + std::to_string(static_cast<int>(c.deg)), std::to_string(post - pre));
+      RecordProperty("recovery_" + std::to_string(seed) + "_" + std::to_string(static_cast<int>(c.deg)), std::to_string(rec));
+      EXPECT_LT(std::abs(post - pre), 0.3) << what;
+      EXPECT_LT(rec, 2.5) << what;
+    }
+  }
+}
+
+// A slip turns the sensor about an axis across the hinge: the turned basis must be the old one
+// turned the same way (the accelerometer angle keeps its zero); the projected one is not.
+TEST(SlipZero, PlaneBasisTurnsWithTheSensor) {
+  const jf::Vec3 j_old = jf::Vec3(0.3, -0.5, 0.81).normalized();
+  const jf::PlaneBasis b = jf::PlaneBasis::initial(j_old);
+  const jf::Vec3 across = j_old.cross(jf::Vec3(0.2, 0.9, 0.1)).normalized();  // perpendicular to j
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(50.0 * M_PI / 180.0, across).toRotationMatrix();
+  const jf::Vec3 j_new = r * j_old;
+  const jf::PlaneBasis turned = b.rotated_to(j_old, j_new);
+  EXPECT_LT((turned.x - r * b.x).norm(), 1e-12);
+  EXPECT_LT((turned.y - r * b.y).norm(), 1e-12);
+  const jf::PlaneBasis projected = b.carried_to(j_new);
+  const double off_deg = std::acos(std::clamp(projected.x.dot(r * b.x), -1.0, 1.0)) * 180.0 / M_PI;
+  EXPECT_GT(off_deg, 3.0);  // the zero error the former re-anchoring had to repair
+  RecordProperty("projected_basis_error_deg", std::to_string(off_deg));
+}
