@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
     params->write(&m);
     if (boundary) boundary->write(&m);
     ++fits[k].updates;
+    const bool new_version = u.version != fits[k].last_version;
     fits[k].last_version = u.version;
     spdlog::debug("[params] joint={} version={} boundary={} sample={} kind={} status={}", spec.id,
                   u.version, u.boundary_index, u.boundary_sample,
@@ -92,7 +93,9 @@ int main(int argc, char** argv) {
       const std::string advice = window_duration_advice(fits[k].fitter.params().window, rate);
       if (!advice.empty()) spdlog::warn("joint {}: fitter.{}", spec.id, advice);
     }
-    if (u.kind == BoundaryKind::Window && u.status != FitStatus::Held && u.has_params)
+    // Every window outcome, and every new parameter set between windows (the fast start's first
+    // fit and its refits, slip refits).
+    if (u.has_params && ((u.kind == BoundaryKind::Window && u.status != FitStatus::Held) || new_version))
       spdlog::info("[params] joint={} version={} window={} status={} cost_j={:.4f}", spec.id,
                    u.version, u.window_index, to_string(u.status), u.cost_j);
   };
