@@ -5,6 +5,9 @@
 // 0.99993-0.99995.
 #include <gtest/gtest.h>
 
+#include <cctype>
+#include <string>
+
 #include "jointflow/eval/report.hpp"
 #include "jointflow/io/interchange_csv.hpp"
 #include "jointflow/pipeline.hpp"
@@ -43,4 +46,11 @@ TEST_P(RealRecording, MeetsAccuracyTarget) {
 INSTANTIATE_TEST_SUITE_P(Bundled, RealRecording,
                          ::testing::Values(Recording{"openaxes_circle-100.csv", 0.52},
                                            Recording{"openaxes_circle-150.csv", 0.52},
-                                           Recording{"ring_t2_rigid_34.csv", 0.45}));
+                                           Recording{"ring_t2_rigid_34.csv", 0.45}),
+                         [](const ::testing::TestParamInfo<Recording>& info) {
+                           std::string n = info.param.file;
+                           n = n.substr(0, n.find('.'));
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
