@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <numeric>
 
@@ -12,14 +13,33 @@
 namespace jointflow {
 
 Status validate(const FitterParams& p) {
-  if (p.window < 10) return Status::invalid("window must be >= 10 samples (got " + std::to_string(p.window) + ")");
+  if (p.window != 0 && p.window < 10)
+    return Status::invalid("window must be >= 10 samples, or 0 for window_s at the data's rate (got " +
+                           std::to_string(p.window) + ")");
+  if (p.window == 0 && !(p.window_s >= 0.1 && p.window_s <= 120.0))
+    return Status::invalid("window_s must be in [0.1, 120] s (got " + std::to_string(p.window_s) + ")");
   if (p.order < 1) return Status::invalid("order must be >= 1 (got " + std::to_string(p.order) + ")");
   if (p.hop < 0) return Status::invalid("hop must be >= 0 (got " + std::to_string(p.hop) + ")");
-  if (p.hop > p.window * 100) return Status::invalid("hop is more than 100 windows");
-  if (p.check_every < 1) return Status::invalid("check_every must be >= 1");
+  if (p.window > 0 && p.hop > p.window * 100) return Status::invalid("hop is more than 100 windows");
+  if (p.check_every < 0) return Status::invalid("check_every must be >= 1, or 0 for check_s at the data's rate");
+  if (p.check_every == 0 && !(p.check_s > 0.0 && p.check_s <= 60.0))
+    return Status::invalid("check_s must be in (0, 60] s (got " + std::to_string(p.check_s) + ")");
+  // Until the rate is known no boundary may fall: a grid derived from the rate has at least
+  // kRateProbeSamples samples per block, and so must any given block when the window is derived.
+  if (needs_rate(p) && p.hop > 0 && p.hop < kRateProbeSamples)
+    return Status::invalid("hop below " + std::to_string(kRateProbeSamples) +
+                           " samples needs window and check_every given in samples");
+  if (needs_rate(p) && p.check_every > 0 && p.check_every < kRateProbeSamples)
+    return Status::invalid("check_every below " + std::to_string(kRateProbeSamples) +
+                           " samples needs the window given in samples");
   if (!(p.ekf_q > 0 && p.ekf_r > 0 && p.ekf_p0 > 0)) return Status::invalid("EKF q, r, p0 must be > 0");
   if (p.flexion_sign < -1 || p.flexion_sign > 1) return Status::invalid("flexion_sign must be -1, 0 or +1");
   if (!(p.slip_settle_s >= 0.0 && p.slip_settle_s <= 5.0)) return Status::invalid("slip_settle_s must be in [0, 5] s");
+  if (p.slip_min_refit < 0) return Status::invalid("slip_min_refit must be >= 0 samples");
+  if (p.slip_min_refit == 0 && !(p.slip_min_refit_s > 0.0 && p.slip_min_refit_s <= 60.0))
+    return Status::invalid("slip_min_refit_s must be in (0, 60] s");
+  if (!(p.fast_start_s >= 0.0 && p.fast_start_s <= 120.0)) return Status::invalid("fast_start_s must be in [0, 120] s");
+  if (!(p.fast_start_min_info >= 0.0)) return Status::invalid("fast_start_min_info must be >= 0");
   if (p.zero.enabled && !(p.zero.t1 > p.zero.t0)) return Status::invalid("zero reference needs t0 < t1");
   return Status::ok();
 }
@@ -37,30 +57,80 @@ std::string window_duration_advice(int window, double rate_hz) {
   return buf;
 }
 
+bool needs_rate(const FitterParams& p) { return p.window == 0 || p.check_every == 0; }
+
 namespace {
-FitterParams sanitised(FitterParams p) {
-  // The boundary grid must contain every window boundary: check_every has to divide hop.
-  p.check_every = std::gcd(std::max(1, p.check_every), p.effective_hop());
+// The divisor of n (>= min_d) nearest to target; n itself when none is >= min_d.
+int divisor_near(int n, int target, int min_d) {
+  int best = n;
+  for (int d = min_d; d <= n; ++d)
+    if (n % d == 0 && std::abs(d - target) < std::abs(best - target)) best = d;
+  return best;
+}
+}  // namespace
+
+FitterParams resolved_for_rate(const FitterParams& given, double rate_hz) {
+  FitterParams p = given;
+  const bool grid_from_rate = p.check_every == 0;
+  if (grid_from_rate) p.check_every = samples_for(p.check_s, rate_hz, kRateProbeSamples);
+  if (p.window == 0) {
+    // Whole check blocks, so that every scheduled window ends on the grid.
+    const long blocks = std::max(1L, std::lround(p.window_s * rate_hz / p.check_every));
+    p.window = static_cast<int>(std::max(10L, std::min(blocks * p.check_every, 1000000000L)));
+  }
+  const int hop = p.effective_hop();
+  if (hop % p.check_every != 0) {
+    // The boundary grid must contain every window boundary: check_every has to divide hop.
+    p.check_every = grid_from_rate ? divisor_near(hop, p.check_every, kRateProbeSamples)
+                                   : std::gcd(std::max(1, p.check_every), hop);
+  }
   return p;
 }
+
+namespace {
 EkfConfig ekf_config(const FitterParams& p) { return {p.axial_weight, p.order, p.ekf_q, p.ekf_r, p.ekf_p0}; }
 bool finite(const JointParams& p) {
   return p.j_t.allFinite() && p.j_s.allFinite() && p.o_t.allFinite() && p.o_s.allFinite();
 }
 }  // namespace
 
-ParameterFitter::ParameterFitter(const FitterParams& params)
-    : p_(sanitised(params)), s_(static_cast<std::size_t>(p_.window + 4 * p_.check_every + 16)) {}
+ParameterFitter::ParameterFitter(const FitterParams& params) : given_(params), p_(params), s_(1) {
+  // All counts given in samples: nothing to wait for (the rate does not matter).
+  if (!needs_rate(given_)) resolve_rate(kFallbackRateHz);
+}
+
+// Fills in the sample counts and sizes the window ring. Samples derived before the rate was
+// known are replayed; no boundary can fall among them (validate: blocks >= kRateProbeSamples).
+void ParameterFitter::resolve_rate(double rate_hz) {
+  p_ = resolved_for_rate(given_, rate_hz);
+  resolved_ = true;
+  s_.window = SampleWindow(static_cast<std::size_t>(p_.window + 4 * p_.check_every + 16));
+  std::vector<DerivedSample> early;
+  early.swap(s_.before_rate);
+  for (const DerivedSample& d : early) on_sample(d);
+}
 
 std::optional<ParamsUpdate> ParameterFitter::push(const ImuPairSample& s) {
   ++s_.pushed;
   const std::optional<DerivedSample> d = s_.delay.push(s);
+  if (!resolved_) {
+    s_.rate.push(s.t);
+    if (s_.rate.ready()) resolve_rate(s_.rate.rate_hz());
+  }
   if (!d) return std::nullopt;
+  if (!resolved_) {
+    s_.before_rate.push_back(*d);
+    return std::nullopt;
+  }
   return on_sample(*d);
 }
 
 std::vector<ParamsUpdate> ParameterFitter::finish() {
   std::vector<ParamsUpdate> out;
+  if (!resolved_) {  // a stream shorter than the probe
+    s_.rate.finish();
+    resolve_rate(s_.rate.rate_hz());
+  }
   for (const DerivedSample& d : s_.delay.finish())
     if (auto u = on_sample(d)) out.push_back(*u);
   return out;
@@ -123,7 +193,7 @@ ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
   if (s_.slip.start >= 0) {
     const std::uint64_t first = static_cast<std::uint64_t>(s_.slip.fit_first);
     const std::uint64_t len = b >= first ? b - first + 1 : 0;
-    if (len >= static_cast<std::uint64_t>(p_.effective_min_refit())) {
+    if (len >= s_.slip.min_refit) {
       const Span sw = span(first, b);
       const SampleSpan& w = sw.ptrs;
       const double old_rms = axis_rms(w, s_.current.j_t, s_.current.j_s);
@@ -135,6 +205,7 @@ ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
         if (trial.cost_j < 0.5 * old_rms) {
           trial.status = FitStatus::SlipRefit;
           trial.slip_sample = slip_change_point(before, s_.current, b);
+          s_.slip.change_point = trial.slip_sample;
           s_.last_status = FitStatus::SlipRefit;
           s_.slip.post_slip_first = s_.slip.fit_first;
           s_.slip.last_refit_len = len;
@@ -166,6 +237,9 @@ ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
       ParamsUpdate trial = u;
       if (fit_range(first, b, FitMode::Regular, trial)) {
         trial.status = FitStatus::SlipRefit;
+        // Same slip: the fusion turns its pre-slip basis again with these better parameters and
+        // re-anchors over the longer post-slip span (AngleFusion::adopt).
+        trial.slip_sample = s_.slip.change_point;
         s_.last_status = FitStatus::SlipRefit;
         s_.slip.last_refit_len = len;
         return trial;
@@ -173,9 +247,13 @@ ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
     }
   }
 
+  // 3. Fast start: a first fit before the first window, then refits on the growing span.
+  if (!is_window && s_.slip.start < 0 && p_.fast_start_s > 0.0)
+    if (auto fs = fast_start(b, u)) return *fs;
+
   if (!is_window) return u;
 
-  // 3. The scheduled window: the last s_w samples (never reaching back before a slip).
+  // 4. The scheduled window: the last s_w samples (never reaching back before a slip).
   std::uint64_t first = b + 1 >= window ? b + 1 - window : 0;
   if (s_.slip.post_slip_first >= 0) first = std::max(first, static_cast<std::uint64_t>(s_.slip.post_slip_first));
   if (s_.slip.start >= 0) {
@@ -186,9 +264,47 @@ ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
   }
   const FitMode mode = s_.has_params ? FitMode::Regular : FitMode::First;
   u.status = s_.has_params ? FitStatus::Held : FitStatus::Initialising;  // unless the fit says so
-  fit_range(first, b, mode, u);
+  const bool fitted = fit_range(first, b, mode, u);
   s_.last_status = u.status;
+  if (mode == FitMode::First && fitted) s_.settle_until = static_cast<std::int64_t>(b + window);
   return u;
+}
+
+// Before the first parameters: a first fit on the last (at most `window`) samples once
+// fast_start_s of them exist and both sensors move, kept only if informative enough for its
+// length. After any first fit, for one window: a regular refit on the last (at most `window`)
+// samples at every check boundary (carried covariance, improvement test), so the parameters of
+// a short first span are replaced as soon as more motion says better, instead of lasting a whole
+// window (the transient after the first fit).
+std::optional<ParamsUpdate> ParameterFitter::fast_start(std::uint64_t b, const ParamsUpdate& u) {
+  const std::uint64_t window = static_cast<std::uint64_t>(p_.window);
+  const std::uint64_t n = b + 1;
+  const std::uint64_t first = n >= window ? n - window : 0;
+  if (!s_.has_params) {
+    const double dt = b > s_.window.first_available()
+                          ? (s_.window.at(b).s.t - s_.window.at(s_.window.first_available()).s.t) /
+                                static_cast<double>(b - s_.window.first_available())
+                          : 0.0;
+    if (!(dt > 0.0) || static_cast<double>(n) * dt < p_.fast_start_s) return std::nullopt;
+    // Cheap motion test on the last fast_start_s before the multi-start.
+    const std::uint64_t recent = std::min<std::uint64_t>(n, static_cast<std::uint64_t>(std::lround(p_.fast_start_s / dt)));
+    const Span sr = span(b + 1 - recent, b);
+    double rt = 0.0, rs = 0.0;
+    gyro_rms(sr.ptrs, &rt, &rs);
+    if (std::min(rt, rs) < p_.min_gyro_rms) return std::nullopt;
+    ParamsUpdate trial = u;
+    if (!fit_range(first, b, FitMode::First, trial, p_.fast_start_min_info)) return std::nullopt;
+    s_.last_status = trial.status;
+    s_.settle_until = static_cast<std::int64_t>(b + window);
+    return trial;
+  }
+  if (static_cast<std::int64_t>(b) > s_.settle_until) return std::nullopt;
+  ParamsUpdate trial = u;
+  if (fit_range(first, b, FitMode::Regular, trial)) {
+    s_.last_status = trial.status;
+    return trial;
+  }
+  return std::nullopt;
 }
 
 // The sample from which the new parameters explain the data better than the old ones: the
@@ -246,11 +362,17 @@ void ParameterFitter::monitor_slip(std::uint64_t b) {
     std::int64_t skip = static_cast<std::int64_t>(ce);
     if (dt > 0.0) skip = std::max(skip, static_cast<std::int64_t>(std::lround(p_.slip_settle_s / dt)));
     s_.slip.fit_first = s_.slip.elevated_first + skip;
+    // In seconds like the settle time (measured on the same samples).
+    s_.slip.min_refit = static_cast<std::uint64_t>(p_.slip_min_refit);
+    if (p_.slip_min_refit == 0)
+      s_.slip.min_refit = dt > 0.0 ? static_cast<std::uint64_t>(std::max(1L, std::lround(p_.slip_min_refit_s / dt)))
+                                   : static_cast<std::uint64_t>(p_.window / 3);
   }
 }
 
 bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode mode,
-                                ParamsUpdate& u) {
+                                ParamsUpdate& u, double min_info) {
+  if (min_info < 0.0) min_info = p_.min_axis_info;
   const Span sw = span(first, last);
   const SampleSpan& w = sw.ptrs;
   if (w.empty()) {
@@ -340,7 +462,7 @@ bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode
   // Regular windows start from the carried covariance, which holds what earlier windows said about
   // the weak directions; the improvement test above keeps them from wandering. The first fit and
   // slip refits have no such prior and must be informative on their own.
-  if (mode != FitMode::Regular && af.min_info < p_.min_axis_info) {
+  if (mode != FitMode::Regular && af.min_info < min_info) {
     u.note = "low excitation: axis not observable (motion about one axis only)";
     return false;
   }

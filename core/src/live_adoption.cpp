@@ -4,10 +4,12 @@
 
 namespace jointflow {
 
-LiveAdoption::LiveAdoption(const LiveAdoptionParams& p) : p_(p) {
-  p_.check_every = std::max<std::uint64_t>(p_.check_every, 1);
+LiveAdoption::LiveAdoption(const LiveAdoptionParams& p) : p_(p) { set_grid(p_.check_every, p_.identity_window); }
+
+void LiveAdoption::set_grid(std::uint64_t check_every, std::size_t identity_window) {
+  p_.check_every = std::max<std::uint64_t>(check_every, 1);
   p_.identity_window = std::max<std::size_t>(
-      p_.identity_window, static_cast<std::size_t>((p_.stale_after_boundaries + 1) * p_.check_every));
+      identity_window, static_cast<std::size_t>((p_.stale_after_boundaries + 1) * p_.check_every));
 }
 
 void LiveAdoption::sample(std::uint64_t index, std::int64_t timestamp_ns) {

@@ -34,24 +34,25 @@ struct Meta {
   std::int64_t publish_ns;
 };
 
-LiveAdoptionParams live_params(const JointSpec& s, const LoadedConfig& cfg) {
+// The boundary grid is not known here when it is a duration (it needs the stream's rate): it is
+// given to LiveAdoption::set_grid once the fusion knows it (is_boundary).
+LiveAdoptionParams live_params(const JointSpec&, const LoadedConfig& cfg) {
   LiveAdoptionParams p;
-  p.check_every = static_cast<std::uint64_t>(ParameterFitter(s.params.fitter).params().check_every);
   p.stale_after_boundaries = cfg.stale_after_boundaries();
-  // The fusion history bounds how far back a fit range can be placed anyway; capped so that an
-  // absurd history cannot make the per-boundary search (linear, newest first) slow.
-  p.identity_window = static_cast<std::size_t>(std::clamp(s.params.fusion.history, 64, 65536));
   return p;
 }
 
 struct FusionJoint {
   FusionJoint(const JointSpec& s, const LoadedConfig& cfg)
-      : fusion(s.params.fusion),
-        // The fitter's own (sanitised) grid: a boundary ends at every check_every-th sample.
-        check_every(static_cast<std::uint64_t>(ParameterFitter(s.params.fitter).params().check_every)),
+      : fusion(s.params.fusion), fusion_params(s.params.fusion), fitter_params(s.params.fitter),
         live(live_params(s, cfg)) {}
   AngleFusion fusion;
-  std::uint64_t check_every;
+  FusionParams fusion_params;
+  FitterParams fitter_params;
+  // The fitter's own grid: a boundary ends at every check_every-th sample. Derived, as the fitter
+  // derives it, from the rate of the stream's first time stamps (sample_rate.hpp); 0 until the
+  // fusion has seen them (no boundary can fall before).
+  std::uint64_t check_every = 0;
   std::deque<Meta> meta;           // pushed samples not yet output
   std::uint64_t meta_base = 0;     // output index of meta.front()
   bool started = false;
@@ -71,7 +72,23 @@ struct FusionJoint {
   bool ever_fresh = false;            // has been tracking with parameters since start
 };
 
-bool is_boundary(const FusionJoint& j, std::uint64_t index) { return (index + 1) % j.check_every == 0; }
+bool is_boundary(FusionJoint& j, std::uint64_t index) {
+  if (j.check_every == 0) {
+    if (!needs_rate(j.fitter_params))
+      j.check_every = static_cast<std::uint64_t>(resolved_for_rate(j.fitter_params, kFallbackRateHz).check_every);
+    else if (j.fusion.rate_known())
+      j.check_every = static_cast<std::uint64_t>(resolved_for_rate(j.fitter_params, j.fusion.rate_hz()).check_every);
+    else
+      return false;
+    // The fusion history bounds how far back a fit range can be placed anyway; capped so that an
+    // absurd history cannot make the per-boundary search (linear, newest first) slow.
+    const FusionParams& fp = j.fusion_params;
+    const double rate = j.fusion.rate_known() ? j.fusion.rate_hz() : kFallbackRateHz;
+    const double history = fp.history > 0 ? double(fp.history) : fp.history_s * rate;
+    j.live.set_grid(j.check_every, static_cast<std::size_t>(std::clamp(history, 64.0, 65536.0)));
+  }
+  return (index + 1) % j.check_every == 0;
+}
 
 class FusionService {
  public:

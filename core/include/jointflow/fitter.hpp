@@ -15,6 +15,7 @@
 
 #include "jointflow/fitter_state.hpp"
 #include "jointflow/params_update.hpp"
+#include "jointflow/sample_rate.hpp"
 #include "jointflow/sample_window.hpp"
 #include "jointflow/types.hpp"
 #include "jointflow/window_fit.hpp"
@@ -31,7 +32,12 @@ struct ZeroReference {
 
 struct FitterParams {
   // --- Paper parameters (Algorithm 2/3) ---
-  int window = 500;         // s_w, samples per window (paper: 500)
+  // s_w, samples per window (paper: 500). 0 = `window_s` at the data's rate (sample_rate.hpp),
+  // rounded to whole check blocks: the paper's 500 samples are 5 s at its 100 Hz, and at 1 kHz
+  // 500 samples are 0.5 s, less than a stride (measured: 23.9 deg RMSE and 100 false slip refits
+  // on simulated gait, 0.65 deg with 5000). Give it in samples for paper fidelity.
+  int window = 0;
+  double window_s = 5.0;    // s, the window when `window` is 0
   int order = 6;            // EKF iterations per window (paper: 6)
   int hop = 0;              // samples between scheduled fits; 0 = window (paper)
   double ekf_q = 1e-3;      // Q = q I, process noise per iteration (paper: 1e-3)
@@ -56,7 +62,10 @@ struct FitterParams {
   // angular velocity and acceleration above the gait band, and |g x j| of a noisy g is biased up;
   // with 1 deg RMS wobble the axis error fell from ~20 deg to ~4 deg. 0 = raw signals.
   double axis_smoothing_s = 0.04;     // rad/s per m/s^2, see EkfConfig::axial_weight (0 = paper)
-  int check_every = 25;          // samples between slip checks (boundary grid); must divide hop
+  // Samples between slip checks (the boundary grid); must divide hop. 0 = `check_s` at the data's
+  // rate, at least kRateProbeSamples, adjusted to a divisor of hop (25 at 100 Hz, 250 at 1 kHz).
+  int check_every = 0;
+  double check_s = 0.25;         // s, the check block when `check_every` is 0
   double min_gyro_rms = 0.05;    // rad/s, each sensor, below which a window is "standing still"
   double min_axis_info = 1e-8;   // (rad/s)^2, smallest eigenvalue of H^T H / N for j: a first fit
                                  // or slip refit below it is not informative (one-axis motion).
@@ -72,21 +81,46 @@ struct FitterParams {
   double slip_ratio = 4.0;
   double slip_floor = 0.15;      // rad/s
   int slip_blocks = 3;
-  int slip_min_refit = 0;        // samples of post-slip data before the first refit; 0 = window/3
+  // Samples of post-slip data (after slip_settle_s) before the first slip refit; 0 =
+  // slip_min_refit_s at the data's rate. Formerly window/3 (1.7 s), which put the recovery at
+  // 2.9 s after the slip; the refit is retried each check block until it is accepted.
+  int slip_min_refit = 0;
+  double slip_min_refit_s = 0.75;  // s
   // s, from the start of a detected slip, left out of the refit: the slip motion itself (the
   // simulator's slips take 0.2 s). At least one check block. In seconds, not samples, so that a
   // 200 Hz or 1 kHz stream skips the same motion (one 25-sample block is only 0.125 s at 200 Hz,
   // and the refit then saw the end of the slip, was rejected, and the slip was found 1 s late).
   double slip_settle_s = 0.25;
+  // Fast start (not in the paper): before the first parameters, a first fit is tried at every
+  // check boundary once `fast_start_s` of data exist, on the last window's worth of samples (at
+  // most `window`), and kept when its axis information reaches `fast_start_min_info`. After any
+  // first fit, for one window, the last window's samples are refitted at every check boundary
+  // (improvement-gated), so the parameters of a short first span do not last a whole window.
+  // The paper's first angle comes after one full window (5 s; 12.5 s at 40 Hz with 500 samples)
+  // of motion. 0 = off (neither).
+  double fast_start_s = 1.5;
+  // (rad/s)^2, smallest eigenvalue of H^T H / N a first fit on less than a window needs (a full
+  // window needs only min_axis_info). Simulated gait: 0.5-1.5; the OpenAXES robot windows
+  // 7e-8..6e-5, which therefore wait for a full window as before.
+  double fast_start_min_info = 0.05;
   int flexion_sign = 0;          // 0 = auto, +1 / -1 forces the sign convention
   ZeroReference zero;            // used by the auto flexion sign when a neutral pose is known
 
+  // Valid once the sample counts are known (resolved_for_rate, or all given in samples).
   int effective_hop() const { return hop > 0 ? hop : window; }
-  int effective_min_refit() const { return slip_min_refit > 0 ? slip_min_refit : window / 3; }
 };
 
 // Checks a parameter set; the CLIs and the config loader report its message.
 Status validate(const FitterParams& p);
+
+// True when some sample count is a duration to be turned into samples at the data's rate.
+bool needs_rate(const FitterParams& p);
+// The parameters with every sample count filled in for data at rate_hz (window and check_every
+// from window_s and check_s when 0; check_every made a divisor of the hop). Without needs_rate
+// only the check grid is adjusted to divide the hop (as it always was). The fitter and the
+// fusion service call this with the same rate from the same first samples, so they agree on the
+// grid (sample_rate.hpp).
+FitterParams resolved_for_rate(const FitterParams& p, double rate_hz);
 
 // The window is in samples (the paper's 500 are 5 s at its 100 Hz). At other rates the same
 // count covers another duration: at 1 kHz 0.5 s, less than a stride, and the fits then chase
@@ -106,20 +140,25 @@ class ParameterFitter {
   // End of stream: returns the updates of the boundaries whose look-ahead never arrived.
   std::vector<ParamsUpdate> finish();
 
+  // The parameters in use: sample counts are filled in once the rate is known (rate_known()).
   const FitterParams& params() const { return p_; }
+  bool rate_known() const { return resolved_; }
   std::uint64_t samples_pushed() const { return s_.pushed; }
   // Everything the fitter has changed since construction (buffers, estimate, slip detection).
   const FitterState& state() const { return s_; }
 
  private:
   std::optional<ParamsUpdate> on_sample(const DerivedSample& d);
+  void resolve_rate(double rate_hz);
   ParamsUpdate process_boundary(std::uint64_t b);
   void monitor_slip(std::uint64_t b);
   std::int64_t slip_change_point(const JointParams& old_p, const JointParams& new_p,
                                  std::uint64_t b) const;
   enum class FitMode { First, Regular, Slip };
   // Fits [first, last]; fills u and returns true when the fit was accepted and installed.
-  bool fit_range(std::uint64_t first, std::uint64_t last, FitMode mode, ParamsUpdate& u);
+  // min_info: the information a First / Slip fit needs (default min_axis_info).
+  bool fit_range(std::uint64_t first, std::uint64_t last, FitMode mode, ParamsUpdate& u, double min_info = -1.0);
+  std::optional<ParamsUpdate> fast_start(std::uint64_t b, const ParamsUpdate& u);
   // A copy of samples [first, last] with smoothed gyros, and pointers to it.
   struct Span {
     std::vector<DerivedSample> data;
@@ -129,7 +168,9 @@ class ParameterFitter {
   Span span(std::uint64_t first, std::uint64_t last) const;
   double zero_interval_mean(const JointParams& p) const;
 
-  FitterParams p_;
+  FitterParams given_;    // as constructed (durations not yet in samples)
+  FitterParams p_;        // in use; sample counts filled in once resolved_
+  bool resolved_ = false;
   FitterState s_;
 };
 

@@ -8,6 +8,7 @@
 
 #include "jointflow/gyro_derivative.hpp"
 #include "jointflow/params_update.hpp"
+#include "jointflow/sample_rate.hpp"
 #include "jointflow/sample_window.hpp"
 #include "jointflow/types.hpp"
 
@@ -21,6 +22,8 @@ struct SlipState {
   std::int64_t fit_first = -1;        // sample: first sample the slip refit may use
   std::int64_t post_slip_first = -1;  // sample: windows never reach back before it
   std::uint64_t last_refit_len = 0;   // samples in the last post-slip refit (doubling schedule)
+  std::uint64_t min_refit = 0;        // samples of post-slip data the first refit needs
+  std::int64_t change_point = -1;     // sample: where the last slip refit's parameters took over
 };
 
 struct FitterState {
@@ -28,6 +31,8 @@ struct FitterState {
 
   // --- Sample buffers ---
   DerivativeDelayLine delay;                  // 2-sample look-ahead of the gyro derivative
+  RateProbe rate;                             // the data's rate from the first time stamps
+  std::vector<DerivedSample> before_rate;     // samples derived before the rate was known
   SampleWindow window;                        // last samples with derivatives (ring)
   std::vector<DerivedSample> zero_samples;    // samples inside the zero-reference interval
 
@@ -45,6 +50,8 @@ struct FitterState {
   double baseline_cost_j = 0.0;    // rad/s, RMS e_j of the last accepted fit
 
   SlipState slip;
+  // Fast start: after the first fit, refits at every check boundary up to this sample.
+  std::int64_t settle_until = -1;
 };
 
 }  // namespace jointflow

@@ -12,6 +12,7 @@
 #include "jointflow/gyro_derivative.hpp"
 #include "jointflow/params_update.hpp"
 #include "jointflow/plane_basis.hpp"
+#include "jointflow/sample_rate.hpp"
 #include "jointflow/sample_window.hpp"
 #include "jointflow/types.hpp"
 
@@ -25,6 +26,7 @@ struct FusionState {
 
   // --- Sample buffers ---
   DerivativeDelayLine delay;        // 2-sample look-ahead of the gyro derivative
+  RateProbe rate;                   // the data's rate from the first time stamps (history size)
   SampleWindow history;             // past samples: slip re-anchoring, zero reference
   std::vector<double> out_angle;    // rad, ring of past output angles (before the zero offset)
 
@@ -67,6 +69,12 @@ struct FusionState {
   Eigen::Quaterniond qt = Eigen::Quaterniond::Identity(), qs = Eigen::Quaterniond::Identity();
   Vec3 prev_gyr_t = Vec3::Zero(), prev_gyr_s = Vec3::Zero();  // rad/s, previous sample's gyros
   bool smooth_started = false;      // the first smoothed measurement has (re)started the filter
+
+  // --- The last slip: what the refits of the same slip turn and re-anchor from ---
+  std::int64_t slip_sample = -1;    // sample of the slip (ParamsUpdate::slip_sample), -1 = none
+  JointParams pre_slip;             // parameters in use before it
+  PlaneBasis pre_slip_t, pre_slip_s;
+  double pre_slip_acc_offset = 0.0; // rad
 
   // --- Zero reference ---
   bool zero_settled = false;

@@ -44,6 +44,9 @@ struct AdoptionDecision {
 class LiveAdoption {
  public:
   explicit LiveAdoption(const LiveAdoptionParams& p);
+  // The boundary grid and the identity window, once known (when the grid is a duration, only
+  // after the stream's rate has been measured; no boundary falls before that).
+  void set_grid(std::uint64_t check_every, std::size_t identity_window);
 
   // Every paired sample the fusion pushes, in order: its local index and identity.
   void sample(std::uint64_t index, std::int64_t timestamp_ns);
