@@ -34,21 +34,32 @@ std::string num(double v, const char* fmt) {
   return b;
 }
 
-void print_table(const std::map<std::string, eval::LiveJointStats>& joints, std::int64_t now, bool tty, double elapsed_s) {
+// ZERO_* of each joint's newest angle (JointAngle.zero_source); missing = no angle yet.
+using ZeroMap = std::map<std::string, int>;
+const char* zero_name(const ZeroMap& z, const std::string& id) {
+  const auto it = z.find(id);
+  return it == z.end() ? "-" : jointflow::zero_source_name(it->second, "unknown");
+}
+
+void print_table(const std::map<std::string, eval::LiveJointStats>& joints, const ZeroMap& zero, std::int64_t now,
+                 bool tty, double elapsed_s) {
   std::string out;
   if (tty) out += "\x1b[H\x1b[2J";  // cursor home, clear screen: redraw in place
   char line[512];
   std::snprintf(line, sizeof line, "jointflow-monitor  %.1f s  (%zu joint%s)\n", elapsed_s, joints.size(),
                 joints.size() == 1 ? "" : "s");
   out += line;
-  std::snprintf(line, sizeof line, "%-10s %10s %11s %-13s %8s %-12s %8s %9s %10s %10s %10s\n", "joint", "angle_deg",
-                "rate_deg_s", "angle_status", "params_v", "fit_status", "age_s", "rate_hz", "lat_ms", "e2e_ms",
+  std::snprintf(line, sizeof line, "%-10s %10s %11s %-13s %-13s %8s %-12s %8s %9s %10s %10s %10s\n", "joint",
+                "angle_deg", "rate_deg_s", "angle_status", "zero", "params_v", "fit_status", "age_s", "rate_hz", "lat_ms", "e2e_ms",
                 "e2e_max_ms");
   out += line;
   for (const auto& [id, st] : joints) {
     const auto s = st.snapshot(now);
-    std::snprintf(line, sizeof line, "%-10s %10s %11s %-13s %8llu %-12s %8s %9s %10s %10s %10s\n", id.c_str(),
+    // "UNCALIBRATED" in capitals: the angle is right up to an unknown constant.
+    const std::string z = zero_name(zero, id);
+    std::snprintf(line, sizeof line, "%-10s %10s %11s %-13s %-13s %8llu %-12s %8s %9s %10s %10s %10s\n", id.c_str(),
                   num(s.angle_deg, "%.2f").c_str(), num(s.rate_deg_s, "%.1f").c_str(), angle_status_name(s.angle_status, "-"),
+                  z == "uncalibrated" ? "UNCALIBRATED" : z.c_str(),
                   static_cast<unsigned long long>(s.has_params ? s.params_version : s.angle_params_version),
                   fit_status_name(s.fit_status, "-"), num(s.age_s, "%.3f").c_str(), num(s.msg_rate_hz, "%.1f").c_str(),
                   num(s.latency_ms, "%.3f").c_str(), num(s.e2e_latency_ms, "%.3f").c_str(),
@@ -59,16 +70,18 @@ void print_table(const std::map<std::string, eval::LiveJointStats>& joints, std:
   std::fflush(stdout);
 }
 
-void log_csv(FILE* f, const std::map<std::string, eval::LiveJointStats>& joints, std::int64_t now, double elapsed_s) {
+void log_csv(FILE* f, const std::map<std::string, eval::LiveJointStats>& joints, const ZeroMap& zero, std::int64_t now,
+             double elapsed_s) {
   for (const auto& [id, st] : joints) {
     const auto s = st.snapshot(now);
-    std::fprintf(f, "%.3f,%s,%s,%s,%s,%llu,%s,%s,%s,%s,%s,%s,%s,%llu,%llu\n", elapsed_s, id.c_str(),
+    std::fprintf(f, "%.3f,%s,%s,%s,%s,%llu,%s,%s,%s,%s,%s,%s,%s,%llu,%llu,%s\n", elapsed_s, id.c_str(),
                  num(s.angle_deg, "%.6f").c_str(), num(s.rate_deg_s, "%.4f").c_str(), angle_status_name(s.angle_status, "-"),
                  static_cast<unsigned long long>(s.has_params ? s.params_version : s.angle_params_version),
                  fit_status_name(s.fit_status, "-"), num(s.age_s, "%.4f").c_str(), num(s.params_age_s, "%.4f").c_str(),
                  num(s.msg_rate_hz, "%.2f").c_str(), num(s.latency_ms, "%.4f").c_str(),
                  num(s.e2e_latency_ms, "%.4f").c_str(), num(s.max_e2e_latency_ms, "%.4f").c_str(),
-                 static_cast<unsigned long long>(s.angles_total), static_cast<unsigned long long>(s.params_total));
+                 static_cast<unsigned long long>(s.angles_total), static_cast<unsigned long long>(s.params_total),
+                 zero_name(zero, id));
   }
   std::fflush(f);
 }
@@ -111,7 +124,7 @@ int main(int argc, char** argv) {
   }
   if (csv)
     std::fprintf(csv, "elapsed_s,joint,angle_deg,rate_deg_s,angle_status,params_version,fit_status,age_s,params_age_s,"
-                      "msg_rate_hz,latency_ms,e2e_latency_ms,max_e2e_latency_ms,angles_total,params_total\n");
+                      "msg_rate_hz,latency_ms,e2e_latency_ms,max_e2e_latency_ms,angles_total,params_total,zero\n");
   auto node_r = DdsNode::create(*cfg, co.domain, "jointflow-monitor");
   if (!node_r) {
     spdlog::error("{}", node_r.status().message());
@@ -125,6 +138,7 @@ int main(int argc, char** argv) {
     return 3;
   }
   std::map<std::string, eval::LiveJointStats> joints;
+  ZeroMap zero;
   for (const auto& j : cfg->joints) joints.emplace(j.id, eval::LiveJointStats(window_s));
   const bool tty = !no_table && isatty(STDOUT_FILENO);
   const std::int64_t start = monotonic_ns();
@@ -140,6 +154,7 @@ int main(int argc, char** argv) {
       auto it = joints.try_emplace(am.joint_id(), eval::LiveJointStats(window_s)).first;
       it->second.on_angle(monotonic_ns(), am.time_s(), am.angle(), am.params_version(), am.status(),
                           am.source_publish_ns(), am.publish_ns());
+      zero[am.joint_id()] = am.zero_source();
     }
     while (params_r->take_next_sample(&pm, &info) == ReturnCode_t::RETCODE_OK) {
       any = true;
@@ -150,8 +165,8 @@ int main(int argc, char** argv) {
     const std::int64_t now = monotonic_ns();
     const double elapsed = static_cast<double>(now - start) * 1e-9;
     if (now >= next_refresh) {
-      if (!no_table) print_table(joints, now, tty, elapsed);
-      if (csv) log_csv(csv, joints, now, elapsed);
+      if (!no_table) print_table(joints, zero, now, tty, elapsed);
+      if (csv) log_csv(csv, joints, zero, now, elapsed);
       next_refresh = now + static_cast<std::int64_t>(refresh_s * 1e9);
     }
     if (duration_s > 0 && elapsed >= duration_s) break;

@@ -54,6 +54,12 @@ int run(int argc, char** argv) {
   io::CsvReadOptions read_opt;
   std::string error;
   if (!build_params(opt, params, read_opt, error)) return fail(kExitUsage, error);
+  if (!opt.params_in.empty()) {
+    Result<WarmStart> w = read_params_file(opt.params_in);
+    if (!w) return fail(kExitUsage, "--params-in: " + w.status().message());
+    params.fitter.warm_start = *w;
+    if (Status s = validate(params.fitter); !s) return fail(kExitUsage, "--params-in: " + s.message());
+  }
 
   RunSummary sum;
   const Clock::time_point t_read = Clock::now();
@@ -113,8 +119,17 @@ int run(int argc, char** argv) {
     out.row_done();
   };
   std::uint64_t last_version = 0;
+  WarmStart last_params;  // for --params-save: the parameters in use at the end
   auto on_params = [&](const ParamsUpdate& u) {
     sum.count(u, last_version);
+    if (u.has_params && (!last_params.enabled || u.version != last_version)) {
+      last_params.enabled = true;
+      last_params.params = u.params;
+      // The RMS e_j of the fit that made these parameters; a seed that was never refitted keeps
+      // its own (the seeded boundary updates carry no fit).
+      last_params.cost_j = u.version == 1 && params.fitter.warm_start.enabled ? params.fitter.warm_start.cost_j
+                                                                              : u.cost_j;
+    }
     if (want_params && params_row_wanted(u, last_version)) {
       append_params_row(params_out.buffer(), u);
       params_out.row_done();
@@ -139,9 +154,14 @@ int run(int argc, char** argv) {
                                   ") for " + std::to_string(samples.size()) + " input rows");
   if (!out.commit(error)) return fail(kExitFailure, error);
   if (want_params && !params_out.commit(error)) return fail(kExitFailure, error);
+  if (!opt.params_save.empty()) {
+    if (!last_params.enabled) return fail(kExitFailure, "--params-save: no parameters were fitted; nothing to save");
+    if (Status s = write_params_file(opt.params_save, last_params); !s) return fail(kExitFailure, s.message());
+  }
   sum.total_s = seconds_since(t_start);
   if (!opt.quiet) {
     std::fprintf(stderr, "%s\n", sum.line(out.path()).c_str());
+    std::fprintf(stderr, "%s\n", zero_summary(pipeline.fusion().state(), params).c_str());
     if (rec->has_ref) {
       std::vector<double> t(samples.size());
       for (std::size_t i = 0; i < samples.size(); ++i) t[i] = samples[i].t;

@@ -43,6 +43,18 @@ int parse_command_line(int argc, char** argv, OfflineOptions& opt) {
   app.add_option("--zero-at", opt.zero_at,
                  "T0:T1[=DEG] the joint is at DEG degrees (default 0) between T0 and T1 s; "
                  "makes the angle absolute");
+  app.add_flag("--zero-standing{0}", opt.zero_standing,
+               "[=DEG] the first span in which both sensors are still for --zero-still-s is taken "
+               "as DEG degrees (default 0, a straight knee): automatic standing calibration. "
+               "--zero-at, if given, takes precedence once its interval is reached");
+  app.add_option("--zero-still-s", opt.zero_still_s,
+                 "Seconds both sensors must be still for --zero-standing, (0, 60]")
+      ->capture_default_str();
+  app.add_option("--params-in", opt.params_in,
+                 "Joint parameters file (written by --params-save or the fitter service) that "
+                 "seeds the fitter: angles from the first boundary, still guarded by the slip check");
+  app.add_option("--params-save", opt.params_save,
+                 "Write the last joint parameters to this file at the end (jointflow-params v1)");
   app.add_option("--flexion-sign", opt.flexion_sign,
                  "Sign convention: auto (flexion positive), +1 or -1 to force it")
       ->capture_default_str();
@@ -121,6 +133,12 @@ bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvRe
     f.zero = z;
     pipeline.fusion.zero = z;
   }
+  if (!opt.zero_standing.empty()) {
+    StandingZero z;
+    if (!parse_standing_spec(opt.zero_standing, opt.zero_still_s, z, error)) return false;
+    f.standing = z;
+    pipeline.fusion.standing = z;
+  }
   // The fusion keeps a history for slip re-anchoring and the zero reference that must cover a
   // window; only grown when needed so default runs match the services' default configuration.
   pipeline.fusion.history = std::max(pipeline.fusion.history, opt.window);
@@ -140,6 +158,11 @@ bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvRe
   }
   if (!opt.params_out.empty() && (opt.params_out == opt.input || opt.params_out == opt.output)) {
     error = "--params-out must differ from INPUT and --output";
+    return false;
+  }
+  if (!opt.params_save.empty() &&
+      (opt.params_save == opt.input || opt.params_save == opt.output || opt.params_save == opt.params_out)) {
+    error = "--params-save must differ from INPUT, --output and --params-out";
     return false;
   }
   return true;

@@ -26,6 +26,10 @@ struct OfflineOptions {
   int hop = 0;
   double acc_smoothing_s = 0.3;  // s, FusionParams::acc_smoothing_s
   std::string zero_at;  // empty: no zero reference
+  std::string zero_standing;     // empty: off; else DEG, the angle while standing
+  double zero_still_s = 1.0;     // s, StandingZero::min_still_s
+  std::string params_in;         // empty: none; joint parameters seeding the fitter (warm start)
+  std::string params_save;       // empty: none; the last parameters are written here at the end
   std::string flexion_sign = "auto";
   bool no_repair = false;
   bool no_unit_check = false;

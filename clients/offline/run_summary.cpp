@@ -35,4 +35,20 @@ std::string RunSummary::line(const std::string& output) const {
   return buf;
 }
 
+std::string zero_summary(const FusionState& s, const PipelineParams& p) {
+  char buf[320];
+  if (s.zero_source == ZeroSource::Uncalibrated) {
+    const char* why = "the angle is right up to a constant; give --zero-standing or --zero-at for an absolute angle";
+    if (p.fusion.standing.enabled && !s.standing.found())
+      why = "--zero-standing: no span with both sensors still was found";
+    else if (p.fusion.zero.enabled || p.fusion.standing.enabled)
+      why = "the zero span had no parameters or samples to settle on";
+    std::snprintf(buf, sizeof buf, "zero: uncalibrated (%s)", why);
+  } else {
+    std::snprintf(buf, sizeof buf, "zero: %s (the mean angle over t = %.6g .. %.6g s set to %.6g deg)",
+                  to_string(s.zero_source), s.zero_t0, s.zero_t1, s.zero_deg);
+  }
+  return buf;
+}
+
 }  // namespace jointflow::offline

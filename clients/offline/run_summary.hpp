@@ -6,6 +6,7 @@
 #include "csv_output.hpp"
 #include "jointflow/fusion.hpp"
 #include "jointflow/params_update.hpp"
+#include "jointflow/pipeline.hpp"
 
 namespace jointflow::offline {
 
@@ -30,5 +31,8 @@ struct RunSummary {
   }
   std::string line(const std::string& output) const;
 };
+
+// One line saying what made the angle's zero (or why there is none).
+std::string zero_summary(const FusionState& s, const PipelineParams& p);
 
 }  // namespace jointflow::offline

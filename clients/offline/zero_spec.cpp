@@ -58,4 +58,22 @@ bool parse_zero_spec(const std::string& text, ZeroReference& out, std::string& e
   return true;
 }
 
+bool parse_standing_spec(const std::string& deg_text, double min_still_s, StandingZero& out, std::string& error) {
+  StandingZero z;
+  z.enabled = true;
+  if (!parse_number(deg_text, z.angle_deg)) {
+    error = "--zero-standing '" + deg_text + "': DEG is not a finite number (expected --zero-standing or --zero-standing=DEG)";
+    return false;
+  }
+  z.min_still_s = min_still_s;
+  if (const Status s = validate(z); !s) {
+    error = (std::isfinite(min_still_s) && min_still_s > 0.0 && min_still_s <= 60.0 ? "--zero-standing: "
+                                                                                       : "--zero-still-s: ") +
+            s.message();
+    return false;
+  }
+  out = z;
+  return true;
+}
+
 }  // namespace jointflow::offline

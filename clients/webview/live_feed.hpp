@@ -164,10 +164,11 @@ struct ParamsInfo {
 };
 
 // Encodes the points [first, first + n) of a sequence as {"joint":..,"t":[..],"angle_deg":[..],
-// "params_version":..,"status":".."}. `at(i)` returns the i-th AnglePoint.
+// "params_version":..,"status":"..","total":..,"zero":".."}. `at(i)` returns the i-th AnglePoint.
+// zero: what made the angle's zero (ZeroSource name; "uncalibrated" = right up to a constant).
 template <class At>
 std::string encode_angles(const std::string& joint, std::size_t n, At at, std::uint64_t params_version,
-                          int angle_status, std::uint64_t total) {
+                          int angle_status, std::uint64_t total, int zero_source = 0) {
   std::string out;
   out.reserve(64 + n * 24);
   out += "{\"joint\":";
@@ -188,14 +189,17 @@ std::string encode_angles(const std::string& joint, std::size_t n, At at, std::u
   append_json_string(out, angle_status_name(angle_status));
   out += ",\"total\":";
   append_json_uint(out, total);
+  out += ",\"zero\":";
+  append_json_string(out, zero_source_name(zero_source));
   out += '}';
   return out;
 }
 
 inline std::string encode_angles(const std::string& joint, const std::vector<AnglePoint>& pts,
-                                 std::uint64_t params_version, int angle_status, std::uint64_t total) {
+                                 std::uint64_t params_version, int angle_status, std::uint64_t total,
+                                 int zero_source = 0) {
   return encode_angles(joint, pts.size(), [&](std::size_t i) -> const AnglePoint& { return pts[i]; },
-                       params_version, angle_status, total);
+                       params_version, angle_status, total, zero_source);
 }
 
 inline std::string encode_params(const std::string& joint, const ParamsInfo& p) {
@@ -333,13 +337,15 @@ class Feed {
     joint(id);
   }
 
-  void on_angle(const std::string& id, double t, double angle_rad, std::uint64_t params_version, int status) {
+  void on_angle(const std::string& id, double t, double angle_rad, std::uint64_t params_version, int status,
+                int zero_source = 0) {
     std::lock_guard<std::mutex> lk(m_);
     Joint& j = joint(id);
     if (j.pending.push({t, angle_rad * (180.0 / 3.14159265358979323846)})) ++j.batch_dropped;
     j.last_t = t;
     j.params_version = params_version;
     j.angle_status = status;
+    j.zero_source = zero_source;
     ++j.angles;
   }
 
@@ -370,7 +376,7 @@ class Feed {
       if (j.pending.empty()) continue;
       const Ring<AnglePoint>& b = j.pending;
       broadcast(sse_event("angles", encode_angles(id, b.size(), [&](std::size_t i) -> const AnglePoint& { return b[i]; },
-                                                  j.params_version, j.angle_status, j.angles)));
+                                                  j.params_version, j.angle_status, j.angles, j.zero_source)));
       for (std::size_t i = 0; i < b.size(); ++i) j.history.push(b[i]);
       j.pending.clear();
       ++n;
@@ -401,7 +407,8 @@ class Feed {
       if (!j.history.empty()) {
         const Ring<AnglePoint>& h = j.history;
         q->push(sse_event("history", encode_angles(id, h.size(), [&](std::size_t i) -> const AnglePoint& { return h[i]; },
-                                                   j.params_version, j.angle_status, j.angles - j.pending.size())));
+                                                   j.params_version, j.angle_status, j.angles - j.pending.size(),
+                                                   j.zero_source)));
       }
       if (j.has_forwarded) q->push(sse_event("params", encode_params(id, j.last_params)));
     }
@@ -435,7 +442,7 @@ class Feed {
 
   // {"uptime_s":..,"clients":..,"clients_total":..,"angles_total":..,"params_total":..,
   //  "dropped_events":..,"joints":[{"id":..,"angles":..,"params":..,"params_forwarded":..,"t":..,
-  //  "angle_deg":..,"params_version":..,"status":..,"fit_status":..,"batch_dropped":..}]}
+  //  "angle_deg":..,"params_version":..,"status":..,"zero":..,"fit_status":..,"batch_dropped":..}]}
   std::string status_json(double uptime_s) const {
     std::lock_guard<std::mutex> lk(m_);
     std::uint64_t angles = 0, params = 0, dropped = dropped_gone_;
@@ -462,6 +469,8 @@ class Feed {
       append_json_uint(js, j.has_forwarded ? j.last_params.version : j.params_version);
       js += ",\"status\":";
       append_json_string(js, j.angles ? angle_status_name(j.angle_status) : "none");
+      js += ",\"zero\":";
+      append_json_string(js, j.angles ? zero_source_name(j.zero_source) : "none");
       js += ",\"fit_status\":";
       append_json_string(js, j.has_forwarded ? fit_status_name(j.last_params.status) : "none");
       js += ",\"batch_dropped\":";
@@ -494,6 +503,7 @@ class Feed {
     double last_t = NAN;
     std::uint64_t params_version = 0;
     int angle_status = 0;
+    int zero_source = 0;  // ZERO_* of the newest angle
     std::uint64_t angles = 0, params = 0, params_forwarded = 0, batch_dropped = 0;
     bool has_forwarded = false;
     ParamsInfo last_params;

@@ -21,6 +21,14 @@ Status validate(const FitterParams& p) {
   if (p.flexion_sign < -1 || p.flexion_sign > 1) return Status::invalid("flexion_sign must be -1, 0 or +1");
   if (!(p.slip_settle_s >= 0.0 && p.slip_settle_s <= 5.0)) return Status::invalid("slip_settle_s must be in [0, 5] s");
   if (p.zero.enabled && !(p.zero.t1 > p.zero.t0)) return Status::invalid("zero reference needs t0 < t1");
+  if (const Status z = validate(p.standing); !z) return z;
+  if (p.warm_start.enabled) {
+    const JointParams& w = p.warm_start.params;
+    if (!(std::abs(w.j_t.norm() - 1.0) < 1e-9 && std::abs(w.j_s.norm() - 1.0) < 1e-9 && w.o_t.allFinite() &&
+          w.o_s.allFinite() && w.o_t.cwiseAbs().maxCoeff() <= p.max_offset && w.o_s.cwiseAbs().maxCoeff() <= p.max_offset &&
+          std::isfinite(p.warm_start.cost_j) && p.warm_start.cost_j >= 0.0))
+      return Status::invalid("warm start parameters: axes must be unit, |o_i| <= max_offset, cost_j finite >= 0");
+  }
   return Status::ok();
 }
 
@@ -50,7 +58,18 @@ bool finite(const JointParams& p) {
 }  // namespace
 
 ParameterFitter::ParameterFitter(const FitterParams& params)
-    : p_(sanitised(params)), s_(static_cast<std::size_t>(p_.window + 4 * p_.check_every + 16)) {}
+    : p_(sanitised(params)), s_(static_cast<std::size_t>(p_.window + 4 * p_.check_every + 16)) {
+  if (!p_.zero.enabled) s_.standing = StillSpanDetector(p_.standing);
+  // Warm start: the seed is the estimate in use from the first boundary on, as if fitted with
+  // RMS e_j = cost_j, so the slip check (and the regular refits) judge it like any fit.
+  if (p_.warm_start.enabled) {
+    s_.has_params = true;
+    s_.current = p_.warm_start.params;
+    s_.version = 1;
+    s_.last_status = FitStatus::Fitted;
+    s_.baseline_cost_j = p_.warm_start.cost_j;
+  }
+}
 
 std::optional<ParamsUpdate> ParameterFitter::push(const ImuPairSample& s) {
   ++s_.pushed;
@@ -70,6 +89,9 @@ std::optional<ParamsUpdate> ParameterFitter::on_sample(const DerivedSample& d) {
   s_.window.append(d);
   if (p_.zero.enabled && d.s.t >= p_.zero.t0 && d.s.t <= p_.zero.t1 && s_.zero_samples.size() < 20000)
     s_.zero_samples.push_back(d);
+  // The standing pose stands in for the neutral pose of the flexion sign (the same span the fusion
+  // calibrates on: both detect it on the same samples).
+  if (s_.standing.push(d)) s_.zero_samples = s_.standing.samples();
   if ((d.index + 1) % static_cast<std::uint64_t>(p_.check_every) != 0) return std::nullopt;
   return process_boundary(d.index);
 }

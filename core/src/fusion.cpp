@@ -45,12 +45,31 @@ Status validate(const FusionParams& p) {
   if (!(p.acc_smoothing_s >= 0 && p.acc_smoothing_s <= 5.0))
     return Status::invalid("acc_smoothing_s must be in [0, 5] s (got " + std::to_string(p.acc_smoothing_s) + ")");
   if (p.history < 64) return Status::invalid("history must be >= 64 samples");
+  if (const Status z = validate(p.standing); !z) return z;
   return Status::ok();
 }
 
 AngleFusion::AngleFusion(const FusionParams& params)
     : p_(params),
-      s_(static_cast<std::size_t>(std::max(params.history, 64)), params.ckf_q, params.ckf_r, params.ckf_p0) {}
+      s_(static_cast<std::size_t>(std::max(params.history, 64)), params.ckf_q, params.ckf_r, params.ckf_p0) {
+  s_.standing = StillSpanDetector(p_.standing);
+}
+
+Status AngleFusion::request_zero(const ZeroCommand& c) {
+  if (const Status v = validate(c); !v) {
+    ++s_.commands_rejected;
+    return v;
+  }
+  // Keep the queue in apply order (a stable insert: equal indices keep their arrival order).
+  auto it = s_.pending_commands.end();
+  while (it != s_.pending_commands.begin() && (it - 1)->apply_index > c.apply_index) --it;
+  if (s_.pending_commands.size() >= 64) {
+    ++s_.commands_rejected;
+    return Status::invalid("too many zero commands pending (64)");
+  }
+  s_.pending_commands.insert(it, c);
+  return Status::ok();
+}
 
 std::optional<AngleOutput> AngleFusion::push(const ImuPairSample& s) {
   const std::optional<DerivedSample> d = s_.delay.push(s);
@@ -84,8 +103,11 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
   o.t = d.s.t;
   s_.last_index = d.index;
   s_.any_output = true;
+  // Standing detection runs from the first sample on, so a stand before the first fit counts.
+  if (p_.standing.enabled && !s_.standing_done) s_.standing.push(d);
   if (!s_.has_params) {
     s_.out_angle[d.index % s_.out_angle.size()] = std::numeric_limits<double>::quiet_NaN();
+    apply_pending_commands(d.index, d.s.t);  // refused: there is no angle to zero yet
     return o;
   }
   const double rate = relative_rate(d.s, s_.current);
@@ -158,12 +180,16 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
   }
   const double fused = s_.gyro_angle + dx;
   s_.out_angle[d.index % s_.out_angle.size()] = fused;
+  // Lowest precedence first, so a higher zero settling at the same sample has the last word.
+  try_settle_standing();
   try_settle_zero(d.s.t);
+  apply_pending_commands(d.index, d.s.t);
   o.angle = fused + s_.zero_offset;
   o.angle_gyro = s_.gyro_angle + s_.zero_offset;
   o.angle_acc = s_.acc_angle + s_.zero_offset;
   o.params_version = s_.version;
   o.zero_settled = s_.zero_settled;
+  o.zero_source = s_.zero_source;
   switch (s_.fit_status) {
     case FitStatus::Held: o.status = AngleStatus::Held; break;
     case FitStatus::SlipRefit: o.status = AngleStatus::SlipRecovery; break;
@@ -209,8 +235,18 @@ void AngleFusion::adopt(const ParamsUpdate& u) {
   } else if (s_.smooth_len > 1) {
     smooth_recompute();  // the buffered accelerations depend on o
   }
-  if (u.status == FitStatus::SlipRefit && u.slip_sample >= 0)
+  if (u.status == FitStatus::SlipRefit && u.slip_sample >= 0) {
     reanchor_after_slip(u.slip_sample, u.fit_first_sample);
+    s_.standing_valid = false;  // the sensors moved on the limb: the kept pose no longer applies
+  } else if (!first && s_.zero_source == ZeroSource::Standing && s_.standing_valid) {
+    // New parameters: the jump removal above keeps the zero only up to the fit's error; the kept
+    // standing span gives it exactly for these parameters (its accelerometer angle is exact while
+    // still), so take the zero from it again.
+    const std::vector<DerivedSample>& kept = s_.standing.samples();
+    double sum = 0.0;
+    for (const DerivedSample& d : kept) sum += unwrap_near(accel_angle(d) + s_.acc_offset, s_.acc_angle);
+    s_.zero_offset = p_.standing.angle_deg * M_PI / 180.0 - sum / static_cast<double>(kept.size());
+  }
 }
 
 // After a slip the old parameters were wrong from the slip on, so the gyro angle and the
@@ -369,37 +405,79 @@ std::size_t AngleFusion::smoothing_length() const {
   return std::min<std::size_t>(2 * half + 1, s_.history.capacity() / 2 | 1);
 }
 
+double AngleFusion::span_mean_angle(const std::vector<const DerivedSample*>& span) const {
+  bool all_output = true;
+  for (const DerivedSample* d : span)
+    if (d->index < s_.history.first_available() || !std::isfinite(s_.out_angle[d->index % s_.out_angle.size()]))
+      all_output = false;
+  const double ref = s_.acc_angle;
+  double sum = 0.0;
+  for (const DerivedSample* d : span)
+    sum += all_output ? s_.out_angle[d->index % s_.out_angle.size()]
+                      : unwrap_near(accel_angle(*d) + s_.acc_offset, ref);
+  return sum / static_cast<double>(span.size());
+}
+
+void AngleFusion::set_zero(double angle_deg, double mean, ZeroSource source, double t0, double t1) {
+  if (zero_precedence(source) < zero_precedence(s_.zero_source)) return;
+  s_.zero_offset = angle_deg * M_PI / 180.0 - mean;
+  s_.zero_source = source;
+  s_.zero_t0 = t0;
+  s_.zero_t1 = t1;
+  s_.zero_deg = angle_deg;
+}
+
 void AngleFusion::try_settle_zero(double t_now) {
   if (!p_.zero.enabled || s_.zero_settled || t_now < p_.zero.t1) return;
   // Mean angle over [t0, t1]: the fused output where it existed, otherwise the accelerometer
   // angle recomputed with the current parameters from the buffered samples.
-  double sum = 0.0;
-  std::size_t n = 0;
-  bool all_output = true;
+  std::vector<const DerivedSample*> span;
   for (std::uint64_t k = s_.history.first_available(); k <= s_.last_index; ++k) {
     const DerivedSample& d = s_.history.at(k);
     if (d.s.t < p_.zero.t0 || d.s.t > p_.zero.t1) continue;
-    if (!std::isfinite(s_.out_angle[k % s_.out_angle.size()])) all_output = false;
+    span.push_back(&d);
   }
-  double ref = s_.acc_angle;
-  for (std::uint64_t k = s_.history.first_available(); k <= s_.last_index; ++k) {
-    const DerivedSample& d = s_.history.at(k);
-    if (d.s.t < p_.zero.t0 || d.s.t > p_.zero.t1) continue;
-    double a = 0.0;
-    if (all_output) {
-      a = s_.out_angle[k % s_.out_angle.size()];
-    } else {
-      a = unwrap_near(accel_angle(d) + s_.acc_offset, ref);
-    }
-    sum += a;
-    ++n;
-  }
-  if (n == 0) {
-    if (t_now > p_.zero.t1) s_.zero_settled = true;  // the interval is gone: nothing to settle on
-    return;
-  }
-  s_.zero_offset = p_.zero.angle_deg * M_PI / 180.0 - sum / static_cast<double>(n);
   s_.zero_settled = true;
+  if (span.empty()) return;  // the interval is gone (or had no samples): nothing to settle on
+  set_zero(p_.zero.angle_deg, span_mean_angle(span), ZeroSource::ZeroAt, p_.zero.t0, p_.zero.t1);
+}
+
+// The first still span, once parameters exist: its samples were kept, so a stand before the
+// first fit (or longer ago than the history) still counts.
+void AngleFusion::try_settle_standing() {
+  if (!p_.standing.enabled || s_.standing_done || !s_.standing.found()) return;
+  s_.standing_done = true;
+  const std::vector<DerivedSample>& kept = s_.standing.samples();
+  std::vector<const DerivedSample*> span;
+  span.reserve(kept.size());
+  for (const DerivedSample& d : kept) span.push_back(&d);
+  set_zero(p_.standing.angle_deg, span_mean_angle(span), ZeroSource::Standing, kept.front().s.t, kept.back().s.t);
+}
+
+void AngleFusion::apply_pending_commands(std::uint64_t index, double t_now) {
+  while (!s_.pending_commands.empty() && s_.pending_commands.front().apply_index <= index) {
+    const ZeroCommand c = s_.pending_commands.front();
+    s_.pending_commands.erase(s_.pending_commands.begin());
+    // The outputs of the last c.last_s seconds (this sample included), before the zero offset.
+    double sum = 0.0, t_first = t_now;
+    std::size_t n = 0;
+    bool ok = s_.has_params;
+    for (std::uint64_t k = s_.last_index + 1; ok && k-- > s_.history.first_available();) {
+      const DerivedSample& d = s_.history.at(k);
+      if (!(d.s.t > t_now - c.last_s)) break;
+      const double a = s_.out_angle[k % s_.out_angle.size()];
+      if (!std::isfinite(a)) ok = false;
+      sum += a;
+      t_first = d.s.t;
+      ++n;
+    }
+    if (!ok || n == 0) {
+      ++s_.commands_rejected;
+      continue;
+    }
+    set_zero(c.angle_deg, sum / static_cast<double>(n), ZeroSource::Command, t_first, t_now);
+    ++s_.commands_applied;
+  }
 }
 
 }  // namespace jointflow

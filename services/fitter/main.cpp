@@ -28,6 +28,26 @@ struct FitJoint {
   std::uint64_t last_version = 0;
 };
 
+// Warm start (config joint { save_params_file }): the parameters in use at a clean shutdown,
+// with the RMS e_j of the fit that made them (the slip check's reference when they seed a run).
+void save_last_params(const JointSpec& spec, const ParameterFitter& fitter) {
+  if (spec.save_params_file.empty()) return;
+  const FitterState& st = fitter.state();
+  if (!st.has_params) {
+    spdlog::warn("joint {}: no parameters were fitted; {} not written", spec.id, spec.save_params_file);
+    return;
+  }
+  WarmStart w;
+  w.enabled = true;
+  w.joint = spec.id;
+  w.params = st.current;
+  w.cost_j = st.baseline_cost_j;
+  if (Status s = write_params_file(spec.save_params_file, w); !s)
+    spdlog::error("joint {}: {}", spec.id, s.message());
+  else
+    spdlog::info("joint {}: parameters version {} saved to {}", spec.id, st.version, spec.save_params_file);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -67,6 +87,10 @@ int main(int argc, char** argv) {
   ProgressReporter progress(progress_w, "fitter", cfg->progress_every());
   if (lockstep)
     for (const auto& j : cfg->joints) progress.publish(j.id, 0, false);
+  for (const auto& j : cfg->joints)
+    if (j.params.fitter.warm_start.enabled)
+      spdlog::info("joint {}: warm start from its initial_params_file (cost_j {:.4f} rad/s)", j.id,
+                   j.params.fitter.warm_start.cost_j);
   spdlog::info("ready: {} joint(s), domain {}, {} mode, session {:016x}", cfg->joints.size(),
                node->domain(), lockstep ? "lockstep" : "live", session);
 
@@ -135,6 +159,7 @@ int main(int argc, char** argv) {
   // Let reliable readers get the last boundaries before the writers go away.
   params->wait_for_acknowledgments({2, 0});
   if (boundary) boundary->wait_for_acknowledgments({5, 0});
+  for (std::size_t k = 0; k < fits.size(); ++k) save_last_params(cfg->joints[k], fits[k].fitter);
   spdlog::info("shutting down{}", signal_received() ? " (signal)" : "");
   node.reset();
   return 0;

@@ -247,6 +247,8 @@ int main(int argc, char** argv) {
   app.add_option("--sim-duration", so.sim_duration_s, "Simulated seconds");
   app.add_option("--sim-rate", so.sim_rate_hz, "Simulated sample rate, Hz");
   app.add_option("--sim-seed", so.sim_seed, "Simulator seed");
+  app.add_option("--sim-standing", so.sim_standing_s,
+                 "Simulated seconds standing still before walking (a pose to calibrate the zero on)");
   app.add_option("--rate", rate, "Replay speed: 0 = as fast as possible, 1 = real time, x = x rate")->check(CLI::NonNegativeNumber);
   app.add_flag("--udp", udp, "Live UDP/Protobuf input (idl/imu_packet.proto)");
   app.add_option("--udp-port", udp_port, "UDP port (default gateway.udp.port or 8400)");

@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "make_plot_fixtures: cannot write into %s\n", dir.c_str());
     return 1;
   }
-  std::fprintf(a, "t,angle_deg,angle_gyro_deg,angle_acc_deg,params_version,status\n");
+  std::fprintf(a, "t,angle_deg,angle_gyro_deg,angle_acc_deg,params_version,status,zero\n");
   std::fprintf(r, "t,ref_deg\n");
   for (int k = 0; k < static_cast<int>(seconds * rate); ++k) {
     const double t = k / rate;
@@ -32,9 +32,9 @@ int main(int argc, char** argv) {
     if (t > slip_t) err += 25.0 * std::exp(-(t - slip_t) / 1.2);
     const int version = static_cast<int>(t / 5.0) + (t > slip_t + 1.0 ? 1 : 0);
     if (t < 2.0)
-      std::fprintf(a, "%.3f,,,,0,initialising\n", t);
+      std::fprintf(a, "%.3f,,,,0,initialising,uncalibrated\n", t);
     else
-      std::fprintf(a, "%.3f,%.5f,%.5f,%.5f,%d,tracking\n", t, ref + 5.0 + err, ref + 5.0, ref + 5.0 + err, version);
+      std::fprintf(a, "%.3f,%.5f,%.5f,%.5f,%d,tracking,uncalibrated\n", t, ref + 5.0 + err, ref + 5.0, ref + 5.0 + err, version);
     std::fprintf(r, "%.3f,%.5f\n", t, ref);
   }
   std::fprintf(p, "index,t_begin,t_end,fit_first_sample,fit_last_sample,j_t_x,j_t_y,j_t_z,j_s_x,j_s_y,j_s_z,"

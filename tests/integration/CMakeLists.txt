@@ -19,3 +19,14 @@ foreach(t ${JF_IT_TESTS})
     SKIP_RETURN_CODE 77
     ENVIRONMENT "JF_BIN_DIR=${CMAKE_BINARY_DIR}/bin;JF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endforeach()
+# Zero calibration, re-zero commands and warm start (zero_it.py), domains 160-169.
+set(JF_ZERO_IT_TESTS lockstep_zero_warm live_sim_standing)
+foreach(t ${JF_ZERO_IT_TESTS})
+  add_test(NAME integration.${t}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/zero_it.py ${t})
+  set_tests_properties(integration.${t} PROPERTIES
+    LABELS integration
+    TIMEOUT 180
+    RUN_SERIAL TRUE
+    ENVIRONMENT "JF_BIN_DIR=${CMAKE_BINARY_DIR}/bin;JF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endforeach()

@@ -238,11 +238,12 @@ TEST_F(OfflineCli, RingRecordingOneRowPerInputRowAndWindowRows) {
 
   const std::vector<std::string> out = lines_of(slurp(path("angles.csv")));
   ASSERT_EQ(out.size(), rows + 1);
-  EXPECT_EQ(out[0], "t,angle_deg,angle_gyro_deg,angle_acc_deg,params_version,status");
+  EXPECT_EQ(out[0], "t,angle_deg,angle_gyro_deg,angle_acc_deg,params_version,status,zero");
   std::size_t tracking = 0;
   for (std::size_t i = 1; i < out.size(); ++i) {
     const std::vector<std::string> f = split(out[i]);
-    ASSERT_EQ(f.size(), 6u) << "line " << i + 1 << ": " << out[i];
+    ASSERT_EQ(f.size(), 7u) << "line " << i + 1 << ": " << out[i];
+    EXPECT_EQ(f[6], "uncalibrated") << "line " << i + 1;  // no zero option given
     // Same time as the input row, to the bit.
     EXPECT_EQ(std::stod(f[0]), std::stod(split(input[i])[0])) << "line " << i + 1;
     if (f[5] == "initialising") {
@@ -320,6 +321,43 @@ TEST_F(OfflineCli, ProgressEveryTenPercent) {
   EXPECT_TRUE(has(r.err, "100%")) << r.err;
 }
 
+// --zero-standing and the warm start files: the zero column and stderr say what made the zero;
+// --params-save then --params-in gives angles from the first boundary; a bad file is refused
+// with file:line: field.
+TEST_F(OfflineCli, ZeroStandingAndWarmStartFiles) {
+  RunResult r = run("'" + kRing + "' -o '" + path("a.csv") + "' --zero-standing --params-save '" + path("p.txt") + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(has(r.err, "zero: standing (the mean angle over t = ")) << r.err;
+  std::vector<std::string> out = lines_of(slurp(path("a.csv")));
+  std::size_t standing = 0;
+  for (std::size_t i = 1; i < out.size(); ++i) {
+    const std::vector<std::string> f = split(out[i]);
+    EXPECT_EQ(f[6], f[1] == "nan" ? "uncalibrated" : "standing") << out[i];
+    standing += f[6] == "standing";
+  }
+  EXPECT_GT(standing, out.size() / 2);
+  ASSERT_EQ(slurp(path("p.txt")).rfind("jointflow-params 1\n", 0), 0u);
+
+  r = run("'" + kRing + "' -o '" + path("b.csv") + "' --params-in '" + path("p.txt") + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(has(r.err, "zero: uncalibrated")) << r.err;
+  out = lines_of(slurp(path("b.csv")));
+  std::size_t first = 0;
+  while (first + 1 < out.size() && split(out[first + 1])[1] == "nan") ++first;
+  EXPECT_EQ(first, 25u);  // the first boundary (check_every = 25 samples)
+
+  {
+    std::ofstream f(path("bad.txt"));
+    f << "jointflow-params 1\nj_t 1 0 0\nj_s 0 1 0\no_t 0 0 0\no_s 0 0 0\ncost_j 0.01\nextra 1\n";
+  }
+  r = run("'" + kRing + "' -o '" + path("c.csv") + "' --params-in '" + path("bad.txt") + "'");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_TRUE(has(r.err, "--params-in: " + path("bad.txt") + ":7: extra: unknown field")) << r.err;
+  r = run("'" + kRing + "' -o '" + path("c.csv") + "' --zero-standing=x");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_TRUE(has(r.err, "--zero-standing 'x': DEG is not a finite number")) << r.err;
+}
+
 // The tool is a thin wrapper: its output must be byte-identical to formatting what
 // run_pipeline() produces with the default parameters.
 TEST_F(OfflineCli, OutputIsExactlyThePipelinesOutput) {
@@ -329,7 +367,8 @@ TEST_F(OfflineCli, OutputIsExactlyThePipelinesOutput) {
   std::string expected = std::string(jointflow::io::kAngleCsvHeader) + "\n";
   for (const jointflow::AngleOutput& a : run_ref.angles) {
     jointflow::io::append_angle_csv_row(expected, a.t, a.angle, a.angle_gyro, a.angle_acc,
-                                        a.params_version, jointflow::to_string(a.status));
+                                        a.params_version, jointflow::to_string(a.status),
+                                        jointflow::to_string(a.zero_source));
     expected += '\n';
   }
   RunResult r = run("'" + kRing + "' -q");

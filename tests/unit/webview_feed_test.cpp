@@ -61,7 +61,7 @@ TEST(WebviewJson, AnglesBatchEncoding) {
   const std::vector<AnglePoint> pts{{0.01, 10.0}, {0.02, NAN}, {0.03, -5.25}};
   EXPECT_EQ(encode_angles("knee", pts, 3, 1, 42),
             "{\"joint\":\"knee\",\"t\":[0.01,0.02,0.03],\"angle_deg\":[10,null,-5.25],"
-            "\"params_version\":3,\"status\":\"tracking\",\"total\":42}");
+            "\"params_version\":3,\"status\":\"tracking\",\"total\":42,\"zero\":\"uncalibrated\"}");
 }
 
 TEST(WebviewJson, ParamsEncoding) {
@@ -173,15 +173,21 @@ TEST(WebviewFeed, BatchesOneMessagePerJointPerFlush) {
   const auto a = payloads(s, "angles");
   ASSERT_EQ(a.size(), 2u);
   EXPECT_EQ(a[0], "{\"joint\":\"ankle\",\"t\":[0],\"angle_deg\":[null],\"params_version\":0,"
-                  "\"status\":\"initialising\",\"total\":1}");
+                  "\"status\":\"initialising\",\"total\":1,\"zero\":\"uncalibrated\"}");
   EXPECT_EQ(a[1], "{\"joint\":\"knee\",\"t\":[0,0.01,0.02,0.03,0.04],\"angle_deg\":[0,10,20,30,40],"
-                  "\"params_version\":1,\"status\":\"tracking\",\"total\":5}");
+                  "\"params_version\":1,\"status\":\"tracking\",\"total\":5,\"zero\":\"uncalibrated\"}");
   // The next flush carries only what came after.
   f.on_angle("knee", 0.05, 50.0 * kPi / 180.0, 2, 1);
   EXPECT_EQ(f.flush(), 1);
   const auto a2 = payloads(drain(*c), "angles");
   ASSERT_EQ(a2.size(), 1u);
   EXPECT_NE(a2[0].find("\"t\":[0.05],\"angle_deg\":[50],\"params_version\":2"), std::string::npos) << a2[0];
+  // The zero state of the newest angle travels with the batch (the page shows "uncalibrated").
+  f.on_angle("knee", 0.06, 0.0, 2, 1, /*zero_source=*/1);
+  EXPECT_EQ(f.flush(), 1);
+  const auto a3 = payloads(drain(*c), "angles");
+  ASSERT_EQ(a3.size(), 1u);
+  EXPECT_NE(a3[0].find("\"zero\":\"standing\"}"), std::string::npos) << a3[0];
   f.disconnect(c);
   EXPECT_EQ(f.clients(), 0u);
 }
@@ -295,6 +301,6 @@ TEST(WebviewFeed, StatusJsonBeforeAnyData) {
   EXPECT_EQ(f.status_json(0.5),
             "{\"uptime_s\":0.5,\"clients\":0,\"clients_total\":0,\"angles_total\":0,\"params_total\":0,"
             "\"dropped_events\":0,\"joints\":[{\"id\":\"knee\",\"angles\":0,\"params\":0,\"params_forwarded\":0,"
-            "\"t\":null,\"angle_deg\":null,\"params_version\":0,\"status\":\"none\",\"fit_status\":\"none\","
+            "\"t\":null,\"angle_deg\":null,\"params_version\":0,\"status\":\"none\",\"zero\":\"none\",\"fit_status\":\"none\","
             "\"batch_dropped\":0}]}");
 }

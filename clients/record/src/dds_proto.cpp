@@ -109,6 +109,7 @@ void to_proto(const msg::JointAngle& d, recording::JointAngle& p) {
   p.set_source_publish_ns(d.source_publish_ns());
   p.set_publish_ns(d.publish_ns());
   p.set_input_publish_ns(d.input_publish_ns());
+  p.set_zero_source(d.zero_source());
 }
 
 void from_proto(const recording::JointAngle& p, msg::JointAngle& d) {
@@ -125,6 +126,8 @@ void from_proto(const recording::JointAngle& p, msg::JointAngle& d) {
   d.source_publish_ns(p.source_publish_ns());
   d.publish_ns(p.publish_ns());
   d.input_publish_ns(p.input_publish_ns());
+  // A recording from before zero_source existed reads as uncalibrated; an unknown code too.
+  d.zero_source(p.zero_source() <= 3 ? static_cast<uint8_t>(p.zero_source()) : 0);
 }
 
 void to_proto(const msg::Progress& d, recording::Progress& p) {

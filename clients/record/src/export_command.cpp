@@ -144,7 +144,7 @@ int write_angles(const std::string& path, std::vector<recording::JointAngle> row
   std::string out = std::string(io::kAngleCsvHeader) + "\n";
   for (const auto& a : rows) {
     io::append_angle_csv_row(out, a.time_s(), a.angle(), a.angle_gyro(), a.angle_acc(), a.params_version(),
-                             to_string(AngleStatus(a.status())));
+                             to_string(AngleStatus(a.status())), zero_source_name(static_cast<int>(a.zero_source())));
     out += '\n';
   }
   std::ofstream f(path, std::ios::binary | std::ios::trunc);

@@ -18,6 +18,8 @@
 #include "jointflow/sample_window.hpp"
 #include "jointflow/types.hpp"
 #include "jointflow/window_fit.hpp"
+#include "jointflow/warm_start.hpp"
+#include "jointflow/zero_calibration.hpp"
 #include "jointflow/status.hpp"
 
 namespace jointflow {
@@ -80,6 +82,8 @@ struct FitterParams {
   double slip_settle_s = 0.25;
   int flexion_sign = 0;          // 0 = auto, +1 / -1 forces the sign convention
   ZeroReference zero;            // used by the auto flexion sign when a neutral pose is known
+  StandingZero standing;         // without `zero`, its first still span is the neutral pose
+  WarmStart warm_start;          // seed parameters of an earlier run (warm_start.hpp); off by default
 
   int effective_hop() const { return hop > 0 ? hop : window; }
   int effective_min_refit() const { return slip_min_refit > 0 ? slip_min_refit : window / 3; }

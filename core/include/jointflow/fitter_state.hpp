@@ -10,6 +10,7 @@
 #include "jointflow/params_update.hpp"
 #include "jointflow/sample_window.hpp"
 #include "jointflow/types.hpp"
+#include "jointflow/zero_calibration.hpp"
 
 namespace jointflow {
 
@@ -30,6 +31,7 @@ struct FitterState {
   DerivativeDelayLine delay;                  // 2-sample look-ahead of the gyro derivative
   SampleWindow window;                        // last samples with derivatives (ring)
   std::vector<DerivedSample> zero_samples;    // samples inside the zero-reference interval
+  StillSpanDetector standing;                 // FitterParams::standing (when no zero interval)
 
   // --- Counters ---
   std::uint64_t pushed = 0;        // samples pushed

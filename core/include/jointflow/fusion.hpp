@@ -18,6 +18,7 @@
 #include "jointflow/params_update.hpp"
 #include "jointflow/plane_basis.hpp"
 #include "jointflow/sample_window.hpp"
+#include "jointflow/zero_calibration.hpp"
 
 namespace jointflow {
 
@@ -47,6 +48,7 @@ struct FusionParams {
   // single-sample angle.
   double acc_smoothing_s = 0.3;
   ZeroReference zero;    // optional neutral pose making the output absolute
+  StandingZero standing; // optional automatic standing calibration (zero_calibration.hpp)
   int history = 2048;    // samples kept for slip re-anchoring and the zero reference (>= window)
 };
 
@@ -73,6 +75,7 @@ struct AngleOutput {
   std::uint64_t params_version = 0;
   AngleStatus status = AngleStatus::Initialising;
   bool zero_settled = false;   // the zero reference offset is applied
+  ZeroSource zero_source = ZeroSource::Uncalibrated;  // what made the zero in use
 };
 
 class AngleFusion {
@@ -86,6 +89,9 @@ class AngleFusion {
   // Install the update of the boundary that ended at the last sample output.
   void adopt(const ParamsUpdate& u);
   void mark_stale(bool stale) { s_.stale = stale; }
+  // Queues a run-time re-zero; it applies at the output of sample c.apply_index (or the next output
+  // if that has passed). Invalid commands are refused with the reason.
+  Status request_zero(const ZeroCommand& c);
   std::uint64_t params_version() const { return s_.version; }
   // Everything the fusion has changed since construction (buffers, parameters in use, filter).
   const FusionState& state() const { return s_; }
@@ -95,6 +101,12 @@ class AngleFusion {
   double accel_angle(const DerivedSample& d) const;  // raw signed angle in the current basis
   void reanchor_after_slip(std::int64_t slip_sample, std::uint64_t fit_first);
   void try_settle_zero(double t_now);
+  void try_settle_standing();
+  void apply_pending_commands(std::uint64_t index, double t_now);
+  // Mean angle (rad, before the zero offset) over the given samples: the fused output where it
+  // exists for all of them, else the accelerometer angle with the parameters in use.
+  double span_mean_angle(const std::vector<const DerivedSample*>& span) const;
+  void set_zero(double angle_deg, double mean, ZeroSource source, double t0, double t1);
   std::size_t smoothing_length() const;
   void smooth_push(const DerivedSample& d, const Vec3& at, const Vec3& as, double gyro_angle, double dt);
   bool smoothed_measurement(double* z_acc, double* z_gyro, double* in_plane) const;

@@ -14,6 +14,7 @@
 #include "jointflow/plane_basis.hpp"
 #include "jointflow/sample_window.hpp"
 #include "jointflow/types.hpp"
+#include "jointflow/zero_calibration.hpp"
 
 namespace jointflow {
 
@@ -69,8 +70,16 @@ struct FusionState {
   bool smooth_started = false;      // the first smoothed measurement has (re)started the filter
 
   // --- Zero reference ---
-  bool zero_settled = false;
-  double zero_offset = 0.0;         // rad, added to every output once settled
+  bool zero_settled = false;        // the zero_at interval has been dealt with
+  double zero_offset = 0.0;         // rad, added to every output once a zero is set
+  ZeroSource zero_source = ZeroSource::Uncalibrated;  // what set zero_offset
+  double zero_t0 = 0.0, zero_t1 = 0.0;  // s, the span the zero in use was taken over
+  double zero_deg = 0.0;            // deg, the angle that span was given
+  StillSpanDetector standing;       // automatic standing calibration (FusionParams::standing)
+  bool standing_done = false;       // the standing span was used (or could not be)
+  bool standing_valid = true;       // no slip since: the kept span still describes the mounting
+  std::vector<ZeroCommand> pending_commands;  // run-time re-zeros not yet applied (apply order)
+  std::uint64_t commands_applied = 0, commands_rejected = 0;
 
   // --- Output bookkeeping ---
   std::uint64_t last_index = 0;     // index of the last output

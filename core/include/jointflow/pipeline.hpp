@@ -23,6 +23,9 @@ class Pipeline {
   Pipeline(const PipelineParams& p, AngleSink on_angle, ParamsSink on_params = nullptr);
   void push(const ImuPairSample& s);
   void finish();  // flushes the two-sample look-ahead at the end of the stream
+  // A run-time re-zero (AngleFusion::request_zero): applies at the output of c.apply_index.
+  Status request_zero(const ZeroCommand& c) { return fusion_.request_zero(c); }
+  const AngleFusion& fusion() const { return fusion_; }
 
  private:
   void deliver(const ParamsUpdate& u);

@@ -38,7 +38,8 @@ void append_double_shortest(std::string& out, double v) {
 }
 
 void append_angle_csv_row(std::string& out, double t, double angle_rad, double angle_gyro_rad,
-                          double angle_acc_rad, std::uint64_t params_version, const char* status) {
+                          double angle_acc_rad, std::uint64_t params_version, const char* status,
+                          const char* zero) {
   append_double_17g(out, t);
   out += ',';
   append_double_17g(out, rad_to_deg(angle_rad));
@@ -50,6 +51,8 @@ void append_angle_csv_row(std::string& out, double t, double angle_rad, double a
   out += std::to_string(params_version);
   out += ',';
   out += status;
+  out += ',';
+  out += zero;
 }
 
 namespace detail {

@@ -175,10 +175,41 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
     apply(c.fusion(), spec.params.fusion);
     apply(j.fusion(), spec.params.fusion);
     if (j.has_zero()) {
-      ZeroReference z{true, j.zero().t0(), j.zero().t1(), j.zero().angle_deg()};
-      spec.params.fitter.zero = z;
-      spec.params.fusion.zero = z;
+      const config::ZeroReferenceConfig& zc = j.zero();
+      // t0 = t1 = 0 with auto_standing = no explicit interval (both proto3 defaults).
+      if (!zc.has_auto_standing() || zc.t0() != 0.0 || zc.t1() != 0.0) {
+        ZeroReference z{true, zc.t0(), zc.t1(), zc.angle_deg()};
+        spec.params.fitter.zero = z;
+        spec.params.fusion.zero = z;
+      }
+      if (zc.has_auto_standing()) {
+        const config::StandingZeroConfig& sc = zc.auto_standing();
+        StandingZero st;
+        st.enabled = true;
+        st.angle_deg = sc.angle_deg();
+        if (sc.has_min_still_s()) st.min_still_s = sc.min_still_s();
+        if (sc.has_max_gyro()) st.max_gyro = sc.max_gyro();
+        if (sc.has_max_acc_dev()) st.max_acc_dev = sc.max_acc_dev();
+        if (const Status zs = validate(st); !zs) {
+          const auto* zt = t ? t->GetTreeForNested(j.GetDescriptor()->FindFieldByName("zero"), -1) : nullptr;
+          return Status::invalid(loc.at(zt, zc, "auto_standing") + ": " + jn + ".zero." + zs.message());
+        }
+        spec.params.fitter.standing = st;
+        spec.params.fusion.standing = st;
+      }
     }
+    if (!j.initial_params_file().empty()) {
+      const std::string path = out.resolve(j.initial_params_file());
+      Result<WarmStart> w = read_params_file(path);
+      if (!w)
+        return Status::invalid(loc.at(t, j, "initial_params_file") + ": " + jn + ".initial_params_file: " +
+                               w.status().message());
+      if (!w->joint.empty() && w->joint != j.id())
+        return Status::invalid(loc.at(t, j, "initial_params_file") + ": " + jn + ".initial_params_file: " + path +
+                               " holds joint '" + w->joint + "', not '" + j.id() + "'");
+      spec.params.fitter.warm_start = *w;
+    }
+    if (!j.save_params_file().empty()) spec.save_params_file = out.resolve(j.save_params_file());
     const std::string bad = check_fitter(spec.params.fitter);
     if (!bad.empty()) {
       const bool own = j.has_fitter();

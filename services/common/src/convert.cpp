@@ -60,6 +60,7 @@ void to_msg(const AngleOutput& a, msg::JointAngle& m) {
   m.angle_acc(a.angle_acc);
   m.params_version(a.params_version);
   m.status(static_cast<uint8_t>(a.status));
+  m.zero_source(static_cast<uint8_t>(a.zero_source));
 }
 
 }  // namespace jointflow::svc

@@ -48,6 +48,9 @@ Result<SourceTable> load_replay_source(const LoadedConfig& cfg, const SourceOver
     if (o.sim_duration_s > 0) sp.duration_s = o.sim_duration_s;
     if (o.sim_rate_hz > 0) sp.rate_hz = o.sim_rate_hz;
     if (o.sim_seed >= 0) sp.seed = static_cast<std::uint64_t>(o.sim_seed);
+    sp.standing_s = o.sim_standing_s >= 0 ? o.sim_standing_s : g.sim().standing_s();
+    if (g.sim().has_knee_standing_deg()) sp.knee_standing_deg = g.sim().knee_standing_deg();
+    if (Status v = sim::validate(sp); !v) return Status::invalid("gateway.sim: " + v.message());
     auto r = sim::simulate(sp);
     if (!r) return r.status();
     const std::string ts = g.sim().t_sensor().empty() ? j0.proximal : g.sim().t_sensor();

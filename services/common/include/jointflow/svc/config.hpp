@@ -16,6 +16,7 @@ struct JointSpec {
   std::string proximal;  // sensor id (T)
   std::string distal;    // sensor id (S)
   PipelineParams params;  // core defaults, then top-level fitter/fusion, then the joint's own
+  std::string save_params_file;  // resolved; "" = the fitter does not save its last parameters
 };
 
 struct LoadedConfig {

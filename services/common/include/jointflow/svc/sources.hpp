@@ -24,6 +24,7 @@ struct SourceOverrides {
   double sim_duration_s = 0.0;
   double sim_rate_hz = 0.0;
   long long sim_seed = -1;
+  double sim_standing_s = -1.0;  // s, < 0 = the config's (gateway.sim.standing_s)
 };
 
 // gateway.csv entries (several files aligned by row) or gateway.sim, after overrides.
