@@ -19,6 +19,8 @@
 #include "jointflow/sample_window.hpp"
 #include "jointflow/types.hpp"
 #include "jointflow/window_fit.hpp"
+#include "jointflow/warm_start.hpp"
+#include "jointflow/zero_calibration.hpp"
 #include "jointflow/status.hpp"
 
 namespace jointflow {
@@ -105,6 +107,8 @@ struct FitterParams {
   double fast_start_min_info = 0.05;
   int flexion_sign = 0;          // 0 = auto, +1 / -1 forces the sign convention
   ZeroReference zero;            // used by the auto flexion sign when a neutral pose is known
+  StandingZero standing;         // without `zero`, its first still span is the neutral pose
+  WarmStart warm_start;          // seed parameters of an earlier run (warm_start.hpp); off by default
 
   // Valid once the sample counts are known (resolved_for_rate, or all given in samples).
   int effective_hop() const { return hop > 0 ? hop : window; }

@@ -11,6 +11,7 @@
 #include "jointflow/sample_rate.hpp"
 #include "jointflow/sample_window.hpp"
 #include "jointflow/types.hpp"
+#include "jointflow/zero_calibration.hpp"
 
 namespace jointflow {
 
@@ -35,6 +36,7 @@ struct FitterState {
   std::vector<DerivedSample> before_rate;     // samples derived before the rate was known
   SampleWindow window;                        // last samples with derivatives (ring)
   std::vector<DerivedSample> zero_samples;    // samples inside the zero-reference interval
+  StillSpanDetector standing;                 // FitterParams::standing (when no zero interval)
 
   // --- Counters ---
   std::uint64_t pushed = 0;        // samples pushed

@@ -18,6 +18,7 @@
 #include "jointflow/params_update.hpp"
 #include "jointflow/plane_basis.hpp"
 #include "jointflow/sample_window.hpp"
+#include "jointflow/zero_calibration.hpp"
 
 namespace jointflow {
 
@@ -51,6 +52,7 @@ struct FusionParams {
   // data's rate (sample_rate.hpp), at least 2048 (the former fixed default: 20 s at 100 Hz).
   int history = 0;
   double history_s = 20.0;  // s, the history when `history` is 0
+  StandingZero standing; // optional automatic standing calibration (zero_calibration.hpp)
 };
 
 // Checks a parameter set; the CLIs and the config loader report its message.
@@ -76,6 +78,7 @@ struct AngleOutput {
   std::uint64_t params_version = 0;
   AngleStatus status = AngleStatus::Initialising;
   bool zero_settled = false;   // the zero reference offset is applied
+  ZeroSource zero_source = ZeroSource::Uncalibrated;  // what made the zero in use
 };
 
 class AngleFusion {
@@ -89,6 +92,9 @@ class AngleFusion {
   // Install the update of the boundary that ended at the last sample output.
   void adopt(const ParamsUpdate& u);
   void mark_stale(bool stale) { s_.stale = stale; }
+  // Queues a run-time re-zero; it applies at the output of sample c.apply_index (or the next output
+  // if that has passed). Invalid commands are refused with the reason.
+  Status request_zero(const ZeroCommand& c);
   std::uint64_t params_version() const { return s_.version; }
   // The data's rate measured from the first time stamps, as the fitter measures it; the fusion
   // service derives the fitter's boundary grid from it (resolved_for_rate).
@@ -103,6 +109,12 @@ class AngleFusion {
   double accel_angle(const DerivedSample& d) const;  // raw signed angle in the current basis
   void reanchor_after_slip(std::int64_t slip_sample, std::uint64_t fit_first);
   void try_settle_zero(double t_now);
+  void try_settle_standing();
+  void apply_pending_commands(std::uint64_t index, double t_now);
+  // Mean angle (rad, before the zero offset) over the given samples: the fused output where it
+  // exists for all of them, else the accelerometer angle with the parameters in use.
+  double span_mean_angle(const std::vector<const DerivedSample*>& span) const;
+  void set_zero(double angle_deg, double mean, ZeroSource source, double t0, double t1);
   std::size_t smoothing_length() const;
   void smooth_push(const DerivedSample& d, const Vec3& at, const Vec3& as, double gyro_angle, double dt);
   bool smoothed_measurement(double* z_acc, double* z_gyro, double* in_plane) const;
