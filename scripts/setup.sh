@@ -11,7 +11,8 @@ REQUIRED=(cmake g++ make pkg-config
       libeigen3-dev libgtest-dev libbenchmark-dev
       libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
       libprotobuf-dev protobuf-compiler libspdlog-dev libfmt-dev libcli11-dev zlib1g-dev
-      libcpp-httplib-dev python3 procps)
+      libcpp-httplib-dev python3 procps
+      pybind11-dev python3-dev python3-numpy)  # the jointflow Python module (clients/python)
 OPTIONAL=(chromium iproute2 openssl)  # iproute2: two-node test (network namespaces); openssl: security test
 
 missing_of() {
