@@ -12,7 +12,8 @@ REQUIRED=(cmake g++ make pkg-config
       libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
       libprotobuf-dev protobuf-compiler libspdlog-dev libfmt-dev libcli11-dev zlib1g-dev
       libcpp-httplib-dev python3 procps
-      pybind11-dev python3-dev python3-numpy)  # the jointflow Python module (clients/python)
+      pybind11-dev python3-dev python3-numpy  # the jointflow Python module (clients/python)
+      libwebsocketpp-dev libasio-dev)         # jointflow-foxglove (clients/foxglove)
 OPTIONAL=(chromium iproute2 openssl)  # iproute2: two-node test (network namespaces); openssl: security test
 
 missing_of() {

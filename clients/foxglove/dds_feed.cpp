@@ -1,0 +1,113 @@
+#include "dds_feed.hpp"
+
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <mutex>
+
+#include "dds_proto.hpp"
+#include "jointflow/recording/conventions.hpp"
+#include "jointflow/recording/descriptor_set.hpp"
+
+namespace jointflow::foxglove {
+
+namespace dds = eprosima::fastdds::dds;
+
+std::vector<svc::TopicId> bridged_topics() {
+  // What jointflow-record records by default: IMU samples, parameters, boundaries, angles.
+  return {svc::TopicId::Imu, svc::TopicId::Params, svc::TopicId::Boundary, svc::TopicId::Angle};
+}
+
+std::vector<Channel> bridged_channels() {
+  std::vector<Channel> out;
+  std::uint32_t id = 1;
+  for (svc::TopicId t : bridged_topics()) {
+    const recording::TopicSpec* spec = recording::find_topic(svc::topic_name(t));
+    Channel c;
+    c.id = id++;
+    c.topic = spec->topic;
+    c.schema_name = spec->descriptor->full_name();
+    const mcap::Bytes fds = recording::file_descriptor_set(spec->descriptor);
+    c.descriptor_set.assign(fds.begin(), fds.end());
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+class DdsFeed::Listener : public dds::DataReaderListener {
+ public:
+  Listener(svc::TopicId id, std::uint32_t channel, BridgeServer& server)
+      : id_(id), channel_(channel), server_(server) {}
+  void on_data_available(dds::DataReader* r) override { drain(r); }
+  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& st) override {
+    spdlog::info("{}: {} publisher(s)", svc::topic_name(id_), st.current_count);
+  }
+  void drain(dds::DataReader* r) {
+    std::lock_guard<std::mutex> l(m_);
+    switch (id_) {
+      case svc::TopicId::Imu: take_all<msg::ImuSample, recording::ImuSample>(r); break;
+      case svc::TopicId::Params:
+      case svc::TopicId::Boundary: take_all<msg::JointParameters, recording::JointParameters>(r); break;
+      case svc::TopicId::Angle: take_all<msg::JointAngle, recording::JointAngle>(r); break;
+      case svc::TopicId::Progress: break;
+    }
+  }
+  std::atomic<std::uint64_t> received{0};
+
+ private:
+  template <typename Dds, typename Pb>
+  void take_all(dds::DataReader* r) {
+    Dds sample;
+    dds::SampleInfo info;
+    Pb pb;
+    std::string payload;
+    while (r->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      record::to_proto(sample, pb);
+      pb.SerializeToString(&payload);
+      // The message's time in Foxglove: the publisher's source timestamp (the recordings'
+      // publish_time), else the reception time.
+      std::int64_t ts = info.source_timestamp.to_ns();
+      if (ts <= 0)
+        ts = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+                 .count();
+      server_.publish(channel_, std::uint64_t(ts), payload);
+      ++received;
+    }
+  }
+  svc::TopicId id_;
+  std::uint32_t channel_;
+  BridgeServer& server_;
+  std::mutex m_;
+};
+
+DdsFeed::DdsFeed(svc::DdsNode& node, BridgeServer& server) {
+  std::uint32_t channel = 1;
+  for (svc::TopicId t : bridged_topics()) {
+    dds::DataReader* r = node.reader(t);
+    if (!r) {
+      ok_ = false;
+      return;
+    }
+    auto l = std::make_unique<Listener>(t, channel++, server);
+    dds::StatusMask mask = dds::StatusMask::data_available();
+    mask << dds::StatusMask::subscription_matched();
+    r->set_listener(l.get(), mask);
+    l->drain(r);
+    readers_.emplace_back(r, std::move(l));
+  }
+}
+
+DdsFeed::~DdsFeed() {
+  for (auto& [r, l] : readers_) r->set_listener(nullptr);
+}
+
+std::uint64_t DdsFeed::received() const {
+  std::uint64_t n = 0;
+  for (auto& [r, l] : readers_) n += l->received;
+  return n;
+}
+
+}  // namespace jointflow::foxglove

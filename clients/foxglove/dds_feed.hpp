@@ -1,0 +1,34 @@
+#pragma once
+// The DDS side: one DataReader listener per topic, as jointflow-record has; each sample is turned
+// into its recording Protobuf message (the same conversion, jointflow::record::to_proto) and
+// handed to the WebSocket server on the topic's channel. Nothing here blocks on a client.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "bridge_server.hpp"
+#include "jointflow/svc/dds.hpp"
+
+namespace jointflow::foxglove {
+
+// The channels the bridge advertises: one per topic, as the recordings have (recording
+// conventions: topic name, message type, FileDescriptorSet). Ids are 1.. in this order.
+std::vector<svc::TopicId> bridged_topics();
+std::vector<Channel> bridged_channels();
+
+class DdsFeed {
+ public:
+  // Attaches a listener to each topic's reader of `node`; the listeners publish to `server`.
+  DdsFeed(svc::DdsNode& node, BridgeServer& server);
+  ~DdsFeed();  // detaches the listeners
+  bool ok() const { return ok_; }
+  std::uint64_t received() const;
+
+ private:
+  class Listener;
+  std::vector<std::pair<eprosima::fastdds::dds::DataReader*, std::unique_ptr<Listener>>> readers_;
+  bool ok_ = true;
+};
+
+}  // namespace jointflow::foxglove

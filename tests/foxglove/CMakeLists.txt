@@ -1,0 +1,19 @@
+# jointflow-foxglove against the reference Foxglove WebSocket client (@foxglove/ws-protocol, npm;
+# packages go to the build tree, versions locked in package-lock.json). Label "foxglove";
+# skipped (exit 77) only when the npm registry cannot be reached.
+find_program(NODE_EXECUTABLE node)
+find_program(NPM_EXECUTABLE npm)
+if(NOT NODE_EXECUTABLE OR NOT NPM_EXECUTABLE)
+  message(STATUS "tests/foxglove: node or npm not found, Foxglove bridge test not registered")
+  return()
+endif()
+if(NOT TARGET jointflow-foxglove)
+  return()
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME foxglove.lockstep_angles_equal_fusion
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/foxglove_it.py ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/foxglove-deps)
+set_tests_properties(foxglove.lockstep_angles_equal_fusion PROPERTIES
+  LABELS "foxglove;integration" SKIP_RETURN_CODE 77 TIMEOUT 600
+  ENVIRONMENT "JF_BIN_DIR=${CMAKE_BINARY_DIR}/bin;JF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
