@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """jointflow-foxglove end to end: a lockstep pipeline (real gateway, fitter, fusion on DDS domain
 170) runs a bundled recording while the bridge forwards it to the reference Foxglove WebSocket
-client (@foxglove/ws-protocol, from npm). Every angle the client decodes with the advertised
+client (@foxglove/ws-protocol, from npm). Lockstep, because there the angle and IMU writers are
+flow-controlled: a reader that has matched them loses nothing (live mode's KEEP_LAST writers drop
+for a slow reader by design, and this machine is shared). Every angle the client decodes with the advertised
 schema must equal the fusion's own --angles-out row bit for bit, and every IMU sample the CSV's.
     foxglove_it.py SOURCE_DIR DEPS_DIR
 Env: JF_BIN_DIR. Exit 77 (skip) only when the npm registry cannot be reached."""
@@ -10,6 +12,7 @@ import json
 import math
 import os
 import shutil
+import signal
 import struct
 import subprocess
 import sys
@@ -83,8 +86,19 @@ def t_lockstep_angles_equal_fusion(run):
                            run.path("angles-{joint}.csv"))
         fitter.wait_log("ready")
         fusion.wait_log("ready")
-        time.sleep(1)  # let the bridge match the services' writers, as tests/mcap does for the recorder
-        gateway = run.start("gateway", "jointflow-gateway", "-c", cfg)
+        for topic in ("angle", "params", "boundary"):  # the bridge has matched the services' writers
+            bridge.wait_log(rf"jointflow/{topic}: 1 publisher", 30)
+        # The gateway's IMU writer appears only when the gateway starts, and in lockstep it waits
+        # for its consumers, not for the bridge. So that the bridge has matched it before the first
+        # sample, the consumers are held (SIGSTOP: the gateway cannot discover them) until it has.
+        for p in (fitter, fusion):
+            p.p.send_signal(signal.SIGSTOP)
+        try:
+            gateway = run.start("gateway", "jointflow-gateway", "-c", cfg)
+            bridge.wait_log(r"jointflow/imu: 1 publisher", 30)
+        finally:
+            for p in (fitter, fusion):
+                p.p.send_signal(signal.SIGCONT)
         for p in (gateway, fitter, fusion):
             check(p.wait_exit(240) == 0, f"{p.name} failed:\n{p.text()[-2000:]}")
         rc = client.wait(timeout=60)
@@ -131,22 +145,31 @@ def t_lockstep_angles_equal_fusion(run):
             continue
         by_sensor[s["sensor_id"]].append(s)
     col = {name: i for i, name in enumerate(header)}
+    # IMU samples: both sensors, every row, contiguous seq, each equal to its CSV row.
     for sensor, seg in (("thigh", "t"), ("shank", "s")):
         got_s = by_sensor[sensor]
-        check(len(got_s) == n, f"{sensor}: {len(got_s)} IMU samples received, expected {n}")
-        for i in (0, n // 2, n - 1):
+        check(got_s, f"{sensor}: no IMU sample received")
+        seqs = [int(x["seq"]) for x in got_s]
+        check(seqs == list(range(seqs[0], seqs[0] + len(seqs))), f"{sensor}: IMU seq not contiguous")
+        first_row = n - len(got_s)
+        check(first_row == 0, f"{sensor}: {len(got_s)} IMU samples received for {n} rows")
+        for j, x in enumerate(got_s):
+            i = first_row + j
+            check(bits(x["time_s"]) == bits(data[i][col["t"]]), f"{sensor} row {i}: time_s")
             for k, axis in enumerate("xyz"):
-                check(bits(got_s[i]["gyro"][k]) == bits(data[i][col[f"gyr_{seg}_{axis}"]]), f"{sensor} gyro row {i}")
-                check(bits(got_s[i]["accel"][k]) == bits(data[i][col[f"acc_{seg}_{axis}"]]), f"{sensor} accel row {i}")
+                check(bits(x["gyro"][k]) == bits(data[i][col[f"gyr_{seg}_{axis}"]]), f"{sensor} gyro row {i}")
+                check(bits(x["accel"][k]) == bits(data[i][col[f"acc_{seg}_{axis}"]]), f"{sensor} accel row {i}")
     # Parameters: one boundary message per 25 samples; the params topic ends on the last version.
     boundaries = [b for b in got["received"]["jointflow/boundary"] if not b.get("end_of_stream")]
-    check(len(boundaries) == n // 25, f"{len(boundaries)} boundaries received, expected {n // 25}")
+    check([int(b["boundary_index"]) for b in boundaries] == list(range(n // 25)),
+          f"{len(boundaries)} boundaries received, expected 0..{n // 25 - 1}")
     params = got["received"]["jointflow/params"]
     check(params and str(params[-1]["version"]) == fused[-1][4],
           f"last params version {params[-1]['version'] if params else None} != last angle's {fused[-1][4]}")
     stamps = [int(t) for t in got["timestamps"]["jointflow/angle"]]
     check(all(t > 0 for t in stamps), "messageData timestamps must be set")
-    print(f"{n} angles, {len(imu)} IMU messages, {len(boundaries)} boundaries, {len(params)} params: all equal")
+    print(f"{n} angles, {len(imu)} IMU messages per sensor: {n}, {len(boundaries)} boundaries, "
+          f"{len(params)} params: all equal")
 
 
 if __name__ == "__main__":
