@@ -207,14 +207,18 @@ void BridgeServer::stop() {
   Impl& s = *impl_;
   if (!s.thread.joinable()) return;
   s.stopping = true;
-  websocketpp::lib::error_code ec;
-  s.ws.stop_listening(ec);
-  std::vector<Hdl> open;
-  {
-    std::lock_guard<std::mutex> l(s.m);
-    for (auto& [h, q] : s.clients) open.push_back(h);
-  }
-  for (Hdl h : open) s.ws.close(h, websocketpp::close::status::going_away, "server shutting down", ec);
+  // websocketpp objects are only touched on the server thread: the closing is posted to it.
+  asio::post(s.ws.get_io_service(), [&s] {
+    websocketpp::lib::error_code ec;
+    s.ws.stop_listening(ec);
+    std::vector<Hdl> open;
+    {
+      std::lock_guard<std::mutex> l(s.m);
+      for (auto& [h, q] : s.clients) open.push_back(h);
+    }
+    for (Hdl h : open) s.ws.close(h, websocketpp::close::status::going_away, "server shutting down", ec);
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the close frames go out
   s.ws.stop();
   s.thread.join();
 }
