@@ -96,6 +96,10 @@ def t_lockstep_angles_equal_fusion(run):
         try:
             gateway = run.start("gateway", "jointflow-gateway", "-c", cfg)
             bridge.wait_log(r"jointflow/imu: 1 publisher", 30)
+            # That is the bridge's reader side; the gateway's writer learns of the reader in its own
+            # endpoint discovery, a moment later (without this pause 1 run in ~10 lost the first
+            # 52 samples). The gateway cannot start while its consumers are held, so it costs nothing.
+            time.sleep(1.0)
         finally:
             for p in (fitter, fusion):
                 p.p.send_signal(signal.SIGCONT)
