@@ -19,6 +19,7 @@
 #include "jointflow/svc/convert.hpp"
 #include "jointflow/svc/dds.hpp"
 #include "jointflow/svc/imu_input.hpp"
+#include "jointflow/svc/publisher_watch.hpp"
 #include "jointflow/svc/process.hpp"
 
 using namespace jointflow;
@@ -76,6 +77,7 @@ class FusionService {
     } else {
       params_ = node.reader(TopicId::Params);
     }
+    fitters_ = watch_publishers(lockstep_ ? boundary_ : params_, "joint", cfg.pb.dds().system_id());
     for (const auto& j : cfg.joints) joints_.push_back(std::make_unique<FusionJoint>(j));
     progress_ = std::make_unique<ProgressReporter>(progress_w_, "fusion", cfg.progress_every());
   }
@@ -164,6 +166,7 @@ class FusionService {
     svc::dds::SampleInfo info;
     while (boundary_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (fitters_) fitters_->observe(m.joint_id(), info);
       for (std::size_t k = 0; k < joints_.size(); ++k) {
         if (cfg_.joints[k].id != m.joint_id()) continue;
         if (m.end_of_stream())
@@ -248,6 +251,7 @@ class FusionService {
     svc::dds::SampleInfo info;
     while (params_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (fitters_) fitters_->observe(m.joint_id(), info);
       for (std::size_t k = 0; k < joints_.size(); ++k) {
         if (cfg_.joints[k].id != m.joint_id()) continue;
         auto& j = *joints_[k];
@@ -309,6 +313,7 @@ class FusionService {
   svc::dds::DataWriter* angle_ = nullptr;
   svc::dds::DataWriter* progress_w_ = nullptr;
   std::unique_ptr<ProgressReporter> progress_;
+  std::unique_ptr<PublisherWatch> fitters_;  // a second fitter for one of our joints (not fail-over)
   std::vector<std::unique_ptr<FusionJoint>> joints_;
   msg::JointAngle angle_msg_;
   std::uint64_t angle_write_failures_ = 0;

@@ -80,6 +80,7 @@ class ConsumerGate {
 
 class Publisher {
  public:
+  static constexpr int kEndOfStreamCopies = 5;  // BEST_EFFORT writers only, see end_of_stream
   explicit Publisher(svc::dds::DataWriter* w) : w_(w) {}
   void sample(const std::string& sensor, std::uint64_t seq, std::int64_t ts, double t, const double* g,
               const double* a, bool gv, bool av) {
@@ -100,7 +101,11 @@ class Publisher {
     m_.seq(seq);
     m_.flags(msg::IMU_END_OF_STREAM);
     m_.publish_ns(monotonic_ns());
-    write();
+    // A BEST_EFFORT marker is lost like any sample, and nothing else tells the readers that the
+    // stream ended, nor how many samples it had (their loss count): send copies, which readers
+    // count once. 5 copies at 10 % loss: all lost once in 100,000 streams.
+    const bool best_effort = w_->get_qos().reliability().kind == svc::dds::BEST_EFFORT_RELIABILITY_QOS;
+    for (int i = 0; i < (best_effort ? kEndOfStreamCopies : 1); ++i) write();
   }
   std::uint64_t published() const { return published_; }
   std::uint64_t failed() const { return failed_; }

@@ -1,4 +1,4 @@
-# Multi-process tests: the real executables on loopback, one DDS domain per test (41-51).
+# Multi-process tests: the real executables on loopback, one DDS domain per test (41-51, 130-149).
 # two_nodes runs them on two network namespaces joined by a veth pair; it needs root and iproute2
 # and exits 77 (skipped) without them; security needs openssl and root (it captures loopback).
 if(NOT JOINTFLOW_BUILD_DDS)
@@ -15,6 +15,23 @@ foreach(t ${JF_IT_TESTS})
     LABELS integration
     TIMEOUT 180
     # Each test owns its domain; these can run in parallel but share 2 cores, keep them serial.
+    RUN_SERIAL TRUE
+    SKIP_RETURN_CODE 77
+    ENVIRONMENT "JF_BIN_DIR=${CMAKE_BINARY_DIR}/bin;JF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endforeach()
+
+# One file per feature (issue 9): <file>.py <test>, each test on its own domain (130-149).
+set(JF_IT_FEATURE_TESTS
+    "test_fleets:two_systems" "test_fleets:duplicate_publisher")
+foreach(entry ${JF_IT_FEATURE_TESTS})
+  string(REPLACE ":" ";" parts ${entry})
+  list(GET parts 0 file)
+  list(GET parts 1 t)
+  add_test(NAME integration.${t}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${file}.py ${t})
+  set_tests_properties(integration.${t} PROPERTIES
+    LABELS integration
+    TIMEOUT 240
     RUN_SERIAL TRUE
     SKIP_RETURN_CODE 77
     ENVIRONMENT "JF_BIN_DIR=${CMAKE_BINARY_DIR}/bin;JF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")

@@ -3,6 +3,8 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -34,6 +36,42 @@ class Collector : public pb::io::ErrorCollector {
   std::string name_;
   std::string text_;
 };
+
+// dds.system_id, dds.discovery_server, dds.discovery_server_id: "" if fine, else
+// "field: what is wrong". A system id is a DDS partition name, where * ? [ ] are wildcards (a
+// pipeline named "*" would join every system): hence the narrow alphabet.
+std::string check_fleet_fields(const config::DdsConfig& d) {
+  const std::string& id = d.system_id();
+  if (id.size() > 64) return "system_id: at most 64 characters (has " + std::to_string(id.size()) + ")";
+  for (const char ch : id)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '_' && ch != '-')
+      return "system_id: only A-Z a-z 0-9 . _ - allowed (found '" + std::string(1, ch) + "')";
+  const std::string& ds = d.discovery_server();
+  if (!ds.empty()) {
+    const std::string bad = "discovery_server: must be IPv4 'a.b.c.d:port' with port 1..65535, got '" + ds + "'";
+    const auto colon = ds.rfind(':');
+    if (colon == std::string::npos || colon + 1 >= ds.size() || colon > 15) return bad;
+    const std::string host = ds.substr(0, colon), port = ds.substr(colon + 1);
+    if (port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos) return bad;
+    const long p = std::stol(port);
+    if (p < 1 || p > 65535) return bad;
+    int parts = 0;
+    std::size_t at = 0;
+    while (at <= host.size()) {
+      const auto dot = std::min(host.find('.', at), host.size());
+      const std::string part = host.substr(at, dot - at);
+      if (part.empty() || part.size() > 3 || part.find_first_not_of("0123456789") != std::string::npos ||
+          std::stoi(part) > 255)
+        return bad;
+      ++parts;
+      at = dot + 1;
+    }
+    if (parts != 4) return bad;
+  }
+  if (d.discovery_server_id() > 255) return "discovery_server_id: must be 0..255";
+  if (d.discovery_server_id() != 0 && ds.empty()) return "discovery_server_id: set without discovery_server";
+  return "";
+}
 
 // Points validation errors at the field's line using the parser's location tree.
 class Locator {
@@ -203,6 +241,11 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
     const auto* t = tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("dds"), -1);
     return Status::invalid(loc.at(t, c.dds(), "imu_best_effort") +
                            ": dds.imu_best_effort: mode LOCKSTEP needs every IMU sample (RELIABLE)");
+  }
+  if (const std::string bad = check_fleet_fields(c.dds()); !bad.empty()) {
+    const auto* t = tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("dds"), -1);
+    const std::string field = bad.substr(0, bad.find(':'));
+    return Status::invalid(loc.at(t, c.dds(), field) + ": dds." + bad);
   }
   out.profiles_file = out.resolve(c.dds().profiles_file());
   if (!out.profiles_file.empty() && !std::filesystem::exists(out.profiles_file)) {

@@ -2,14 +2,20 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <spdlog/spdlog.h>
 
 #include <thread>
@@ -95,6 +101,55 @@ void add_security_properties(const LoadedConfig::Security& sec, dds::DomainParti
   }
 }
 
+// dds.system_id: the DDS partition of every publisher and subscriber of this process. Endpoints
+// match only when they share a partition, so two pipelines with different system ids on one
+// domain do not exchange a single sample, while the topic names stay the same (recordings, tools
+// and QoS profiles need no change). Why partitions and not topic prefixes: docs in
+// deploy/README.md ("Several systems on one network"). "" keeps the default (empty) partition.
+void apply_system_partition(const std::string& system_id, dds::PublisherQos& pq, dds::SubscriberQos& sq) {
+  if (system_id.empty()) return;
+  pq.partition().push_back(system_id.c_str());
+  sq.partition().push_back(system_id.c_str());
+}
+
+// dds.discovery_server: this participant is a CLIENT of one Fast DDS discovery server, found at
+// host:port, whose GUID prefix follows from its id (the same rule as fast-discovery-server -i and
+// ROS_DISCOVERY_SERVER). Metatraffic then goes to the server only: no multicast, no initial peers.
+void apply_discovery_server(const std::string& host, std::uint16_t port, std::uint32_t id,
+                            dds::DomainParticipantQos& pq) {
+  namespace rtps = eprosima::fastrtps::rtps;
+  auto& dc = pq.wire_protocol().builtin.discovery_config;
+  dc.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+  rtps::RemoteServerAttributes server;
+  rtps::Locator_t loc;
+  rtps::IPLocator::setIPv4(loc, host);
+  loc.port = port;
+  server.metatrafficUnicastLocatorList.push_back(loc);
+  rtps::get_server_client_default_guidPrefix(static_cast<int>(id), server.guidPrefix);
+  dc.m_DiscoveryServers.clear();
+  dc.m_DiscoveryServers.push_back(server);
+}
+
+// TEST ONLY: JOINTFLOW_TEST_UDP_LOSS_PERCENT=N (1..100) replaces every transport of the
+// participant by Fast DDS' test UDPv4 transport, which drops N % of the datagrams it sends (every
+// kind: data, heartbeats, acknacks, gaps, discovery), chosen at random. No shared memory then, so
+// that all traffic crosses the lossy transport. For the lossy-link tests (this kernel has no
+// netem); never set it in a deployment. Returns N (0 = not set); -1 for a bad value.
+int apply_test_udp_loss(dds::DomainParticipantQos& pq) {
+  const char* v = std::getenv("JOINTFLOW_TEST_UDP_LOSS_PERCENT");
+  if (!v || !*v) return 0;
+  char* end = nullptr;
+  const long pct = std::strtol(v, &end, 10);
+  if (*end || pct < 1 || pct > 100) return -1;
+  auto t = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
+  t->percentageOfMessagesToDrop = static_cast<std::uint8_t>(pct);
+  t->maxInitialPeersRange = 32;  // as jf_udp_loopback in deploy/jointflow-qos.xml
+  pq.transport().use_builtin_transports = false;
+  pq.transport().user_transports.clear();
+  pq.transport().user_transports.push_back(t);
+  return static_cast<int>(pct);
+}
+
 }  // namespace
 
 const char* topic_name(TopicId t) { return info(t).name; }
@@ -125,6 +180,20 @@ Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int do
   if (const auto at = sec.log_file.find("{process}"); at != std::string::npos)
     sec.log_file.replace(at, 9, name);  // one log per process when they share a config
   if (sec.enabled) add_security_properties(sec, pq);
+  const auto& d = cfg.pb.dds();
+  if (!d.discovery_server().empty()) {
+    const auto colon = d.discovery_server().rfind(':');  // validated at load: "a.b.c.d:port"
+    apply_discovery_server(d.discovery_server().substr(0, colon),
+                           static_cast<std::uint16_t>(std::stoul(d.discovery_server().substr(colon + 1))),
+                           d.discovery_server_id(), pq);
+    spdlog::info("DDS discovery: client of the discovery server {} (id {})", d.discovery_server(),
+                 d.discovery_server_id());
+  }
+  if (const int loss = apply_test_udp_loss(pq); loss < 0)
+    return Status::invalid("JOINTFLOW_TEST_UDP_LOSS_PERCENT: must be an integer 1..100 (test only)");
+  else if (loss > 0)
+    spdlog::warn("TEST ONLY: UDP transport dropping {} % of sent datagrams, no shared memory "
+                 "(JOINTFLOW_TEST_UDP_LOSS_PERCENT)", loss);
   n->participant_ = factory->create_participant(n->domain_, pq);
   if (!n->participant_) {
     if (cfg.security.enabled)
@@ -145,9 +214,13 @@ Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int do
     dds::TypeSupport ts(t);
     ts.register_type(n->participant_);
   }
-  n->pub_ = n->participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-  n->sub_ = n->participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  dds::PublisherQos pubq = dds::PUBLISHER_QOS_DEFAULT;
+  dds::SubscriberQos subq = dds::SUBSCRIBER_QOS_DEFAULT;
+  apply_system_partition(d.system_id(), pubq, subq);
+  n->pub_ = n->participant_->create_publisher(pubq);
+  n->sub_ = n->participant_->create_subscriber(subq);
   if (!n->pub_ || !n->sub_) return Status(StatusCode::Unavailable, "cannot create publisher/subscriber");
+  if (!d.system_id().empty()) spdlog::info("system '{}' (DDS partition)", d.system_id());
   spdlog::debug("DDS participant '{}' on domain {} ({})", name, n->domain_,
                 n->xml_ ? cfg.profiles_file : std::string("built-in QoS"));
   return n;

@@ -7,7 +7,8 @@
 
 namespace jointflow::svc {
 
-ImuInput::ImuInput(const LoadedConfig& cfg) {
+ImuInput::ImuInput(const LoadedConfig& cfg)
+    : publishers_("sensor", topic_name(TopicId::Imu), cfg.pb.dds().system_id()) {
   for (const auto& j : cfg.joints) joints_.push_back({j, JointPairer(cfg.pair_tolerance_ns()), 0});
 }
 
@@ -18,10 +19,14 @@ int ImuInput::take(dds::DataReader* r) {
   while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
     ++n;
+    publishers_.observe(m.sensor_id(), info);
     const bool eos = m.flags() & msg::IMU_END_OF_STREAM;
     const bool valid = (m.flags() & msg::IMU_GYRO_VALID) && (m.flags() & msg::IMU_ACCEL_VALID);
     // The end-of-stream marker carries the count of samples (replays) or 0 (UDP): not a sample.
-    if (!eos) {
+    if (eos) {
+      count_unseen_at_end(m.sensor_id(), m.seq());
+    } else {
+      ++received_[m.sensor_id()];
       const auto o = gaps_.observe(m.sensor_id(), m.seq());
       if (o.kind == SequenceGaps::Kind::Gap && gaps_.missing(m.sensor_id()) == o.missing)
         spdlog::warn("sensor {}: {} IMU sample(s) never received (seq {} to {}); further gaps are counted "
@@ -54,6 +59,17 @@ int ImuInput::take(dds::DataReader* r) {
     if (!used && unknown_++ == 0) spdlog::warn("ignoring ImuSamples of sensor '{}' (no joint uses it)", m.sensor_id());
   }
   return n;
+}
+
+void ImuInput::count_unseen_at_end(const std::string& sensor, std::uint64_t count) {
+  // count = 0: the source does not know (UDP). Several copies of the marker: count once.
+  if (count == 0 || !ended_.insert(sensor).second) return;
+  const std::uint64_t known = received_[sensor] + gaps_.missing(sensor);
+  if (count > known) {
+    unseen_at_end_[sensor] = count - known;
+    spdlog::warn("sensor {}: {} IMU sample(s) before the first or after the last one received never arrived "
+                 "(the stream had {})", sensor, count - known, count);
+  }
 }
 
 void ProgressReporter::processed(const std::string& joint, std::uint64_t seq) {

@@ -3,12 +3,14 @@
 // reader and hands each one to the pairer of every joint that uses its sensor (a shank sensor
 // feeds both knee and ankle). Also reports lockstep progress on jointflow/progress.
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/dds.hpp"
 #include "jointflow/svc/pairing.hpp"
+#include "jointflow/svc/publisher_watch.hpp"
 #include "jointflow/svc/sequence_gaps.hpp"
 
 namespace jointflow::svc {
@@ -25,14 +27,26 @@ class ImuInput {
   // Takes every sample the reader holds now; returns how many.
   int take(dds::DataReader* r);
   std::vector<JointInput>& joints() { return joints_; }
-  // IMU samples never received (sequence gaps) of this joint's two sensors.
+  // IMU samples never received of this joint's two sensors: sequence gaps, plus, once a sensor's
+  // end-of-stream marker says how many samples its stream had (replays), the ones before the
+  // first and after the last received (a lossy best-effort link loses those too).
   std::uint64_t missing(const JointInput& j) const {
-    return gaps_.missing(j.spec.proximal) + gaps_.missing(j.spec.distal);
+    return gaps_.missing(j.spec.proximal) + gaps_.missing(j.spec.distal) + at(unseen_at_end_, j.spec.proximal) +
+           at(unseen_at_end_, j.spec.distal);
   }
 
  private:
   std::vector<JointInput> joints_;
+  void count_unseen_at_end(const std::string& sensor, std::uint64_t count);
+  static std::uint64_t at(const std::map<std::string, std::uint64_t>& m, const std::string& k) {
+    const auto it = m.find(k);
+    return it == m.end() ? 0 : it->second;
+  }
   SequenceGaps gaps_;  // per sensor id
+  std::map<std::string, std::uint64_t> received_;       // samples (not markers) per sensor
+  std::map<std::string, std::uint64_t> unseen_at_end_;  // per sensor, see missing()
+  std::set<std::string> ended_;                         // sensors whose end marker came
+  PublisherWatch publishers_;  // a second gateway publishing one of our sensor ids
   std::uint64_t unknown_ = 0;
 };
 
