@@ -22,7 +22,9 @@ endforeach()
 
 # One file per feature (issue 9): <file>.py <test>, each test on its own domain (130-149).
 set(JF_IT_FEATURE_TESTS
-    "test_fleets:two_systems" "test_fleets:duplicate_publisher")
+    "test_fleets:two_systems" "test_fleets:duplicate_publisher"
+    "test_lossy_links:lossy_lockstep" "test_lossy_links:lossy_best_effort"
+    "test_discovery_server:discovery_server" "test_systemd_units:systemd_units")
 foreach(entry ${JF_IT_FEATURE_TESTS})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 file)

@@ -7,6 +7,7 @@ import os
 import re
 import shutil
 import subprocess
+import time
 
 from harness import QOS, TestFailure, TestSkipped
 
@@ -130,6 +131,18 @@ class NetStar:
             _ip("-n", self.ns[i], "addr", "add", f"{self.addr[i]}/24", "dev", self.dev[i])
             _ip("-n", self.ns[i], "link", "set", self.dev[i], "up")
             _ip("-n", self.ns[i], "link", "set", "lo", "up")
+        # The kernel reports a veth's carrier (operstate UP) with a delay of up to ~1 s; Fast DDS
+        # started before that found no usable interface ("All whitelist interfaces were filtered
+        # out") once in a test run. Wait for every link to be up.
+        end = time.time() + 10
+        pending = [(self.ns[0], self.br)] + [(self.ns[i], self.dev[i]) for i in range(1, len(self.ns))]
+        while pending and time.time() < end:
+            pending = [(ns, d) for ns, d in pending
+                       if "state UP" not in _ip("-n", ns, "link", "show", "dev", d).stdout]
+            time.sleep(0.1)
+        if pending:
+            self.down()
+            raise TestFailure(f"links not up within 10 s: {pending}")
 
     def down(self):
         for ns in self.created:  # deleting a namespace deletes the veth ends and the bridge in it
