@@ -68,8 +68,10 @@ def t_lossy_best_effort(run):
           f"fusion: {angles} angles, {unpaired} unpaired, {invalid} invalid, {missing} missing != {published} published")
     check(2 * f_pairs + f_unpaired + f_missing == published,
           f"fitter: {f_pairs} pairs, {f_unpaired} unpaired, {f_missing} missing != {published} published")
-    # The loss is real (about 10 % of the sample datagrams), not a transport that drops nothing.
-    check(missing > published * 0.03, f"only {missing} of {published} samples lost at {LOSS} % datagram loss")
+    # The loss is real, not a transport that drops nothing. Measured on the fusion: 2.6 % to 18 % of
+    # the samples in 4 runs (each reader loses its own datagrams; the share varies a lot); the bound
+    # is 0.5 %, well below the lowest.
+    check(missing > published * 0.005, f"only {missing} of {published} samples lost at {LOSS} % datagram loss")
     print(f"fusion: {published} published = 2 x {angles} angles + {unpaired} unpaired + {invalid} invalid + "
           f"{missing} missing ({100.0 * missing / published:.1f} %); fitter: {f_missing} missing")
 

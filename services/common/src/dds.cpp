@@ -214,8 +214,9 @@ Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int do
     dds::TypeSupport ts(t);
     ts.register_type(n->participant_);
   }
-  dds::PublisherQos pubq = dds::PUBLISHER_QOS_DEFAULT;
-  dds::SubscriberQos subq = dds::SUBSCRIBER_QOS_DEFAULT;
+  // The participant's defaults (what PUBLISHER_QOS_DEFAULT stands for, XML included), plus the partition.
+  dds::PublisherQos pubq = n->participant_->get_default_publisher_qos();
+  dds::SubscriberQos subq = n->participant_->get_default_subscriber_qos();
   apply_system_partition(d.system_id(), pubq, subq);
   n->pub_ = n->participant_->create_publisher(pubq);
   n->sub_ = n->participant_->create_subscriber(subq);
