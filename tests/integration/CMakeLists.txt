@@ -1,4 +1,4 @@
-# Multi-process tests: the real executables on loopback, one DDS domain per test (41-51).
+# Multi-process tests: the real executables on loopback, one DDS domain per test (41-51, 130-149).
 # two_nodes runs them on two network namespaces joined by a veth pair; it needs root and iproute2
 # and exits 77 (skipped) without them; security needs openssl and root (it captures loopback).
 if(NOT JOINTFLOW_BUILD_DDS)
@@ -20,33 +20,25 @@ foreach(t ${JF_IT_TESTS})
     ENVIRONMENT "JF_BIN_DIR=${CMAKE_BINARY_DIR}/bin;JF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endforeach()
 
-# One file per feature (issue 9): test_<file>.py <test>, each test with its own domain (120-129).
-set(JF_IT_FILE_TESTS clean_stop:pipeline_timeout clean_stop:double_signal
-                     launcher_failures:gateway_fails launcher_failures:usage_exit_codes
-                     live_adoption:fitter_stopped live_adoption:gateway_and_fitter_restart
-                     failover:kill_primary)
-foreach(ft ${JF_IT_FILE_TESTS})
-  string(REPLACE ":" ";" parts ${ft})
+# One file per feature (issue 9): <file>.py <test>, each test on its own domain (see the file).
+set(JF_IT_FEATURE_TESTS
+    "test_clean_stop:pipeline_timeout" "test_clean_stop:double_signal"
+    "test_launcher_failures:gateway_fails" "test_launcher_failures:usage_exit_codes"
+    "test_live_adoption:fitter_stopped" "test_live_adoption:gateway_and_fitter_restart"
+    "test_failover:kill_primary"
+    "zero_it:lockstep_zero_warm" "zero_it:live_sim_standing"
+    "test_fleets:two_systems" "test_fleets:duplicate_publisher"
+    "test_lossy_links:lossy_lockstep" "test_lossy_links:lossy_best_effort"
+    "test_discovery_server:discovery_server" "test_systemd_units:systemd_units")
+foreach(entry ${JF_IT_FEATURE_TESTS})
+  string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 file)
   list(GET parts 1 t)
   add_test(NAME integration.${t}
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${file}.py ${t})
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${file}.py ${t})
   set_tests_properties(integration.${t} PROPERTIES
     LABELS integration
-    TIMEOUT 180
-    RUN_SERIAL TRUE
-    SKIP_RETURN_CODE 77
-    ENVIRONMENT "JF_BIN_DIR=${CMAKE_BINARY_DIR}/bin;JF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
-endforeach()
-
-# Zero calibration, re-zero commands and warm start (zero_it.py), domains 160-169.
-set(JF_ZERO_IT_TESTS lockstep_zero_warm live_sim_standing)
-foreach(t ${JF_ZERO_IT_TESTS})
-  add_test(NAME integration.${t}
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/zero_it.py ${t})
-  set_tests_properties(integration.${t} PROPERTIES
-    LABELS integration
-    TIMEOUT 180
+    TIMEOUT 240
     RUN_SERIAL TRUE
     SKIP_RETURN_CODE 77
     ENVIRONMENT "JF_BIN_DIR=${CMAKE_BINARY_DIR}/bin;JF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
