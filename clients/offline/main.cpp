@@ -63,6 +63,7 @@ int run(int argc, char** argv) {
   print_warnings(*rec, opt);
   sum.repaired = rec->repaired_values;
   sum.gaps = rec->time_gaps;
+  RejectCounts rejected = rec->rejected;
 
   const std::vector<ImuPairSample>& samples = rec->samples;
   const ZeroReference& z = params.fitter.zero;
@@ -98,7 +99,7 @@ int run(int argc, char** argv) {
     params_out.row_done();
   }
 
-  // The output must be exactly one row per input row, in order: the comparison with the
+  // The output must be exactly one row per input row the guard passes, in order: the comparison with the
   // services relies on it, so a mismatch is reported as an internal error, not papered over.
   std::uint64_t expected_index = 0;
   bool order_broken = false;
@@ -125,27 +126,39 @@ int run(int argc, char** argv) {
   const Clock::time_point t_est = Clock::now();
   Progress progress(samples.size(), opt.progress, opt.quiet);
   Pipeline pipeline(params, on_angle, on_params);
+  // Input rows the core's guard passes on (all of them after the reader's checks, unless time
+  // jumps by more than InputGuardParams::max_time_step_s): the rows that get an output row.
+  std::vector<std::size_t> used;
+  used.reserve(samples.size());
   for (std::size_t i = 0; i < samples.size(); ++i) {
+    const std::uint64_t before = pipeline.guard().accepted();
     pipeline.push(samples[i]);
+    if (pipeline.guard().accepted() != before) used.push_back(i);
     progress.update(i + 1);
   }
   pipeline.finish();
   progress.done();
   sum.estimate_s = seconds_since(t_est);
 
-  if (order_broken || sum.rows != samples.size())
+  rejected.merge(pipeline.guard().rejected());
+  sum.rejected = static_cast<std::size_t>(rejected.total());
+  sum.rejected_detail = rejected.describe("T", "S");
+  if (order_broken || sum.rows != used.size())
     return fail(kExitFailure, "internal error: the pipeline produced " + std::to_string(sum.rows) +
                                   " rows (out of order: " + (order_broken ? "yes" : "no") +
-                                  ") for " + std::to_string(samples.size()) + " input rows");
+                                  ") for " + std::to_string(used.size()) + " input rows passed on");
   if (!out.commit(error)) return fail(kExitFailure, error);
   if (want_params && !params_out.commit(error)) return fail(kExitFailure, error);
   sum.total_s = seconds_since(t_start);
   if (!opt.quiet) {
     std::fprintf(stderr, "%s\n", sum.line(out.path()).c_str());
     if (rec->has_ref) {
-      std::vector<double> t(samples.size());
-      for (std::size_t i = 0; i < samples.size(); ++i) t[i] = samples[i].t;
-      const std::string ref_line = reference_summary(t, angle_deg, rec->ref_deg);
+      std::vector<double> t, ref;
+      for (std::size_t i : used) {
+        t.push_back(samples[i].t);
+        ref.push_back(rec->ref_deg[i]);
+      }
+      const std::string ref_line = reference_summary(t, angle_deg, ref);
       if (!ref_line.empty()) std::fprintf(stderr, "%s\n", ref_line.c_str());
     }
   }

@@ -13,7 +13,7 @@ int parse_command_line(int argc, char** argv, OfflineOptions& opt) {
       "jointflow-offline: estimate a hinge joint angle from two IMUs (thigh T, shank S) in an\n"
       "interchange CSV, running the online pipeline sample by sample exactly as the services do.\n"
       "\n"
-      "Output CSV (one row per input row): t,angle_deg,angle_gyro_deg,angle_acc_deg,params_version,"
+      "Output CSV (one row per input row that passes the plausibility checks): t,angle_deg,angle_gyro_deg,angle_acc_deg,params_version,"
       "status\n"
       "Numbers as %.17g, 'nan' while initialising. Exit codes: 0 ok, 1 runtime failure, "
       "2 usage error or bad input.",
@@ -50,6 +50,14 @@ int parse_command_line(int argc, char** argv, OfflineOptions& opt) {
                "Treat any empty/NaN/Inf sensor value as an error instead of repairing it");
   app.add_flag("--no-unit-check", opt.no_unit_check,
                "Skip the checks that reject magnitudes contradicting --gyro-unit/--acc-unit");
+  app.add_option("--max-gyro", opt.max_gyro_rad_s,
+                 "Plausibility limit of every gyro axis, rad/s (after --gyro-unit conversion); a row "
+                 "beyond it is dropped and counted (default: 2000 deg/s, the largest common range)")
+      ->capture_default_str();
+  app.add_option("--max-acc", opt.max_acc_m_s2,
+                 "Plausibility limit of every accelerometer axis, m/s^2; a row beyond it is dropped "
+                 "and counted (default: 16 g)")
+      ->capture_default_str();
   app.add_option("--max-warnings", opt.max_warnings,
                  "Reader warnings to print (0 = all); the rest are counted")
       ->capture_default_str();
@@ -84,6 +92,18 @@ bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvRe
   }
   read.repair = !opt.no_repair;
   read.check_units = !opt.no_unit_check;
+  read.limits_t.max_gyro_rad_s = opt.max_gyro_rad_s;
+  read.limits_t.max_acc_m_s2 = opt.max_acc_m_s2;
+  if (std::string e = check_input_limits(read.limits_t); !e.empty()) {
+    error = "--max-gyro / --max-acc: " + e + " (got " + std::to_string(opt.max_gyro_rad_s) + ", " +
+            std::to_string(opt.max_acc_m_s2) + ")";
+    return false;
+  }
+  read.limits_s = read.limits_t;
+  // The core's guard uses the same limits: the reader already dropped what they refuse, so on
+  // what the reader returns it rejects nothing, and offline stays equal to the services.
+  pipeline.input.t = read.limits_t;
+  pipeline.input.s = read.limits_s;
   if (opt.window < 10) {
     error = "--window must be >= 10 samples (got " + std::to_string(opt.window) +
             "; the paper uses 500, below 100 the fit is poor)";

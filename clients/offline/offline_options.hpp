@@ -32,6 +32,10 @@ struct OfflineOptions {
   bool quiet = false;
   bool progress = false;
   int max_warnings = 20;  // reader warnings printed; 0 = all
+  // Plausibility limits, per axis, both sensors (jointflow/input_guard.hpp); a row beyond them is
+  // dropped and counted. Defaults: the largest common MEMS ranges.
+  double max_gyro_rad_s = InputLimits{}.max_gyro_rad_s;  // rad/s (35)
+  double max_acc_m_s2 = InputLimits{}.max_acc_m_s2;      // m/s^2 (16 g = 156.9064)
 };
 
 // Parses argv. Returns -1 when the program should go on, otherwise the exit code (0 after

@@ -19,6 +19,8 @@ struct RunSummary {
   std::size_t initialising_rows = 0;
   std::size_t repaired = 0;
   std::size_t gaps = 0;
+  std::size_t rejected = 0;          // rows dropped as implausible (reader + core guard)
+  std::string rejected_detail;       // by sensor and reason, "" if none
   double read_s = 0.0;
   double estimate_s = 0.0;
   double total_s = 0.0;

@@ -3,7 +3,7 @@
 namespace jointflow {
 
 Pipeline::Pipeline(const PipelineParams& p, AngleSink on_angle, ParamsSink on_params)
-    : fitter_(p.fitter), fusion_(p.fusion), on_angle_(std::move(on_angle)),
+    : guard_(p.input), fitter_(p.fitter), fusion_(p.fusion), on_angle_(std::move(on_angle)),
       on_params_(std::move(on_params)) {}
 
 void Pipeline::deliver(const ParamsUpdate& u) {
@@ -14,6 +14,7 @@ void Pipeline::deliver(const ParamsUpdate& u) {
 // Both the fitter and the fusion delay by two samples: pushing sample k outputs sample k-2 and
 // returns the update of the boundary that ended at k-2, which then applies from k-1 on.
 void Pipeline::push(const ImuPairSample& s) {
+  if (!guard_.accept(s)) return;
   if (auto out = fusion_.push(s)) on_angle_(*out);
   if (auto u = fitter_.push(s)) deliver(*u);
 }
@@ -38,6 +39,7 @@ PipelineRun run_pipeline(const PipelineParams& p, const std::vector<ImuPairSampl
       [&](const ParamsUpdate& u) { run.updates.push_back(u); });
   for (const ImuPairSample& s : samples) pipe.push(s);
   pipe.finish();
+  run.rejected = pipe.guard().rejected();
   return run;
 }
 

@@ -64,6 +64,8 @@ int main(int argc, char** argv) {
   ImuInput input(*cfg);
   std::vector<FitJoint> fits;
   for (const auto& j : cfg->joints) fits.push_back({ParameterFitter(j.params.fitter)});
+  std::vector<InputGuard> guards;  // per joint: an implausible pair never reaches the fitter
+  for (const auto& j : cfg->joints) guards.emplace_back(j.params.input);
   ProgressReporter progress(progress_w, "fitter", cfg->progress_every());
   if (lockstep)
     for (const auto& j : cfg->joints) progress.publish(j.id, 0, false);
@@ -110,7 +112,8 @@ int main(int argc, char** argv) {
           f.first_seq = p->seq;
         }
         f.last_seq = p->seq;
-        if (auto u = f.fitter.push(p->s)) publish(k, *u);
+        if (guards[k].accept(p->s))
+          if (auto u = f.fitter.push(p->s)) publish(k, *u);
         progress.processed(in.spec.id, p->seq);
       }
       if (!f.finished && in.pairer.finished()) {
@@ -135,6 +138,12 @@ int main(int argc, char** argv) {
   // Let reliable readers get the last boundaries before the writers go away.
   params->wait_for_acknowledgments({2, 0});
   if (boundary) boundary->wait_for_acknowledgments({5, 0});
+  for (std::size_t k = 0; k < guards.size(); ++k) {
+    const auto& r = guards[k].rejected();
+    spdlog::log(r.total() ? spdlog::level::warn : spdlog::level::info, "[input-rejected] joint={} rejected={}{}{}",
+                cfg->joints[k].id, r.total(), r.total() ? " " : "",
+                r.describe(cfg->joints[k].proximal, cfg->joints[k].distal));
+  }
   spdlog::info("shutting down{}", signal_received() ? " (signal)" : "");
   node.reset();
   return 0;

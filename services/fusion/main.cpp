@@ -77,10 +77,19 @@ class FusionService {
       params_ = node.reader(TopicId::Params);
     }
     for (const auto& j : cfg.joints) joints_.push_back(std::make_unique<FusionJoint>(j));
+    for (const auto& j : cfg.joints) guards_.emplace_back(j.params.input);
     progress_ = std::make_unique<ProgressReporter>(progress_w_, "fusion", cfg.progress_every());
   }
   bool ok() const { return imu_ && angle_ && (lockstep_ ? boundary_ && progress_w_ : params_ != nullptr); }
   std::uint64_t angle_write_failures() const { return angle_write_failures_; }
+  void log_rejected() const {
+    for (std::size_t k = 0; k < guards_.size(); ++k) {
+      const auto& r = guards_[k].rejected();
+      spdlog::log(r.total() ? spdlog::level::warn : spdlog::level::info, "[input-rejected] joint={} rejected={}{}{}",
+                  cfg_.joints[k].id, r.total(), r.total() ? " " : "",
+                  r.describe(cfg_.joints[k].proximal, cfg_.joints[k].distal));
+    }
+  }
 
   void announce() {
     if (!lockstep_) return;
@@ -102,6 +111,10 @@ class FusionService {
           j.first_seq = p->seq;
         }
         j.last_seq = p->seq;
+        if (!guards_[k].accept(p->s)) {  // an implausible pair never reaches the fusion
+          progress_->processed(in.spec.id, p->seq);
+          continue;
+        }
         j.meta.push_back({p->seq, p->timestamp_ns, p->publish_ns});
         j.input_publish_ns = p->publish_ns;
         if (auto out = j.fusion.push(p->s)) after_output(k, *out);
@@ -312,6 +325,7 @@ class FusionService {
   std::vector<std::unique_ptr<FusionJoint>> joints_;
   msg::JointAngle angle_msg_;
   std::uint64_t angle_write_failures_ = 0;
+  std::vector<InputGuard> guards_;  // per joint, the core's input guard (same limits as the fitter's)
 };
 
 }  // namespace
@@ -364,6 +378,7 @@ int main(int argc, char** argv) {
       if (svc.step() && exit_at_end) break;
     }
     if (svc.angle_write_failures()) spdlog::warn("{} angles could not be written to DDS", svc.angle_write_failures());
+    svc.log_rejected();
   }
   spdlog::info("shutting down{}", signal_received() ? " (signal)" : "");
   csv.reset();

@@ -1,5 +1,5 @@
 if(JOINTFLOW_BUILD_DDS)
-  add_executable(jointflow-gateway main.cpp udp_input.cpp)
+  add_executable(jointflow-gateway main.cpp udp_input.cpp sensor_stream.cpp)
   target_include_directories(jointflow-gateway PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(jointflow-gateway PRIVATE jointflow_svc_dds)
   target_compile_options(jointflow-gateway PRIVATE ${JOINTFLOW_WARNINGS})

@@ -13,6 +13,7 @@
 
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/dds.hpp"
+#include "jointflow/svc/input_limits_config.hpp"
 #include "jointflow/svc/process.hpp"
 #include "jointflow/svc/sources.hpp"
 #include "jointflowPubSubTypes.h"
@@ -77,6 +78,24 @@ class ConsumerGate {
   svc::dds::DataReader* r_;
   std::map<std::pair<std::string, std::string>, S> state_;
 };
+
+// True if every sensor of row r is within its limits; counts the first offending sensor.
+bool row_plausible(const SourceTable& tab, std::size_t r, const std::vector<InputLimits>& limits,
+                   std::vector<std::uint64_t>& rejected) {
+  if (!std::isfinite(tab.t[r])) {
+    ++rejected[0];
+    return false;
+  }
+  for (std::size_t s = 0; s < tab.sensors.size(); ++s) {
+    const auto& v = tab.data[s][r];
+    RejectReason why{};
+    if (!check_reading(Vec3(v[0], v[1], v[2]), Vec3(v[3], v[4], v[5]), limits[s], why)) {
+      ++rejected[s];
+      return false;
+    }
+  }
+  return true;
+}
 
 class Publisher {
  public:
@@ -143,6 +162,9 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
       }
     }
   }
+  std::vector<InputLimits> limits;
+  for (const auto& id : tab.sensors) limits.push_back(sensor_input_limits(cfg.pb, id));
+  std::vector<std::uint64_t> rejected(tab.sensors.size(), 0);
   const std::size_t n = tab.t.size();
   spdlog::info("replaying {} rows x {} sensors ({}), rate {}", n, tab.sensors.size(),
                lockstep ? "lockstep" : "live", rate > 0 ? std::to_string(rate) + "x" : std::string("max"));
@@ -170,12 +192,25 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
       }
     }
     const auto ts = static_cast<std::int64_t>(std::llround(tab.t[r] * 1e9));
+    // Plausibility (the CSV reader already dropped its implausible rows; this covers the simulator
+    // and any other table): a row with an implausible sensor is not published at all, so the
+    // sensors of a joint stay paired row by row.
+    if (!row_plausible(tab, r, limits, rejected)) continue;
     for (std::size_t s = 0; s < tab.sensors.size(); ++s) {
       const auto& v = tab.data[s][r];
       pub.sample(tab.sensors[s], r, ts, tab.t[r], v.data(), v.data() + 3, true, true);
     }
   }
   for (const auto& s : tab.sensors) pub.end_of_stream(s, n);
+  std::string per;
+  std::uint64_t total = tab.rejected_rows;
+  for (std::size_t s = 0; s < tab.sensors.size(); ++s) {
+    per += fmt::format(" {}={}", tab.sensors[s], rejected[s]);
+    total += rejected[s];
+  }
+  spdlog::log(total ? spdlog::level::warn : spdlog::level::info,
+              "[input-rejected] csv_rows={}{}{} source_rows_by_sensor:{}", tab.rejected_rows,
+              tab.rejected_detail.empty() ? "" : " (", tab.rejected_detail.empty() ? "" : tab.rejected_detail + ")", per);
   spdlog::info("published {} samples ({} write failures) in {:.2f} s", pub.published(), pub.failed(),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   if (gate) {
@@ -189,7 +224,7 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
 
 int run_udp(const LoadedConfig& cfg, const std::string& address, unsigned port, bool exit_at_end,
             svc::dds::DataWriter* w) {
-  gateway::UdpInput in(cfg);
+  gateway::UdpInput in(cfg, exit_at_end);
   const auto err = in.open(address, port);
   if (!err.empty()) {
     spdlog::error("{}", err);
@@ -202,20 +237,39 @@ int run_udp(const LoadedConfig& cfg, const std::string& address, unsigned port, 
   std::map<std::string, bool> ended;
   for (const auto& s : cfg.pb.sensor()) ended[s.id()] = false;
   auto last_log = std::chrono::steady_clock::now();
-  std::uint64_t last_malformed = 0;
+  std::uint64_t last_dropped = 0;
+  // Everything dropped so far: whole datagrams plus single readings.
+  auto dropped = [&] {
+    std::uint64_t n = in.stats().malformed + in.stats().oversize + in.stats().eos_ignored;
+    for (const auto& [id, st] : in.streams()) n += st.counts().rejected();
+    return n;
+  };
+  std::uint64_t eos_ignored = 0;
   while (!shutdown_requested()) {
     rd.clear();
     eos.clear();
     in.poll(100, rd, eos);
     for (const auto& x : rd) pub.sample(x.sensor_id, x.seq, x.timestamp_ns, x.time_s, x.gyro, x.accel, x.gyro_valid, x.accel_valid);
+    if (in.stats().eos_ignored > eos_ignored) {
+      if (eos_ignored == 0)
+        spdlog::warn("udp: end_of_stream datagram ignored: live input ends only on a signal (end of stream is a "
+                     "replay notion; run the gateway with --exit-at-end to honour it); further ones are counted");
+      eos_ignored = in.stats().eos_ignored;
+    }
     for (const auto& s : eos) {
       pub.end_of_stream(s, 0);
       ended[s] = true;
     }
     const auto now = std::chrono::steady_clock::now();
-    if (in.stats().malformed != last_malformed && now - last_log > std::chrono::seconds(2)) {
-      spdlog::warn("udp: {} malformed datagrams dropped so far", in.stats().malformed);
-      last_malformed = in.stats().malformed;
+    if (dropped() != last_dropped && now - last_log > std::chrono::seconds(2)) {
+      std::string per;
+      for (const auto& [id, st] : in.streams())
+        if (st.counts().rejected() + st.counts().resyncs)
+          per += fmt::format(" {}: {}", id, st.counts().rejected());
+      spdlog::warn("udp: dropped so far: {} malformed, {} oversize datagrams, {} end_of_stream ignored;"
+                   " readings rejected by sensor:{}", in.stats().malformed, in.stats().oversize,
+                   in.stats().eos_ignored, per.empty() ? " none" : per);
+      last_dropped = dropped();
       last_log = now;
     }
     if (exit_at_end && !eos.empty()) {
@@ -225,8 +279,16 @@ int run_udp(const LoadedConfig& cfg, const std::string& address, unsigned port, 
     }
   }
   w->wait_for_acknowledgments({2, 0});
-  spdlog::info("[udp-stats] datagrams={} readings={} malformed={} published={}", in.stats().datagrams,
-               in.stats().readings, in.stats().malformed, pub.published());
+  spdlog::info("[udp-stats] datagrams={} readings={} malformed={} published={} oversize={} eos_ignored={}",
+               in.stats().datagrams, in.stats().readings, in.stats().malformed, pub.published(),
+               in.stats().oversize, in.stats().eos_ignored);
+  for (const auto& [id, st] : in.streams()) {
+    const auto& c = st.counts();
+    spdlog::log(c.rejected() + c.resyncs ? spdlog::level::warn : spdlog::level::info,
+                "[udp-rejected] sensor={} accepted={} empty={} implausible={} bad_time={} clock_far={} "
+                "duplicate={} resyncs={}", id, c.accepted, c.empty, c.implausible, c.bad_time, c.clock_far,
+                c.duplicate, c.resyncs);
+  }
   return 0;
 }
 

@@ -11,11 +11,18 @@
 #include <cstring>
 
 #include "imu_packet.pb.h"
+#include "jointflow/svc/input_limits_config.hpp"
 
 namespace jointflow::gateway {
 
-UdpInput::UdpInput(const svc::LoadedConfig& cfg) : buf_(65536) {
-  for (const auto& s : cfg.pb.sensor()) offsets_[s.id()] = s.clock_offset_ns();
+UdpInput::UdpInput(const svc::LoadedConfig& cfg, bool honour_end_of_stream)
+    : honour_eos_(honour_end_of_stream), buf_(65536) {
+  for (const auto& s : cfg.pb.sensor()) {
+    offsets_[s.id()] = s.clock_offset_ns();
+    StreamCheckParams p;
+    p.limits = svc::sensor_input_limits(cfg.pb, s.id());
+    streams_.emplace(s.id(), SensorStream(p));
+  }
 }
 
 UdpInput::~UdpInput() {
@@ -63,29 +70,51 @@ bool UdpInput::decode(const void* data, std::size_t size, std::vector<Reading>& 
     ++stats_.malformed;
     return false;
   }
-  const std::size_t first = out.size();
+  if (pkt.reading_size() > kMaxReadingsPerDatagram) {
+    ++stats_.oversize;
+    return false;
+  }
   for (const auto& r : pkt.reading()) {
-    Reading x;
-    x.sensor_id = pkt.sensor_id();
-    x.seq = r.seq();
-    x.timestamp_ns = r.timestamp_ns() + off->second;
-    x.time_s = r.time_s() != 0.0 ? r.time_s() : static_cast<double>(x.timestamp_ns) * 1e-9;
     const double v[6] = {r.gx(), r.gy(), r.gz(), r.ax(), r.ay(), r.az()};
-    for (double e : v) {
-      if (!std::isfinite(e)) {  // one bad reading spoils the datagram: drop all of it
-        out.resize(first);
+    for (double e : v)
+      if (!std::isfinite(e)) {  // one non-finite value spoils the datagram: drop all of it
         ++stats_.malformed;
         return false;
       }
-    }
-    std::copy(v, v + 3, x.gyro);
-    std::copy(v + 3, v + 6, x.accel);
-    x.gyro_valid = !r.gyro_missing();
-    x.accel_valid = !r.accel_missing();
-    out.push_back(x);
   }
   stats_.readings += static_cast<std::uint64_t>(pkt.reading_size());
-  if (pkt.end_of_stream()) eos.push_back(pkt.sensor_id());
+  SensorStream& stream = streams_.at(pkt.sensor_id());
+  for (const auto& r : pkt.reading()) {
+    // Empty: nothing set at all (proto3 encodes it in 2 bytes; it used to become a zero sample),
+    // or neither gyro nor accel present.
+    if (r.ByteSizeLong() == 0 || (r.gyro_missing() && r.accel_missing())) {
+      ++stream.counts().empty;
+      continue;
+    }
+    Reading x;
+    x.sensor_id = pkt.sensor_id();
+    x.seq = r.seq();
+    // Saturating: a hostile timestamp plus the offset must not overflow (undefined behaviour).
+    std::int64_t ts = 0;
+    if (__builtin_add_overflow(r.timestamp_ns(), off->second, &ts)) ts = r.timestamp_ns() > 0 ? INT64_MAX : INT64_MIN;
+    x.timestamp_ns = ts;
+    x.time_s = r.time_s() != 0.0 ? r.time_s() : static_cast<double>(x.timestamp_ns) * 1e-9;
+    x.gyro[0] = r.gx(), x.gyro[1] = r.gy(), x.gyro[2] = r.gz();
+    x.accel[0] = r.ax(), x.accel[1] = r.ay(), x.accel[2] = r.az();
+    x.gyro_valid = !r.gyro_missing();
+    x.accel_valid = !r.accel_missing();
+    if (stream.check(x.seq, x.timestamp_ns, x.time_s, x.gyro, x.gyro_valid, x.accel, x.accel_valid,
+                     stats_.datagrams) != StreamVerdict::Accept)
+      continue;
+    ++stats_.accepted;
+    out.push_back(x);
+  }
+  if (pkt.end_of_stream()) {
+    if (honour_eos_)
+      eos.push_back(pkt.sensor_id());
+    else
+      ++stats_.eos_ignored;
+  }
   return true;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "jointflow/svc/config.hpp"
+#include "sensor_stream.hpp"
 
 namespace jointflow::gateway {
 
@@ -22,15 +23,25 @@ struct Reading {
   bool accel_valid = true;
 };
 
+// A datagram can hold ~32,000 empty readings (2 bytes each); the documented batch is 5-15. More
+// than this is not a board: the whole datagram is dropped (counted as oversize).
+inline constexpr int kMaxReadingsPerDatagram = 256;
+
 struct UdpStats {
   std::uint64_t datagrams = 0;
-  std::uint64_t readings = 0;
-  std::uint64_t malformed = 0;  // datagrams dropped: undecodable, unknown sensor, bad values
+  std::uint64_t readings = 0;   // readings in the datagrams that were decoded (not dropped whole)
+  std::uint64_t malformed = 0;  // datagrams dropped: undecodable, unknown sensor, non-finite values
+  std::uint64_t oversize = 0;   // datagrams dropped: more than kMaxReadingsPerDatagram readings
+  std::uint64_t eos_ignored = 0;  // end_of_stream datagrams ignored (live: see honour_end_of_stream)
+  std::uint64_t accepted = 0;   // readings passed on (sum of the sensors' accepted)
 };
 
 class UdpInput {
  public:
-  explicit UdpInput(const svc::LoadedConfig& cfg);
+  // honour_end_of_stream: forward a sensor's end_of_stream (a finite replay run with
+  // --exit-at-end). Otherwise it is ignored and counted: end of stream is a replay notion, and a
+  // stray one must not end fitting in a live run.
+  UdpInput(const svc::LoadedConfig& cfg, bool honour_end_of_stream);
   ~UdpInput();
   // Binds; returns "" or an error message.
   std::string open(const std::string& address, unsigned port);
@@ -39,10 +50,14 @@ class UdpInput {
   // Decodes one datagram (public for tests). Returns false (and counts) if it is dropped.
   bool decode(const void* data, std::size_t size, std::vector<Reading>& out, std::vector<std::string>& eos);
   const UdpStats& stats() const { return stats_; }
+  // Per-sensor reading checks and their counts (sensor id -> stream).
+  const std::map<std::string, SensorStream>& streams() const { return streams_; }
   unsigned port() const { return port_; }
 
  private:
   std::map<std::string, std::int64_t> offsets_;  // sensor id -> clock offset, ns
+  std::map<std::string, SensorStream> streams_;  // sensor id -> its checks
+  bool honour_eos_ = false;
   int fd_ = -1;
   unsigned port_ = 0;
   UdpStats stats_;

@@ -7,12 +7,14 @@
 
 #include "jointflow/fitter.hpp"
 #include "jointflow/fusion.hpp"
+#include "jointflow/input_guard.hpp"
 
 namespace jointflow {
 
 struct PipelineParams {
   FitterParams fitter;
   FusionParams fusion;
+  InputGuardParams input;  // plausibility of the samples pushed (jointflow/input_guard.hpp)
 };
 
 class Pipeline {
@@ -21,11 +23,14 @@ class Pipeline {
   using ParamsSink = std::function<void(const ParamsUpdate&)>;
 
   Pipeline(const PipelineParams& p, AngleSink on_angle, ParamsSink on_params = nullptr);
+  // A sample the input guard rejects is dropped (counted in guard()): it reaches neither filter.
   void push(const ImuPairSample& s);
   void finish();  // flushes the two-sample look-ahead at the end of the stream
+  const InputGuard& guard() const { return guard_; }
 
  private:
   void deliver(const ParamsUpdate& u);
+  InputGuard guard_;
   ParameterFitter fitter_;
   AngleFusion fusion_;
   AngleSink on_angle_;
@@ -37,6 +42,7 @@ class Pipeline {
 struct PipelineRun {
   std::vector<AngleOutput> angles;
   std::vector<ParamsUpdate> updates;
+  RejectCounts rejected;  // samples the input guard dropped
 };
 PipelineRun run_pipeline(const PipelineParams& p, const std::vector<ImuPairSample>& samples);
 

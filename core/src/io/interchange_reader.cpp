@@ -12,6 +12,7 @@
 #include "interchange_columns.hpp"
 #include "jointflow/io/interchange_csv.hpp"
 #include "number_parse.hpp"
+#include "plausibility_checks.hpp"
 #include "raw_table.hpp"
 #include "sample_repair.hpp"
 #include "time_checks.hpp"
@@ -195,12 +196,14 @@ Result<InterchangeRecording> read_interchange_csv(const std::string& file,
   if (Status s = repair_missing(t, path, rec.warnings); !s) return s;
   rec.repaired_values = t.missing.size();
   rec.dropped_lines = parser.dropped();
-  const std::size_t before_gaps = rec.warnings.size();
-  report_time_gaps(t, path, rec.warnings);
-  rec.time_gaps = rec.warnings.size() - before_gaps;
   convert_to_si(t, opt);
   if (opt.check_units)
     if (Status s = check_units(t, path, opt); !s) return s;
+  // After the unit checks, which must still see a file in deg/s declared as rad/s.
+  if (Status s = drop_implausible_rows(t, path, opt, rec.warnings, rec.rejected); !s) return s;
+  const std::size_t before_gaps = rec.warnings.size();
+  report_time_gaps(t, path, rec.warnings);
+  rec.time_gaps = rec.warnings.size() - before_gaps;
 
   rec.samples.resize(t.rows);
   for (std::size_t r = 0; r < t.rows; ++r) {

@@ -1,4 +1,5 @@
 #include "jointflow/svc/config.hpp"
+#include "jointflow/svc/input_limits_config.hpp"
 
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
@@ -262,6 +263,16 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
     }
   }
   if (g.rate() < 0) return Status::invalid(loc.at(gt, g, "rate") + ": gateway.rate: must be >= 0");
+  // Plausibility limits (their own file): checked, then copied into every joint's input guard.
+  const std::string bad_limits = check_input_limits_config(c, [&](int i, const char* field) {
+    const auto* cd = c.GetDescriptor();
+    const auto* st = i < 0 ? &tree : tree.GetTreeForNested(cd->FindFieldByName("sensor"), i);
+    const pb::Message& owner = i < 0 ? static_cast<const pb::Message&>(c) : c.sensor(i);
+    const auto* lt = st ? st->GetTreeForNested(owner.GetDescriptor()->FindFieldByName(i < 0 ? "input_limits" : "limits"), -1) : nullptr;
+    return loc.at(lt, i < 0 ? c.input_limits() : c.sensor(i).limits(), field);
+  });
+  if (!bad_limits.empty()) return Status::invalid(bad_limits);
+  apply_input_limits(out);
   return out;
 }
 

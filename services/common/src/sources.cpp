@@ -1,4 +1,5 @@
 #include "jointflow/svc/sources.hpp"
+#include "jointflow/svc/input_limits_config.hpp"
 
 #include <algorithm>
 
@@ -67,9 +68,17 @@ Result<SourceTable> load_replay_source(const LoadedConfig& cfg, const SourceOver
   if (files.empty()) return Status::invalid(cfg.path + ": gateway.csv: no CSV source configured (or pass --csv / --sim)");
   for (std::size_t i = 0; i < files.size(); ++i) {
     const auto path = o.csv.empty() ? cfg.resolve(files[i].path()) : files[i].path();
-    auto rec = io::read_interchange_csv(path);
+    io::CsvReadOptions ro;  // the sensors' plausibility limits: implausible rows are dropped
+    ro.limits_t = sensor_input_limits(cfg.pb, files[i].t_sensor());
+    ro.limits_s = sensor_input_limits(cfg.pb, files[i].s_sensor());
+    auto rec = io::read_interchange_csv(path, ro);
     if (!rec) return rec.status();
     for (auto& w : rec->warnings) tab.warnings.push_back(w);
+    if (rec->rejected.total() > 0) {
+      tab.rejected_rows += rec->rejected.total();
+      tab.rejected_detail += (tab.rejected_detail.empty() ? "" : "; ") + path + ": " +
+                             rec->rejected.describe(files[i].t_sensor(), files[i].s_sensor());
+    }
     auto st = add_pair(tab, rec->samples, files[i].t_sensor(), files[i].s_sensor(), path);
     if (!st) return st;
   }

@@ -37,6 +37,14 @@
 //     line is incomplete ...". Anywhere else a short line is an error.
 //   - With repair = false any missing sensor value and a cut-off last line are errors
 //     [DataError / ParseError]; gaps still only warn.
+//   - Physical plausibility (after unit conversion and the unit checks; CsvReadOptions::limits_t
+//     / limits_s, default +-35 rad/s and +-16 g per axis, jointflow/input_guard.hpp): a row with
+//     a sensor value beyond its sensor's limit (e.g. gyro 1e308, or 1e20 in one row) is DROPPED,
+//     never repaired, with the warning "file:line: field 'gyr_t_x': ... beyond the plausibility
+//     limit ...: row dropped (gyro_over_limit)" and counted in InterchangeRecording::rejected
+//     (per sensor and reason). Dropping, not interpolating: such a value means the row is
+//     corrupt, and the result is then exactly that of the file without the row. If every row is
+//     dropped, that is an error [DataError].
 //
 // Unit checks (CsvReadOptions::check_units, default true), done on the values converted to SI:
 //   - accelerometer: median |a| of each sensor over the first second (at least 25 rows) between
@@ -52,6 +60,7 @@
 #include <string>
 #include <vector>
 
+#include "jointflow/input_guard.hpp"
 #include "jointflow/status.hpp"
 #include "jointflow/types.hpp"
 
@@ -68,6 +77,9 @@ struct CsvReadOptions {
   bool repair = true;
   // Refuse files whose magnitudes contradict the declared units (see above).
   bool check_units = true;
+  // Plausibility limits of the T and S sensors (SI, per axis); rows beyond them are dropped.
+  InputLimits limits_t;
+  InputLimits limits_s;
 };
 
 struct InterchangeRecording {
@@ -79,6 +91,7 @@ struct InterchangeRecording {
   std::size_t repaired_values = 0;    // how many sensor values the recovery policy filled in
   std::size_t time_gaps = 0;          // how many gap warnings were issued
   std::size_t dropped_lines = 0;      // a cut-off last line (0 or 1)
+  RejectCounts rejected;              // rows dropped as implausible, by sensor and reason
 };
 
 // path "-" reads standard input (messages then say "(stdin):line").

@@ -2,6 +2,7 @@
 // Replay sources of the gateway and the IMU emulator: interchange CSV files or the simulator,
 // turned into one table of rows (common time) x sensors. No DDS here.
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,8 @@ struct SourceTable {
   // data[sensor][row] = gx gy gz (rad/s) ax ay az (m/s^2)
   std::vector<std::vector<std::array<double, 6>>> data;
   std::vector<std::string> warnings;
+  std::uint64_t rejected_rows = 0;  // CSV rows dropped as implausible (plausibility limits)
+  std::string rejected_detail;      // by file, sensor and reason; "" if none
 };
 
 struct SourceOverrides {

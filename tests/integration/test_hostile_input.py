@@ -1,0 +1,190 @@
+#!/usr/bin/env python3
+"""Hostile UDP input (issue 9, section 1): the real gateway, fitter and fusion in live mode, fed a
+real recording over UDP by a small Protobuf sender written here (no protobuf module needed), with
+hostile datagrams mixed in: one reading with gyro 1e20, a datagram at timestamp 2^62, NaN and
+1e300 time_s, empty readings, a datagram of 30,000 empty readings, a datagram sent twice, and a
+stray end_of_stream in the middle. Normal data must still give exactly one angle per clean pair,
+finite, fitting must go on past the stray end_of_stream, and the gateway must report each count.
+    test_hostile_input.py udp
+Env: JF_BIN_DIR, JF_SOURCE_DIR."""
+import math
+import os
+import socket
+import struct
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from harness import DATA, check, main, read_angles  # noqa: E402
+
+REC = os.path.join(DATA, "openaxes_circle-100.csv")
+
+
+# ---- a minimal Protobuf encoder for idl/imu_packet.proto ----------------------------------
+def varint(v):
+    v &= (1 << 64) - 1  # int64 negatives as 10-byte two's complement
+    out = bytearray()
+    while True:
+        b = v & 0x7F
+        v >>= 7
+        if v:
+            out.append(b | 0x80)
+        else:
+            out.append(b)
+            return bytes(out)
+
+
+def f_varint(field, v):
+    return varint(field << 3) + varint(v) if v else b""
+
+
+def f_double(field, v):
+    return varint((field << 3) | 1) + struct.pack("<d", v) if v != 0.0 or math.isnan(v) else b""
+
+
+def f_bytes(field, b):
+    return varint((field << 3) | 2) + varint(len(b)) + b
+
+
+def reading(seq, ts, g, a, time_s=0.0):
+    body = f_varint(1, seq) + f_varint(2, ts)
+    for i, v in enumerate(list(g) + list(a)):
+        body += f_double(3 + i, v)
+    body += f_double(11, time_s)
+    return body
+
+
+def packet(sensor, readings, eos=False):
+    b = f_varint(1, 1) + f_bytes(2, sensor.encode())
+    for r in readings:
+        b += f_bytes(3, r)
+    if eos:
+        b += f_varint(4, 1)
+    return b
+
+
+def load_rows(path):
+    rows = []
+    with open(path) as f:
+        head = f.readline().strip().split(",")
+        ix = {n: i for i, n in enumerate(head)}
+        for line in f:
+            v = line.strip().split(",")
+            if len(v) < len(head):
+                continue
+            x = lambda n: float(v[ix[n]])  # noqa: E731
+            rows.append((x("t"), [x("gyr_t_x"), x("gyr_t_y"), x("gyr_t_z")], [x("acc_t_x"), x("acc_t_y"), x("acc_t_z")],
+                         [x("gyr_s_x"), x("gyr_s_y"), x("gyr_s_z")], [x("acc_s_x"), x("acc_s_y"), x("acc_s_z")]))
+    return rows
+
+
+def free_udp_port():
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+def t_udp(run):
+    port = free_udp_port()
+    cfg = run.config("LIVE", gateway=f'source: SOURCE_UDP udp {{ bind_address: "127.0.0.1" port: {port} }}')
+    fitter = run.start("fitter", "jointflow-fitter", "-c", cfg, "--exit-at-end")
+    fusion = run.start("fusion", "jointflow-fusion", "-c", cfg, "--exit-at-end", "--angles-out", run.path("angles.csv"))
+    gateway = run.start("gateway", "jointflow-gateway", "-c", cfg)  # live: no --exit-at-end
+    for p in (fitter, fusion):
+        p.wait_log("ready")
+    gateway.wait_log("listening for IMU packets")
+    time.sleep(1.0)  # DDS matching (UDP waits in the socket meanwhile)
+
+    rows = load_rows(REC)
+    n = len(rows)
+    bad_row = 2000       # its thigh reading carries gyro 1e20 (after the first window: params exist)
+    hostile_at = 2500    # the extra hostile datagrams go after this batch
+    dup_at = 1500        # the batch starting here is sent twice
+    eos_at = 3000        # a stray end_of_stream for the thigh after this batch
+    batch = 5
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF, 1 << 20)
+    dest = ("127.0.0.1", port)
+
+    def send(b):
+        for _ in range(200):
+            try:
+                sock.sendto(b, dest)
+                return
+            except BlockingIOError:
+                time.sleep(0.001)
+        raise RuntimeError("cannot send")
+
+    def batch_packets(r0):
+        th, sh = [], []
+        for r in range(r0, min(n, r0 + batch)):
+            t, gt, at, gs, as_ = rows[r]
+            ts = round(t * 1e9)
+            th.append(reading(r, ts, [1e20, gt[1], gt[2]] if r == bad_row else gt, at, t))
+            sh.append(reading(r, ts, gs, as_, t))
+        return packet("thigh", th), packet("shank", sh)
+
+    for r0 in range(0, n, batch):
+        for p in batch_packets(r0):
+            send(p)
+        if r0 == dup_at:
+            for p in batch_packets(r0):  # the same two datagrams again: 5 duplicates per sensor
+                send(p)
+        if r0 == hostile_at:
+            t_last = rows[min(n, r0 + batch) - 1][0]
+            ts_last = round(t_last * 1e9)
+            g, a = rows[r0][1], rows[r0][2]
+            # A datagram at 2^62 ns: 5 readings off the stream's clock.
+            send(packet("thigh", [reading(10**9 + i, 2**62 + i * 8_000_000, g, a) for i in range(5)]))
+            # time_s NaN and 1e300 on otherwise plausible shank readings.
+            send(packet("shank", [reading(10**9, ts_last + 1, g, a, float("nan"))]))
+            send(packet("shank", [reading(10**9 + 1, ts_last + 2, g, a, 1e300)]))
+            # Ten empty readings, then a datagram of 30,000 of them.
+            send(packet("thigh", [b""] * 10))
+            send(packet("thigh", [b""] * 30000))
+        if r0 == eos_at:
+            send(packet("thigh", [], eos=True))
+        time.sleep(0.002)
+    sock.close()
+    time.sleep(2.0)  # let the pipeline drain
+
+    check(gateway.stop(30) == 0, "gateway failed")
+    text = gateway.text()
+    g = gateway.wait_log(r"\[udp-stats\] datagrams=(\d+) readings=(\d+) malformed=(\d+) published=(\d+) "
+                         r"oversize=(\d+) eos_ignored=(\d+)")
+    check(int(g.group(3)) == 0, f"malformed={g.group(3)}, expected 0")
+    check(int(g.group(5)) == 1, f"oversize={g.group(5)}, expected 1")
+    check(int(g.group(6)) == 1, f"eos_ignored={g.group(6)}, expected 1")
+    check(int(g.group(4)) == 2 * n - 1, f"published={g.group(4)}, expected {2 * n - 1} (every clean reading once)")
+    want = {"thigh": dict(accepted=n - 1, empty=10, implausible=1, bad_time=0, clock_far=5, duplicate=5, resyncs=0),
+            "shank": dict(accepted=n, empty=0, implausible=0, bad_time=2, clock_far=0, duplicate=5, resyncs=0)}
+    for s, w in want.items():
+        m = gateway.wait_log(rf"\[udp-rejected\] sensor={s} " + " ".join(f"{k}=(\\d+)" for k in w), timeout=5)
+        got = {k: int(m.group(i + 1)) for i, k in enumerate(w)}
+        check(got == w, f"{s}: counts {got}, expected {w}")
+    check("end_of_stream datagram ignored" in text, "the gateway did not say it ignored the stray end_of_stream")
+
+    # Fitting went on past the stray end_of_stream.
+    time.sleep(0.5)
+    check("end of stream" not in fitter.text(), "the fitter ended at the stray end_of_stream")
+    check(fitter.stop(30) == 0 and fusion.stop(30) == 0, "fitter/fusion failed to stop cleanly")
+    out = read_angles(run.path("angles.csv"))[1:]
+    # Exactly the clean pairs, in order, once each: every row but bad_row (its thigh reading was
+    # dropped, so its shank reading has no partner). The last two wait for look-ahead that never
+    # comes (the stream did not end), the pairer may hold one more.
+    expect_t = [rows[r][0] for r in range(n) if r != bad_row]
+    got_t = [float(r[0]) for r in out]
+    check(len(got_t) >= len(expect_t) - 3, f"{len(got_t)} angle rows, expected at least {len(expect_t) - 3}")
+    check(got_t == expect_t[:len(got_t)], "angle rows are not exactly the clean pairs in order (duplicates/extras?)")
+    fitted = [r for r in out if int(r[4]) > 0]
+    check(len(fitted) > n // 2, f"only {len(fitted)} rows with parameters")
+    bad = [r for r in fitted if r[1] == "nan" or abs(float(r[1])) > 1e3]
+    check(not bad, f"{len(bad)} rows with parameters have a NaN or absurd angle, first {bad[:1]}")
+    check(int(out[-1][4]) > 0 and float(out[-1][0]) > rows[eos_at][0], "no angles with parameters after the stray end_of_stream")
+    print(f"{n} rows sent with hostile datagrams; {len(out)} angle rows, all finite; counts as expected")
+
+
+if __name__ == "__main__":
+    sys.exit(main({"udp": (t_udp, 100)}))
