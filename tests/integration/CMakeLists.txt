@@ -21,8 +21,10 @@ foreach(t ${JF_IT_TESTS})
 endforeach()
 
 # Hostile input (issue 9, section 1): one file per feature, domains 100-109.
-add_test(NAME integration.hostile_udp
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile_input.py udp)
-set_tests_properties(integration.hostile_udp PROPERTIES
-  LABELS integration TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
-  ENVIRONMENT "JF_BIN_DIR=${CMAKE_BINARY_DIR}/bin;JF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+foreach(t udp limits_config)
+  add_test(NAME integration.hostile_${t}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile_input.py ${t})
+  set_tests_properties(integration.hostile_${t} PROPERTIES
+    LABELS integration TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+    ENVIRONMENT "JF_BIN_DIR=${CMAKE_BINARY_DIR}/bin;JF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endforeach()

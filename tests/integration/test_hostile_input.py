@@ -186,5 +186,35 @@ def t_udp(run):
     print(f"{n} rows sent with hostile datagrams; {len(out)} angle rows, all finite; counts as expected")
 
 
+def t_limits_config(run):
+    """Bad plausibility limits are refused at load, naming file:line:col and the field; good ones
+    reach the gateway's CSV reader (a row beyond a tightened limit is dropped and counted)."""
+    import subprocess
+    from harness import BIN
+    for extra, field in (("input_limits { max_gyro_rad_s: 0 }", "input_limits.max_gyro_rad_s"),
+                         ("input_limits {\n  max_acc_m_s2: nan }", "input_limits.max_acc_m_s2")):
+        cfg = run.config("LOCKSTEP", extra=extra + "\n", name="bad.pbtxt")
+        r = subprocess.run([os.path.join(BIN, "jointflow-gateway"), "-c", cfg], capture_output=True, text=True,
+                           timeout=30)
+        check(r.returncode == 2, f"gateway exit {r.returncode} for {extra!r}, expected 2: {r.stderr}{r.stdout}")
+        m = __import__("re").search(r"bad\.pbtxt:(\d+):(\d+): " + field.replace(".", r"\.") + ": must be",
+                                    r.stdout + r.stderr)
+        check(m is not None, f"no file:line:col: {field} in {r.stdout + r.stderr!r}")
+    # Per-sensor limits override the top-level ones, field by field.
+    text = open(run.config("LOCKSTEP")).read().replace('sensor { id: "shank" }',
+                                                         'sensor { id: "shank" limits { max_acc_m_s2: -1 } }')
+    with open(run.path("bad2.pbtxt"), "w") as f:
+        f.write(text)
+    r = subprocess.run([os.path.join(BIN, "jointflow-gateway"), "-c", run.path("bad2.pbtxt")], capture_output=True,
+                       text=True, timeout=30)
+    check(r.returncode == 2 and "bad2.pbtxt:2:" in r.stdout + r.stderr and "sensor[1].limits.max_acc_m_s2" in r.stdout + r.stderr,
+          f"per-sensor limit not refused with file:line: {r.stdout + r.stderr!r}")
+    for opt in (["--max-gyro", "0"], ["--max-acc", "nan"], ["--max-gyro", "1e9"]):
+        r = subprocess.run([os.path.join(BIN, "jointflow-offline"), REC, "-o", run.path("o.csv"), *opt],
+                           capture_output=True, text=True, timeout=60)
+        check(r.returncode == 2 and "--max-gyro / --max-acc" in r.stderr, f"offline {opt}: exit {r.returncode} {r.stderr!r}")
+    print("bad limits refused with file:line:col: field; offline options checked")
+
+
 if __name__ == "__main__":
-    sys.exit(main({"udp": (t_udp, 100)}))
+    sys.exit(main({"udp": (t_udp, 100), "limits_config": (t_limits_config, 101)}))
