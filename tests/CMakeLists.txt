@@ -13,8 +13,15 @@ foreach(src ${JOINTFLOW_UNIT_TESTS})
 endforeach()
 
 # Tests that start executables (CLI tests, multi-process DDS tests) live in their own folders.
-foreach(sub cli integration browser js mcap)
+foreach(sub cli integration browser js mcap fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
 endforeach()
+
+# Config tests need the services' loader (no DDS in it).
+if(TARGET config_ranges_test)
+  if(TARGET jointflow_svc_base)
+    target_link_libraries(config_ranges_test PRIVATE jointflow_svc_base)
+  endif()
+endif()

@@ -125,13 +125,15 @@ bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvRe
   // window; only grown when needed so default runs match the services' default configuration.
   pipeline.fusion.history = std::max(pipeline.fusion.history, opt.window);
   pipeline.fusion.acc_smoothing_s = opt.acc_smoothing_s;
-  if (Status s = validate(pipeline.fusion); !s) {
-    error = "invalid parameters: --acc-smoothing: " + s.message();
-    return false;
-  }
-  // Whatever the estimator itself refuses, with its own explanation.
+  // Whatever the estimator itself refuses (each field's range, core/src/fitter.cpp), with its own
+  // explanation; first, so that an out-of-range --window is named as such and not as the history
+  // it sizes.
   if (Status s = validate(f); !s) {
     error = "invalid parameters: " + s.message();
+    return false;
+  }
+  if (Status s = validate(pipeline.fusion); !s) {
+    error = "invalid parameters: --acc-smoothing: " + s.message();
     return false;
   }
   if (!opt.output.empty() && opt.output != "-" && opt.output == opt.input) {

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <initializer_list>
 #include <numeric>
+#include <utility>
 
 #include "jointflow/accel_angle.hpp"
 #include "jointflow/axis_model.hpp"
@@ -11,16 +13,92 @@
 
 namespace jointflow {
 
+const std::vector<ParamRange>& fitter_param_ranges() {
+  static const std::vector<ParamRange> t = {
+      {"window", 10, 100000, "samples"},
+      {"order", 1, 100, "iterations"},
+      {"hop", 0, 10000000, "samples"},
+      {"ekf_q", 1e-12, 1e6, ""},
+      {"ekf_r", 1e-12, 1e6, ""},
+      {"ekf_p0", 1e-12, 1e6, ""},
+      {"min_rel_improvement", 0, 1, ""},
+      {"axial_weight", 0, 100, "rad/s per m/s^2"},
+      {"axis_smoothing_s", 0, 5, "s"},
+      {"check_every", 1, 100000, "samples"},
+      {"min_gyro_rms", 0, 35, "rad/s"},
+      {"min_axis_info", 0, 1e6, "(rad/s)^2"},
+      {"max_rel_cost_j", 0, 10, ""},
+      {"min_pos_info", 0, 1e6, ""},
+      {"max_offset", 1e-3, 10, "m"},
+      {"multistart_grid", 0, 64, "directions"},
+      {"slip_ratio", 1, 1000, ""},
+      {"slip_floor", 0, 35, "rad/s"},
+      {"slip_blocks", 1, 1000, "blocks"},
+      {"slip_min_refit", 0, 100000, "samples"},
+      {"slip_settle_s", 0, 5, "s"},
+      {"flexion_sign", -1, 1, ""},
+  };
+  return t;
+}
+
+const std::vector<ParamRange>& zero_reference_ranges() {
+  static const std::vector<ParamRange> t = {
+      {"t0", -1e10, 1e10, "s"},
+      {"t1", -1e10, 1e10, "s"},
+      {"angle_deg", -360, 360, "deg"},
+  };
+  return t;
+}
+
+namespace {
+Status check_ranges(const std::vector<ParamRange>& table,
+                    std::initializer_list<std::pair<const char*, double>> values, const char* prefix) {
+  for (const auto& [name, v] : values) {
+    const ParamRange* r = find_range(table, name);
+    if (!r) return Status::invalid(std::string("internal: no range for ") + name);
+    const std::string e = range_error(*r, v);
+    if (!e.empty()) return Status::invalid(prefix + e);
+  }
+  return Status::ok();
+}
+}  // namespace
+
 Status validate(const FitterParams& p) {
-  if (p.window < 10) return Status::invalid("window must be >= 10 samples (got " + std::to_string(p.window) + ")");
-  if (p.order < 1) return Status::invalid("order must be >= 1 (got " + std::to_string(p.order) + ")");
-  if (p.hop < 0) return Status::invalid("hop must be >= 0 (got " + std::to_string(p.hop) + ")");
+  if (Status st = check_ranges(fitter_param_ranges(),
+                               {{"window", p.window},
+                                {"order", p.order},
+                                {"hop", p.hop},
+                                {"ekf_q", p.ekf_q},
+                                {"ekf_r", p.ekf_r},
+                                {"ekf_p0", p.ekf_p0},
+                                {"min_rel_improvement", p.min_rel_improvement},
+                                {"axial_weight", p.axial_weight},
+                                {"axis_smoothing_s", p.axis_smoothing_s},
+                                {"check_every", p.check_every},
+                                {"min_gyro_rms", p.min_gyro_rms},
+                                {"min_axis_info", p.min_axis_info},
+                                {"max_rel_cost_j", p.max_rel_cost_j},
+                                {"min_pos_info", p.min_pos_info},
+                                {"max_offset", p.max_offset},
+                                {"multistart_grid", p.multistart_grid},
+                                {"slip_ratio", p.slip_ratio},
+                                {"slip_floor", p.slip_floor},
+                                {"slip_blocks", p.slip_blocks},
+                                {"slip_min_refit", p.slip_min_refit},
+                                {"slip_settle_s", p.slip_settle_s},
+                                {"flexion_sign", p.flexion_sign}},
+                               "");
+      !st)
+    return st;
   if (p.hop > p.window * 100) return Status::invalid("hop is more than 100 windows");
-  if (p.check_every < 1) return Status::invalid("check_every must be >= 1");
-  if (!(p.ekf_q > 0 && p.ekf_r > 0 && p.ekf_p0 > 0)) return Status::invalid("EKF q, r, p0 must be > 0");
-  if (p.flexion_sign < -1 || p.flexion_sign > 1) return Status::invalid("flexion_sign must be -1, 0 or +1");
-  if (!(p.slip_settle_s >= 0.0 && p.slip_settle_s <= 5.0)) return Status::invalid("slip_settle_s must be in [0, 5] s");
-  if (p.zero.enabled && !(p.zero.t1 > p.zero.t0)) return Status::invalid("zero reference needs t0 < t1");
+  if (p.zero.enabled) {
+    if (Status st = check_ranges(zero_reference_ranges(),
+                                 {{"t0", p.zero.t0}, {"t1", p.zero.t1}, {"angle_deg", p.zero.angle_deg}},
+                                 "zero.");
+        !st)
+      return st;
+    if (!(p.zero.t1 > p.zero.t0)) return Status::invalid("zero reference needs t0 < t1");
+  }
   return Status::ok();
 }
 

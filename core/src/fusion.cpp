@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <complex>
+#include <string>
+#include <utility>
 
 #include "jointflow/accel_angle.hpp"
 #include "jointflow/position_model.hpp"
@@ -37,14 +39,43 @@ const char* to_string(AngleStatus s) {
   return "unknown";
 }
 
+const std::vector<ParamRange>& fusion_param_ranges() {
+  static const std::vector<ParamRange> t = {
+      {"ckf_q", 1e-12, 1e6, "rad^2"},
+      {"ckf_r", 1e-12, 1e6, "rad^2"},
+      {"ckf_p0", 1e-12, 1e6, ""},
+      {"ckf_dt_ref_s", 0, 1, "s"},
+      {"min_in_plane_acc", 1e-3, 160, "m/s^2"},
+      {"adaptive_r_tau_s", 0, 3600, "s"},
+      {"acc_smoothing_s", 0, 5, "s"},
+      {"history", 64, 500000, "samples"},
+  };
+  return t;
+}
+
 Status validate(const FusionParams& p) {
-  if (!(p.ckf_q > 0 && p.ckf_r > 0 && p.ckf_p0 > 0)) return Status::invalid("complementary filter q, r, p0 must be > 0");
-  if (!(p.ckf_dt_ref_s >= 0)) return Status::invalid("ckf_dt_ref_s must be >= 0 s");
-  if (!(p.min_in_plane_acc > 0)) return Status::invalid("min_in_plane_acc must be > 0 m/s^2");
-  if (!(p.adaptive_r_tau_s >= 0)) return Status::invalid("adaptive_r_tau_s must be >= 0 s");
-  if (!(p.acc_smoothing_s >= 0 && p.acc_smoothing_s <= 5.0))
-    return Status::invalid("acc_smoothing_s must be in [0, 5] s (got " + std::to_string(p.acc_smoothing_s) + ")");
-  if (p.history < 64) return Status::invalid("history must be >= 64 samples");
+  const std::pair<const char*, double> values[] = {
+      {"ckf_q", p.ckf_q},
+      {"ckf_r", p.ckf_r},
+      {"ckf_p0", p.ckf_p0},
+      {"ckf_dt_ref_s", p.ckf_dt_ref_s},
+      {"min_in_plane_acc", p.min_in_plane_acc},
+      {"adaptive_r_tau_s", p.adaptive_r_tau_s},
+      {"acc_smoothing_s", p.acc_smoothing_s},
+      {"history", static_cast<double>(p.history)}};
+  for (const auto& [name, v] : values) {
+    const ParamRange* r = find_range(fusion_param_ranges(), name);
+    if (!r) return Status::invalid(std::string("internal: no range for ") + name);
+    if (std::string e = range_error(*r, v); !e.empty()) return Status::invalid(e);
+  }
+  if (p.zero.enabled) {
+    for (const auto& [name, v] : {std::pair<const char*, double>{"t0", p.zero.t0}, {"t1", p.zero.t1},
+                                  {"angle_deg", p.zero.angle_deg}}) {
+      if (std::string e = range_error(*find_range(zero_reference_ranges(), name), v); !e.empty())
+        return Status::invalid("zero." + e);
+    }
+    if (!(p.zero.t1 > p.zero.t0)) return Status::invalid("zero reference needs t0 < t1");
+  }
   return Status::ok();
 }
 

@@ -5,7 +5,7 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 QUIET CONFIG)  # Debian's libcli11-dev is header-only; the include is enough
 
 add_library(jointflow_svc_base STATIC
-  src/config.cpp src/process.cpp src/sources.cpp src/pairing.cpp src/angle_csv.cpp)
+  src/config.cpp src/config_ranges.cpp src/process.cpp src/sources.cpp src/pairing.cpp src/angle_csv.cpp)
 target_include_directories(jointflow_svc_base PUBLIC include)
 target_link_libraries(jointflow_svc_base PUBLIC jointflow_core jointflow_proto spdlog::spdlog)
 target_compile_options(jointflow_svc_base PRIVATE ${JOINTFLOW_WARNINGS})

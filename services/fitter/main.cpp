@@ -104,7 +104,11 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < fits.size(); ++k) {
       auto& in = input.joints()[k];
       auto& f = fits[k];
-      while (auto p = in.pairer.next()) {
+      // Shutdown is checked per sample: a burst of queued samples, each a fit when hop is small,
+      // must not keep SIGTERM waiting for longer than one fit.
+      while (!shutdown_requested()) {
+        auto p = in.pairer.next();
+        if (!p) break;
         if (!f.started) {
           f.started = true;
           f.first_seq = p->seq;

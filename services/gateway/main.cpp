@@ -7,7 +7,9 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <thread>
 
@@ -152,7 +154,9 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
     if (rate > 0) {
       const auto due = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                    std::chrono::duration<double>((tab.t[r] - tab.t[0]) / rate));
-      std::this_thread::sleep_until(due);
+      // In slices, so that SIGTERM is seen within 0.1 s even across a long gap at a slow rate.
+      while (!shutdown_requested() && std::chrono::steady_clock::now() < due)
+        std::this_thread::sleep_until(std::min(due, std::chrono::steady_clock::now() + std::chrono::milliseconds(100)));
     }
     if (gate) {
       gate->poll();
@@ -247,9 +251,17 @@ int main(int argc, char** argv) {
   app.add_option("--sim-duration", so.sim_duration_s, "Simulated seconds");
   app.add_option("--sim-rate", so.sim_rate_hz, "Simulated sample rate, Hz");
   app.add_option("--sim-seed", so.sim_seed, "Simulator seed");
-  app.add_option("--rate", rate, "Replay speed: 0 = as fast as possible, 1 = real time, x = x rate")->check(CLI::NonNegativeNumber);
+  // The same ranges as the config's gateway.rate and gateway.udp.port (idl/config.proto).
+  app.add_option("--rate", rate, "Replay speed: 0 = as fast as possible, 1 = real time, x = x rate (0.01..1000)")
+      ->check([](const std::string& s) {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        return end != s.c_str() && *end == '\0' && (v == 0.0 || (v >= 0.01 && v <= 1000.0))
+                   ? std::string()
+                   : std::string("--rate must be 0 or in [0.01, 1000] (got " + s + ")");
+      });
   app.add_flag("--udp", udp, "Live UDP/Protobuf input (idl/imu_packet.proto)");
-  app.add_option("--udp-port", udp_port, "UDP port (default gateway.udp.port or 8400)");
+  app.add_option("--udp-port", udp_port, "UDP port (default gateway.udp.port or 8400)")->check(CLI::Range(1u, 65535u));
   app.add_option("--udp-address", udp_address, "UDP bind address (default 127.0.0.1)");
   app.add_option("--wait-readers", wait_readers, "Live replay: first wait for this many jointflow/imu readers")
       ->check(CLI::NonNegativeNumber);

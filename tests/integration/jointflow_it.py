@@ -387,11 +387,11 @@ def t_bad_input(run):
         r = subprocess.run([os.path.join(BIN, exe_name), "-c", bad], capture_output=True, text=True, timeout=20)
         check(r.returncode == 2, f"{exe_name}: exit {r.returncode} on a bad config")
         check(f"{bad}:4:3: joint[0].distal: unknown sensor 'c'" in r.stderr, f"{exe_name}: message {r.stderr!r}")
-    # A fusion constant out of range: validated by the core, reported at the block's position.
+    # A fusion constant out of range: the core's range, reported at the field's own position.
     open(bad, "w").write('sensor { id: "a" }\nsensor { id: "b" }\njoint { id: "k" proximal: "a" distal: "b" }\n'
                          'fusion {\n  acc_smoothing_s: 9\n}\n')
     r = subprocess.run([os.path.join(BIN, "jointflow-fusion"), "-c", bad], capture_output=True, text=True, timeout=20)
-    check(r.returncode == 2 and f"{bad}:4:1: fusion.acc_smoothing_s must be in [0, 5] s" in r.stderr,
+    check(r.returncode == 2 and f"{bad}:5:3: fusion.acc_smoothing_s must be in [0, 5] s (got 9)" in r.stderr,
           f"fusion config range message {r.stderr!r}")
     # dds.security: a missing file is named with its line and field; a block without a required
     # field names the block.

@@ -142,6 +142,9 @@ TEST_F(OfflineCli, BadOptionValuesAreRejectedWithAMessage) {
       {"--window 5", "--window must be >= 10"},
       {"--window abc", "--window"},
       {"--order 0", "--order must be >= 1"},
+      // Accepted once, then a fit of hours that ignored SIGTERM / an int overflow (issue 9).
+      {"--order 1000000", "order must be in [1, 100] iterations (got 1000000)"},
+      {"--window 2147483647", "window must be in [10, 100000] samples (got 2147483647)"},
       {"--hop -25", "--hop must be >= 0"},
       {"--zero-at 3:1", "T0 must be less than T1"},
       {"--zero-at 1:1", "T0 must be less than T1"},

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "jointflow/fitter_state.hpp"
+#include "jointflow/param_range.hpp"
 #include "jointflow/params_update.hpp"
 #include "jointflow/sample_window.hpp"
 #include "jointflow/types.hpp"
@@ -85,8 +86,16 @@ struct FitterParams {
   int effective_min_refit() const { return slip_min_refit > 0 ? slip_min_refit : window / 3; }
 };
 
-// Checks a parameter set; the CLIs and the config loader report its message.
+// Checks a parameter set (every numeric field against fitter_param_ranges(), then the rules
+// between fields); the CLIs and the config loader report its message.
 Status validate(const FitterParams& p);
+// The range of every numeric FitterParams field, by field name. The bounds keep one boundary's
+// work and the buffers finite: at window 100000, order 100 and multistart_grid 64 one first fit
+// takes 3 s of CPU, not hours (deploy/README.md, "Config ranges"), and every product
+// of two fields stays far from int overflow.
+const std::vector<ParamRange>& fitter_param_ranges();
+// Ranges of ZeroReference's fields (checked when it is enabled).
+const std::vector<ParamRange>& zero_reference_ranges();
 
 // The window is in samples (the paper's 500 are 5 s at its 100 Hz). At other rates the same
 // count covers another duration: at 1 kHz 0.5 s, less than a stride, and the fits then chase

@@ -50,8 +50,12 @@ struct FusionParams {
   int history = 2048;    // samples kept for slip re-anchoring and the zero reference (>= window)
 };
 
-// Checks a parameter set; the CLIs and the config loader report its message.
+// Checks a parameter set (every numeric field against fusion_param_ranges()); the CLIs and the
+// config loader report its message.
 Status validate(const FusionParams& p);
+// The range of every numeric FusionParams field, by field name (history bounds the memory of one
+// joint's fusion: 500000 samples are about 0.2 GB).
+const std::vector<ParamRange>& fusion_param_ranges();
 
 enum class AngleStatus : std::uint8_t {
   Initialising = 0,  // no parameters yet: angle fields are NaN

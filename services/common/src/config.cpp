@@ -3,10 +3,14 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include <arpa/inet.h>
+
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+
+#include "jointflow/svc/config_ranges.hpp"
 
 namespace jointflow::svc {
 namespace {
@@ -97,6 +101,43 @@ std::string check_fitter(const FitterParams& f) {
   return st.is_ok() ? std::string() : st.message();
 }
 
+// Rules that involve more than one field (each field's own range is checked by
+// check_config_ranges before anything else).
+Status check_between_fields(const LoadedConfig& out, const Locator& loc, const pb::TextFormat::ParseInfoTree& tree) {
+  const auto& c = out.pb;
+  const auto* root = c.GetDescriptor();
+  // A consumer reports its progress every progress_every samples and the gateway never runs more
+  // than max_in_flight ahead of the last report: with progress_every > max_in_flight the gateway
+  // waits for a report that never comes. Half leaves room for the consumers' two-sample look-ahead.
+  if (out.progress_every() > out.max_in_flight() / 2) {
+    const auto* t = tree.GetTreeForNested(root->FindFieldByName("lockstep"), -1);
+    const char* f = c.lockstep().progress_every() ? "progress_every" : "max_in_flight";
+    return Status::invalid(loc.at(t, c.lockstep(), f) + ": lockstep." + f + ": progress_every (" +
+                           std::to_string(out.progress_every()) + ") must be at most max_in_flight / 2 (" +
+                           std::to_string(out.max_in_flight()) + " / 2)");
+  }
+  const auto& g = c.gateway();
+  const auto* gt = tree.GetTreeForNested(root->FindFieldByName("gateway"), -1);
+  if (!g.udp().bind_address().empty()) {
+    in_addr a{};
+    if (inet_pton(AF_INET, g.udp().bind_address().c_str(), &a) != 1) {
+      const auto* t = gt ? gt->GetTreeForNested(g.GetDescriptor()->FindFieldByName("udp"), -1) : nullptr;
+      return Status::invalid(loc.at(t, g.udp(), "bind_address") + ": gateway.udp.bind_address: '" +
+                             g.udp().bind_address() + "' is not an IPv4 address (a.b.c.d)");
+    }
+  }
+  // The simulated source is held in memory (about 200 bytes per row): at most 1e7 rows.
+  const double sim_rows = (g.sim().duration_s() > 0 ? g.sim().duration_s() : 90.0) *
+                          (g.sim().rate_hz() > 0 ? g.sim().rate_hz() : 100.0);
+  if (sim_rows > 1e7) {
+    const auto* t = gt ? gt->GetTreeForNested(g.GetDescriptor()->FindFieldByName("sim"), -1) : nullptr;
+    const char* f = g.sim().duration_s() > 0 ? "duration_s" : "rate_hz";
+    return Status::invalid(loc.at(t, g.sim(), f) + ": gateway.sim." + f + ": duration_s x rate_hz is " +
+                           std::to_string(static_cast<long long>(sim_rows)) + " rows, at most 10000000");
+  }
+  return Status::ok();
+}
+
 }  // namespace
 
 unsigned LoadedConfig::params_wait_ms() const {
@@ -137,6 +178,8 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
   if (!parser.ParseFromString(text, &out.pb)) return Status::parse(errors.text());
   const Locator loc(name, &tree);
   const auto& c = out.pb;
+  // Every scalar against its documented range (idl/config.proto), at the field's own line.
+  if (Status st = check_config_ranges(c, &tree, name); !st) return st;
 
   if (c.sensor_size() == 0) return Status::invalid(name + ": sensor: at least one sensor is needed");
   std::set<std::string> sensors;
@@ -194,10 +237,6 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
       return Status::invalid(loc.at(&tree, c, "fusion") + ": fusion.history: must be >= window (" +
                              std::to_string(spec.params.fitter.window) + ")");
     out.joints.push_back(spec);
-  }
-  if (c.dds().domain_id() < 0 || c.dds().domain_id() > 232) {
-    const auto* t = tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("dds"), -1);
-    return Status::invalid(loc.at(t, c.dds(), "domain_id") + ": dds.domain_id: must be 0..232");
   }
   if (c.dds().imu_best_effort() && c.mode() == config::Config::LOCKSTEP) {
     const auto* t = tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("dds"), -1);
@@ -261,7 +300,7 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
       return Status::invalid(loc.at(t, g.sim(), f) + ": gateway.sim." + f + ": unknown sensor '" + v + "'");
     }
   }
-  if (g.rate() < 0) return Status::invalid(loc.at(gt, g, "rate") + ": gateway.rate: must be >= 0");
+  if (Status st = check_between_fields(out, loc, tree); !st) return st;
   return out;
 }
 
