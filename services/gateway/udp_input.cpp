@@ -68,7 +68,12 @@ bool UdpInput::decode(const void* data, std::size_t size, std::vector<Reading>& 
     Reading x;
     x.sensor_id = pkt.sensor_id();
     x.seq = r.seq();
-    x.timestamp_ns = r.timestamp_ns() + off->second;
+    // Board clock + offset may overflow int64 (undefined behaviour, found by tests/fuzz): drop.
+    if (__builtin_add_overflow(r.timestamp_ns(), off->second, &x.timestamp_ns)) {
+      out.resize(first);
+      ++stats_.malformed;
+      return false;
+    }
     x.time_s = r.time_s() != 0.0 ? r.time_s() : static_cast<double>(x.timestamp_ns) * 1e-9;
     const double v[6] = {r.gx(), r.gy(), r.gz(), r.ax(), r.ay(), r.az()};
     for (double e : v) {
