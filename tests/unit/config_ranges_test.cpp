@@ -140,7 +140,10 @@ TEST(ConfigRanges, EveryRuleIsRefusedAtItsFieldByTheLoader) {
   for (const Case& c : cases()) {
     ASSERT_NE(c.line4.find(c.token), std::string::npos) << c.line4;
     auto r = jointflow::svc::parse_config(kBase + c.line4 + "\n", "cfg.pbtxt", "");
-    ASSERT_FALSE(r.is_ok()) << "accepted: " << c.line4.substr(0, 120);
+    if (r.is_ok()) {
+      ADD_FAILURE() << "accepted: " << c.line4.substr(0, 120);
+      continue;
+    }
     EXPECT_EQ(r.status().code(), jointflow::StatusCode::InvalidArgument) << c.line4.substr(0, 120);
     EXPECT_NE(r.status().message().find(expected("cfg.pbtxt", c)), std::string::npos)
         << "config line 4: " << c.line4.substr(0, 120) << "\nexpected: " << expected("cfg.pbtxt", c).substr(0, 200)
