@@ -55,8 +55,12 @@ struct FusionParams {
   StandingZero standing; // optional automatic standing calibration (zero_calibration.hpp)
 };
 
-// Checks a parameter set; the CLIs and the config loader report its message.
+// Checks a parameter set (every numeric field against fusion_param_ranges()); the CLIs and the
+// config loader report its message.
 Status validate(const FusionParams& p);
+// The range of every numeric FusionParams field, by field name (history bounds the memory of one
+// joint's fusion: 500000 samples are about 0.2 GB).
+const std::vector<ParamRange>& fusion_param_ranges();
 
 enum class AngleStatus : std::uint8_t {
   Initialising = 0,  // no parameters yet: angle fields are NaN
