@@ -38,6 +38,8 @@ const std::vector<ParamRange>& fitter_param_ranges() {
       {"slip_min_refit", 0, 100000, "samples"},
       {"slip_settle_s", 0, 5, "s"},
       {"flexion_sign", -1, 1, ""},
+      {"window_s", 0.1, 120, "s"},
+      {"check_s", 1e-3, 60, "s"},
   };
   return t;
 }

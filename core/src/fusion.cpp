@@ -49,6 +49,7 @@ const std::vector<ParamRange>& fusion_param_ranges() {
       {"adaptive_r_tau_s", 0, 3600, "s"},
       {"acc_smoothing_s", 0, 5, "s"},
       {"history", 64, 500000, "samples"},
+      {"history_s", 1, 600, "s"},
   };
   return t;
 }

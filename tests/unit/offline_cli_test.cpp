@@ -347,7 +347,7 @@ TEST_F(OfflineCli, ZeroStandingAndWarmStartFiles) {
   out = lines_of(slurp(path("b.csv")));
   std::size_t first = 0;
   while (first + 1 < out.size() && split(out[first + 1])[1] == "nan") ++first;
-  EXPECT_EQ(first, 25u);  // the first boundary (check_every = 25 samples)
+  EXPECT_EQ(first, 10u);  // the first boundary (check_s = 0.25 s: 10 samples at the recording's 40 Hz)
 
   {
     std::ofstream f(path("bad.txt"));

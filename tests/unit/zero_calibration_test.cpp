@@ -21,11 +21,13 @@ namespace jf = jointflow;
 // zero again from the kept span at each refit it was 0.50-0.71 deg RMSE, mean 0.49-0.66 deg.
 constexpr double ZERO_STANDING_RMS_BOUND = 0.25;
 constexpr double ZERO_STANDING_MEAN_BOUND = 0.14;
-// Warm start, seed 21: offset-free RMSE 0.096 deg over 0.25..5 s; a wrong seed (seed 22's
-// mounting) replaced at t = 1.99 s, then 0.095 deg over 10..30 s.
+// Warm start, seed 21: offset-free RMSE 0.103 deg over 0.25..5 s; a wrong seed (seed 22's
+// mounting) replaced at t = 0.99 s, then 0.169 deg over 10..30 s. (Before the slip path turned the
+// plane basis with the sensor and refitted after 0.75 s, docs/ACCURACY.md: replaced at 1.99 s,
+// then 0.095 deg: the earlier, shorter slip refit leaves a larger error in the zero.)
 constexpr double WARM_SAME_RMS_BOUND = 0.12;
-constexpr double WARM_WRONG_REPLACED_BY_S = 2.3;
-constexpr double WARM_WRONG_AFTER_RMS_BOUND = 0.12;
+constexpr double WARM_WRONG_REPLACED_BY_S = 1.3;
+constexpr double WARM_WRONG_AFTER_RMS_BOUND = 0.19;
 
 namespace {
 jf::sim::SimResult simulate_or_die(const jf::sim::SimParams& p) {
@@ -316,7 +318,8 @@ std::size_t first_finite(const jf::PipelineRun& run) {
 }  // namespace
 
 // Seeded with the same mounting's parameters (a rebooted exoskeleton): angles from the first
-// boundary (25 samples) instead of after the first window, and as accurate.
+// boundary (0.25 s = 25 samples at 100 Hz) instead of after the cold start's first fit (the fast
+// start's 1.5 s of motion = 150 samples), and as accurate.
 TEST(WarmStart, SameMountingGivesAnglesFromTheFirstBoundary) {
   jf::sim::SimParams sp = standing_gait(21, 0.0);
   sp.duration_s = 30.0;
@@ -327,8 +330,8 @@ TEST(WarmStart, SameMountingGivesAnglesFromTheFirstBoundary) {
   const auto cold = jf::run_pipeline(jf::PipelineParams{}, s.samples);
   const auto warm = jf::run_pipeline(pp, s.samples);
   EXPECT_EQ(first_finite(warm), 25u);
-  EXPECT_GE(first_finite(cold), 500u);
-  // Offset-free error over the first 5 s (where the cold start has no angle at all).
+  EXPECT_GE(first_finite(cold), 150u);
+  // Offset-free error over the first 5 s (where the cold start has none for 1.5 s).
   double m = 0.0, se = 0.0;
   int n = 0;
   for (std::size_t i = 25; i < 500; ++i) m += warm.angles[i].angle * 180.0 / M_PI - s.angle_deg[i], ++n;

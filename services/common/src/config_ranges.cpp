@@ -21,17 +21,30 @@ const std::map<std::string, std::vector<ParamRange>>& service_tables() {
       // +-4e18 ns (+-126 years) maps any board clock onto the common clock without int64 overflow
       // of timestamp + offset for timestamps below 5e18 ns.
       {"Sensor", {{"clock_offset_ns", -4e18, 4e18, "ns"}}},
-      {"DdsConfig", {{"domain_id", 0, 232, ""}}},  // Fast DDS' port formula limit
+      // domain_id: Fast DDS' port formula limit; discovery_server_id: the server's -i (one octet).
+      {"DdsConfig", {{"domain_id", 0, 232, ""}, {"discovery_server_id", 0, 255, ""}}},
+      // The sensor ranges people use are far below these; above them a limit guards nothing.
+      {"InputLimits", {{"max_gyro_rad_s", 1e-6, 1e4, "rad/s"}, {"max_acc_m_s2", 1e-6, 1e5, "m/s^2"}}},
+      // As the core's validate(StandingZero) (zero_calibration.cpp).
+      {"StandingZeroConfig",
+       {{"angle_deg", -360, 360, "deg"},
+        {"min_still_s", 1e-3, 60, "s"},
+        {"max_gyro", 1e-6, 5, "rad/s"},
+        {"max_acc_dev", 1e-6, 20, "m/s^2"}}},
       {"SimSource",
        {{"duration_s", 0.01, 86400, "s"},
         {"rate_hz", 1, 10000, "Hz"},
-        {"seed", 0, 1.8446744073709552e19, ""}}},
+        {"seed", 0, 1.8446744073709552e19, ""},
+        {"standing_s", 0, 3600, "s"},
+        {"knee_standing_deg", -360, 360, "deg"}}},
       {"UdpSource", {{"port", 1, 65535, ""}}},
       // Below 0.01x a 100 Hz source sleeps 1 s per sample; above 1000x pacing is meaningless.
       {"GatewayConfig", {{"rate", 0.01, 1000, "x real time"}}},
       {"LiveConfig",
        {{"stale_after_boundaries", 1, 100000, "boundaries"},
-        {"pair_tolerance_ns", 1, 1e9, "ns"}}},
+        {"pair_tolerance_ns", 1, 1e9, "ns"},
+        {"fitter_strength", 0, 2147483647, ""},
+        {"fitter_lease_ms", 20, 10000, "ms"}}},
       // max_in_flight <= 2000: the IMU topic's KEEP_LAST depth (deploy/jointflow-qos.xml), so no
       // sample in flight can be overwritten; waits up to 10 min.
       {"LockstepConfig",
