@@ -155,15 +155,18 @@ py::dict params_table(const std::vector<ParamsUpdate>& rows) {
 PipelineParams pipeline_params(const EstimateOptions& opt) {
   // The same translation as jointflow-offline's build_params (clients/offline/offline_options.cpp);
   // tests/python/test_estimate.py checks the results are identical with non-default options.
-  if (opt.window < 10)
-    throw py::value_error("window must be >= 10 samples (got " + std::to_string(opt.window) +
+  if (opt.window != 0 && opt.window < 10)
+    throw py::value_error("window must be >= 10 samples, or 0 for window_s (got " + std::to_string(opt.window) +
                           "; the paper uses 500, below 100 the fit is poor)");
+  if (opt.window == 0 && !(opt.window_s >= 0.1 && opt.window_s <= 120.0))
+    throw py::value_error("window_s must be in [0.1, 120] s (got " + std::to_string(opt.window_s) + ")");
   if (opt.order < 1) throw py::value_error("order must be >= 1 (got " + std::to_string(opt.order) + ")");
   if (opt.hop < 0)
     throw py::value_error("hop must be >= 0 (got " + std::to_string(opt.hop) + "; 0 means one window)");
   PipelineParams p;
   FitterParams& f = p.fitter;
   f.window = opt.window;
+  f.window_s = opt.window_s;
   f.order = opt.order;
   f.hop = opt.hop;
   f.flexion_sign = flexion_sign(opt.flexion_sign);
@@ -172,7 +175,12 @@ PipelineParams pipeline_params(const EstimateOptions& opt) {
     f.zero = z;
     p.fusion.zero = z;
   }
-  p.fusion.history = std::max(p.fusion.history, opt.window);
+  // As jointflow-offline: a window in samples keeps the former fixed history (2048, or the window
+  // if longer); a window in seconds lets the fusion size its history at the data's rate.
+  if (opt.window > 0)
+    p.fusion.history = std::max(2048, opt.window);
+  else
+    p.fusion.history_s = std::max(p.fusion.history_s, opt.window_s);
   if (!std::isfinite(opt.acc_smoothing))
     throw py::value_error("acc_smoothing must be finite (seconds)");
   p.fusion.acc_smoothing_s = opt.acc_smoothing;

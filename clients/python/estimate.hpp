@@ -13,7 +13,8 @@ namespace py = pybind11;
 
 // The keyword arguments of estimate(), with jointflow-offline's defaults and meanings.
 struct EstimateOptions {
-  int window = 500;              // samples per fitting window s_w (--window), >= 10
+  int window = 0;                // samples per fitting window s_w (--window), >= 10; 0 = window_s
+  double window_s = 5.0;         // s, the window when `window` is 0 (--window-s), at the data's rate
   int order = 6;                 // EKF iterations per window (--order), >= 1
   int hop = 0;                   // samples between scheduled fits (--hop); 0 = window
   double acc_smoothing = 0.3;    // s (--acc-smoothing); 0 = single samples

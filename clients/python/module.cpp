@@ -19,10 +19,11 @@ PYBIND11_MODULE(jointflow, m) {
   m.def(
       "estimate",
       [](const py::handle& t, const py::handle& gyr_t, const py::handle& acc_t,
-         const py::handle& gyr_s, const py::handle& acc_s, int window, int order, int hop,
+         const py::handle& gyr_s, const py::handle& acc_s, int window, double window_s, int order, int hop,
          double acc_smoothing, py::object zero_at, py::object flexion_sign) {
         EstimateOptions o;
         o.window = window;
+        o.window_s = window_s;
         o.order = order;
         o.hop = hop;
         o.acc_smoothing = acc_smoothing;
@@ -31,13 +32,14 @@ PYBIND11_MODULE(jointflow, m) {
         return jointflow::python::estimate(t, gyr_t, acc_t, gyr_s, acc_s, o);
       },
       py::arg("t"), py::arg("gyr_t"), py::arg("acc_t"), py::arg("gyr_s"), py::arg("acc_s"),
-      py::kw_only(), py::arg("window") = 500, py::arg("order") = 6, py::arg("hop") = 0,
+      py::kw_only(), py::arg("window") = 0, py::arg("window_s") = 5.0, py::arg("order") = 6, py::arg("hop") = 0,
       py::arg("acc_smoothing") = 0.3, py::arg("zero_at") = py::none(),
       py::arg("flexion_sign") = "auto",
       "Estimate the joint angle, sample by sample, as jointflow-offline does.\n\n"
       "t: shape (N,) s, strictly increasing. gyr_t, gyr_s: (N, 3) rad/s; acc_t, acc_s: (N, 3)\n"
       "m/s^2 (sensor frames; T = proximal). Every value must be finite.\n"
-      "Keywords (jointflow-offline's options): window=500 samples (>= 10), order=6, hop=0\n"
+      "Keywords (jointflow-offline's options): window=0 samples (>= 10; 0 = window_s), window_s=5 s\n"
+      "(turned into samples at the data's rate), order=6, hop=0\n"
       "(0 = window), acc_smoothing=0.3 s, zero_at=None | 'T0:T1[=DEG]' | (t0, t1[, deg]),\n"
       "flexion_sign='auto' | +1 | -1.\n\n"
       "Returns a dict: t, angle_deg, angle_gyro_deg, angle_acc_deg (float64 (N,), nan while\n"

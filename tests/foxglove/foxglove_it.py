@@ -163,10 +163,12 @@ def t_lockstep_angles_equal_fusion(run):
             for k, axis in enumerate("xyz"):
                 check(bits(x["gyro"][k]) == bits(data[i][col[f"gyr_{seg}_{axis}"]]), f"{sensor} gyro row {i}")
                 check(bits(x["accel"][k]) == bits(data[i][col[f"acc_{seg}_{axis}"]]), f"{sensor} accel row {i}")
-    # Parameters: one boundary message per 25 samples; the params topic ends on the last version.
+    # Parameters: one boundary message per check block (check_s = 0.25 s: 31 samples of this 125 Hz
+    # recording); the params topic ends on the last version.
+    grid = 31
     boundaries = [b for b in got["received"]["jointflow/boundary"] if not b.get("end_of_stream")]
-    check([int(b["boundary_index"]) for b in boundaries] == list(range(n // 25)),
-          f"{len(boundaries)} boundaries received, expected 0..{n // 25 - 1}")
+    check([int(b["boundary_index"]) for b in boundaries] == list(range(n // grid)),
+          f"{len(boundaries)} boundaries received, expected 0..{n // grid - 1}")
     params = got["received"]["jointflow/params"]
     check(params and str(params[-1]["version"]) == fused[-1][4],
           f"last params version {params[-1]['version'] if params else None} != last angle's {fused[-1][4]}")

@@ -34,7 +34,8 @@ jf_fuzz_target(fuzz_config fuzz_config.cpp)
 target_link_libraries(fuzz_config PRIVATE jointflow_svc_base)
 
 # udp_input.cpp is compiled in here: the gateway executable needs Fast DDS, its decoder does not.
-jf_fuzz_target(fuzz_udp fuzz_udp.cpp ${CMAKE_SOURCE_DIR}/services/gateway/udp_input.cpp)
+jf_fuzz_target(fuzz_udp fuzz_udp.cpp ${CMAKE_SOURCE_DIR}/services/gateway/udp_input.cpp
+               ${CMAKE_SOURCE_DIR}/services/gateway/sensor_stream.cpp)
 target_include_directories(fuzz_udp PRIVATE ${CMAKE_SOURCE_DIR}/services/gateway)
 target_link_libraries(fuzz_udp PRIVATE jointflow_svc_base)
 

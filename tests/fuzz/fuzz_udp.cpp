@@ -32,7 +32,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Protobuf logs every invalid-UTF-8 sensor_id; the fuzzer's output would be nothing else.
   static const bool quiet = (google::protobuf::SetLogHandler(nullptr), true);
   (void)quiet;
-  static jointflow::gateway::UdpInput in(config());
+  // Live mode (end_of_stream ignored): the decoder state a deployed gateway has.
+  static jointflow::gateway::UdpInput in(config(), false);
   std::vector<jointflow::gateway::Reading> out;
   std::vector<std::string> eos;
   const bool ok = in.decode(data, size, out, eos);

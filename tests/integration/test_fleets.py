@@ -53,7 +53,7 @@ def t_two_systems(run):
                        ('discovery_server: "10.0.0.300:11811"', "dds.discovery_server: must be IPv4"),
                        ('discovery_server: "10.0.0.1:0"', "dds.discovery_server: must be IPv4"),
                        ('discovery_server: "10.0.0.1:11811" discovery_server_id: 256',
-                        "dds.discovery_server_id: must be 0..255")):
+                        "dds.discovery_server_id must be in [0, 255]")):
         bad = run.config("LIVE", dds_extra=value, name="bad.pbtxt")
         r = subprocess.run([os.path.join(BIN, "jointflow-fitter"), "-c", bad], capture_output=True, text=True,
                            timeout=20)

@@ -197,7 +197,7 @@ def t_limits_config(run):
         r = subprocess.run([os.path.join(BIN, "jointflow-gateway"), "-c", cfg], capture_output=True, text=True,
                            timeout=30)
         check(r.returncode == 2, f"gateway exit {r.returncode} for {extra!r}, expected 2: {r.stderr}{r.stdout}")
-        m = __import__("re").search(r"bad\.pbtxt:(\d+):(\d+): " + field.replace(".", r"\.") + ": must be",
+        m = __import__("re").search(r"bad\.pbtxt:(\d+):(\d+): " + field.replace(".", r"\.") + r":? must be",
                                     r.stdout + r.stderr)
         check(m is not None, f"no file:line:col: {field} in {r.stdout + r.stderr!r}")
     # Per-sensor limits override the top-level ones, field by field.

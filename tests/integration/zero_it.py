@@ -87,7 +87,7 @@ def t_lockstep_zero_warm(run):
                   f'initial_params_file: "{run.path("bad.params")}" }}\n')
     bad_standing = 'joint { id: "knee" proximal: "thigh" distal: "shank" zero { auto_standing { min_still_s: 0 } } }\n'
     for name, extra, want in (("bad1.pbtxt", bad_params, "bad.params:3: j_s: 'nan' is not a finite number"),
-                              ("bad2.pbtxt", bad_standing, "auto_standing.min_still_s must be in (0, 60] s")):
+                              ("bad2.pbtxt", bad_standing, "auto_standing.min_still_s must be in [0.001, 60] s")):
         cfg = run.config("LOCKSTEP", joints=(), extra=extra, name=name)
         r = subprocess.run([os.path.join(BIN, "jointflow-fitter"), "-c", cfg], capture_output=True, text=True,
                            timeout=60)

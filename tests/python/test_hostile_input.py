@@ -68,10 +68,10 @@ class EstimateRejects(unittest.TestCase):
 
     def test_options(self):
         a = good()
-        self.assert_error(ValueError, r"window must be >= 10 samples \(got 5", a, window=5)
+        self.assert_error(ValueError, r"window must be >= 10 samples, or 0 for window_s \(got 5", a, window=5)
         self.assert_error(ValueError, r"order must be >= 1", a, order=0)
         self.assert_error(ValueError, r"hop must be >= 0", a, hop=-1)
-        self.assert_error(ValueError, r"invalid parameters: hop is more than 100 windows", a, hop=60000)
+        self.assert_error(ValueError, r"invalid parameters: hop is more than 100 windows", a, window=500, hop=60000)
         self.assert_error(ValueError, r"acc_smoothing", a, acc_smoothing=-1.0)
         self.assert_error(ValueError, r"acc_smoothing must be finite", a, acc_smoothing=float("nan"))
         self.assert_error(ValueError, r"flexion_sign must be 'auto', \+1 or -1 \(got 2\)", a,
@@ -90,9 +90,10 @@ class EstimateRejects(unittest.TestCase):
 
     def test_too_short_for_a_window_is_all_nan_not_an_error(self):
         # The CLI warns and writes nan rows; the module returns them (status initialising).
-        a = good(200)
+        # 1.2 s: shorter than a window and than the fast start's 1.5 s of motion.
+        a = good(120)
         r = jointflow.estimate(*a)
-        self.assertEqual(len(r["angle_deg"]), 200)
+        self.assertEqual(len(r["angle_deg"]), 120)
         self.assertTrue(np.all(np.isnan(r["angle_deg"])))
         self.assertEqual(set(r["status"].tolist()), {"initialising"})
         self.assertEqual(len(r["params"]["index"]), 0)

@@ -218,7 +218,7 @@ TEST(SimKinematics, SpecificForceIsAccelerationMinusGravity) {
   }
 }
 
-// End to end: with the true j, o and exact g_dot, the signed accelerometer angle of METHOD-NOTES
+// End to end: with the true j, o and exact g_dot, the signed accelerometer angle of docs/METHOD.md
 // (joint-plane projection of the joint-centre acceleration, atan2) follows the knee angle up to a
 // constant offset, as it must if both sensors see the same joint-centre acceleration.
 TEST(SimKinematics, AccelerometerJointPlaneAngleTracksKneeAngle) {

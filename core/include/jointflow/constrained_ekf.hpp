@@ -5,7 +5,7 @@
 //
 // With R = r I the N x N innovation inverse of the literal form is avoidable:
 //   P+ = (P-^{-1} + H^T H / r)^{-1},   x+ = x + P+ H^T res / r
-// (METHOD-NOTES trap 7). information_update() is that p x p form; literal_update() is the paper's
+// (docs/METHOD.md trap 7). information_update() is that p x p form; literal_update() is the paper's
 // N x N form, kept as the reference the tests compare against.
 #include <Eigen/Core>
 

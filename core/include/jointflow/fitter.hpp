@@ -1,6 +1,6 @@
 #pragma once
 // ParameterFitter: the windowed online fit of the joint axis j and joint position o
-// (paper Algorithm 3, eq. 8, with the fixes of METHOD-NOTES.md).
+// (paper Algorithm 3, eq. 8, with the fixes of docs/METHOD.md).
 //
 // Feed paired samples one at a time with push(). The fitter works on a grid of boundaries, one
 // every `check_every` samples; every `hop`-th sample is also a scheduled window boundary. Because
@@ -47,7 +47,7 @@ struct FitterParams {
   double ekf_r = 1e-3;      // R = r I_N, pseudo-measurement noise (paper: 1e-3)
   double ekf_p0 = 1.0;      // P0 = p0 I (paper: 1)
 
-  // --- Robustness (not in the paper; see METHOD-NOTES.md) ---
+  // --- Robustness (not in the paper; see docs/METHOD.md and the README) ---
   // Start each window's filter from the previous window's posterior covariance instead of P0.
   // The paper resets to P0 = I; then a window whose motion leaves a direction of j or o
   // unobservable lets that direction wander freely (seen on the OpenAXES robot data, where j_S

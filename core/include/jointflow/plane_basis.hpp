@@ -1,7 +1,7 @@
 #pragma once
 // The basis (x, y) of a sensor's joint plane, used for the accelerometer angle (eqs. 4-5).
 // The paper recomputes x = j x c after every fit, which moves the angle's zero whenever j moves
-// (METHOD-NOTES trap 5). Here x is carried over: projected onto the new plane and renormalised.
+// (docs/METHOD.md trap 5). Here x is carried over: projected onto the new plane and renormalised.
 #include "jointflow/types.hpp"
 
 namespace jointflow {

@@ -1,5 +1,5 @@
 #pragma once
-// Sign conventions of the joint axes (METHOD-NOTES trap 2).
+// Sign conventions of the joint axes (docs/METHOD.md trap 2).
 // e_j is blind to j_T -> -j_T and j_S -> -j_S separately. The *relative* sign decides whether the
 // gyro angle is the joint angle or a sum of segment rotations, so it is resolved from the data.
 // The *global* sign (flipping both) only mirrors the angle; it is a convention: flexion positive.
