@@ -71,7 +71,10 @@ def t_lockstep_angles_equal_fusion(run):
     rows_in = read_angles(REC)
     header, data = rows_in[0], rows_in[1:]
     n = len(data)
-    cfg = run.config("LOCKSTEP", gateway=f'csv {{ path: "{REC}" t_sensor: "thigh" s_sensor: "shank" }}')
+    # The gateway's wait for its consumers includes the time they are held below (SIGSTOP) until
+    # the bridge has matched the gateway's IMU writer: give it room on a loaded machine.
+    cfg = run.config("LOCKSTEP", gateway=f'csv {{ path: "{REC}" t_sensor: "thigh" s_sensor: "shank" }}',
+                     extra="lockstep { consumers_wait_ms: 120000 }\n")
     bridge = run.start("foxglove", "jointflow-foxglove", "-c", cfg, "--port", "0", "--queue", "1000000")
     port = int(bridge.wait_log(r"listening on ws://127\.0\.0\.1:(\d+)", 30).group(1))
     out_json = run.path("client.json")
