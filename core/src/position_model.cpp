@@ -24,27 +24,37 @@ double position_residual(const Vec3& a_t, const Vec3& g_t, const Vec3& dg_t, con
 // |a~| = |a - M o|  =>  d|a~|/do = -(a~/|a~|)^T M.
 // (The paper's eq. 13 writes +(([g]x^2 - [g_dot]x) a~/|a~|)^T, which equals +(a~/|a~|)^T M: the
 //  opposite sign. The finite-difference test in tests/unit/jacobians_test.cpp settles it.)
-Eigen::RowVector3d centre_norm_gradient(const Vec3& a, const Vec3& g, const Vec3& g_dot,
-                                        const Vec3& o) {
+double centre_norm_and_gradient(const Vec3& a, const Vec3& g, const Vec3& g_dot, const Vec3& o,
+                                Eigen::RowVector3d* grad) {
   const Mat3 m = rotational_matrix(g, g_dot);
   const Vec3 at = a - m * o;
   const double n = at.norm();
-  if (n < 1e-12) return Eigen::RowVector3d::Zero();
-  return -(at / n).transpose() * m;
+  if (grad) {
+    if (n < 1e-12)
+      grad->setZero();  // the norm's gradient is undefined at zero; a zero row adds nothing
+    else
+      *grad = -(at / n).transpose() * m;
+  }
+  return n;
+}
+
+Eigen::RowVector3d centre_norm_gradient(const Vec3& a, const Vec3& g, const Vec3& g_dot,
+                                        const Vec3& o) {
+  Eigen::RowVector3d grad;
+  centre_norm_and_gradient(a, g, g_dot, o, &grad);
+  return grad;
 }
 
 double position_residual_and_jacobian(const Vec3& a_t, const Vec3& g_t, const Vec3& dg_t,
                                       const Vec3& o_t, const Vec3& a_s, const Vec3& g_s,
                                       const Vec3& dg_s, const Vec3& o_s,
                                       Eigen::Matrix<double, 1, 6>* jac) {
-  const Mat3 m_t = rotational_matrix(g_t, dg_t), m_s = rotational_matrix(g_s, dg_s);
-  const Vec3 at_t = a_t - m_t * o_t, at_s = a_s - m_s * o_s;
-  const double n_t = at_t.norm(), n_s = at_s.norm();
+  Eigen::RowVector3d d_t, d_s;
+  const double n_t = centre_norm_and_gradient(a_t, g_t, dg_t, o_t, jac ? &d_t : nullptr);
+  const double n_s = centre_norm_and_gradient(a_s, g_s, dg_s, o_s, jac ? &d_s : nullptr);
   if (jac) {
-    jac->head<3>() = n_t < 1e-12 ? Eigen::RowVector3d::Zero()
-                                 : Eigen::RowVector3d(-(at_t / n_t).transpose() * m_t);
-    jac->tail<3>() = n_s < 1e-12 ? Eigen::RowVector3d::Zero()
-                                 : Eigen::RowVector3d((at_s / n_s).transpose() * m_s);
+    jac->head<3>() = d_t;
+    jac->tail<3>() = -d_s;
   }
   return n_t - n_s;
 }

@@ -14,30 +14,17 @@
 namespace jointflow {
 namespace {
 
-// Normal equations of e_j at psi. Spherical Jacobians are evaluated once per iteration, not per row.
+// Normal equations of e_j at psi, from the tested rows of axis_model.hpp. The spherical
+// Jacobians are evaluated once per iteration (AxisPairLinearization), not per row.
 NormalEquations<4> axis_normal_equations(const SampleSpan& w, const Eigen::Vector4d& psi,
                                          double axial_weight = 0.0, const Vec3* o_t = nullptr,
                                          const Vec3* o_s = nullptr) {
-  const Vec3 j_t = axis_from_spherical(psi[0], psi[1]);
-  const Vec3 j_s = axis_from_spherical(psi[2], psi[3]);
-  const Eigen::Matrix<double, 3, 2> dj_t = axis_jacobian_spherical(psi[0], psi[1]);
-  const Eigen::Matrix<double, 3, 2> dj_s = axis_jacobian_spherical(psi[2], psi[3]);
+  const AxisPairLinearization axes = AxisPairLinearization::at(psi);
   NormalEquations<4> ne;
-  Eigen::Matrix<double, 1, 4> h;
+  Eigen::RowVector4d h;
   for (const DerivedSample* d : w) {
-    const Vec3& g_t = d->sgyr_t;
-    const Vec3& g_s = d->sgyr_s;
-    const Vec3 c_t = g_t.cross(j_t), c_s = g_s.cross(j_s);
-    const double n_t = c_t.norm(), n_s = c_s.norm();
-    if (n_t > kAxisNormEpsilon)
-      h.head<2>() = (c_t.cross(g_t) / n_t).transpose() * dj_t;
-    else
-      h.head<2>().setZero();
-    if (n_s > kAxisNormEpsilon)
-      h.tail<2>() = -(c_s.cross(g_s) / n_s).transpose() * dj_s;
-    else
-      h.tail<2>().setZero();
-    ne.add(h, n_t - n_s);
+    const double e = axis_residual_and_jacobian(d->sgyr_t, d->sgyr_s, axes, &h);
+    ne.add(h, e);
   }
   if (axial_weight > 0.0 && o_t && o_s) {
     // Axial rows are kept out of sum_sq/rows so the reported cost stays the paper's e_j.
@@ -46,9 +33,8 @@ NormalEquations<4> axis_normal_equations(const SampleSpan& w, const Eigen::Vecto
     for (const DerivedSample* d : w) {
       const Vec3 at = joint_centre_acceleration(d->s.acc_t, d->s.gyr_t, d->dgyr_t, *o_t);
       const Vec3 as = joint_centre_acceleration(d->s.acc_s, d->s.gyr_s, d->dgyr_s, *o_s);
-      h.head<2>() = axial_weight * at.transpose() * dj_t;
-      h.tail<2>() = -axial_weight * as.transpose() * dj_s;
-      ne.add(h, axial_weight * (at.dot(j_t) - as.dot(j_s)));
+      const double e = axial_residual_and_jacobian(at, as, axial_weight, axes, &h);
+      ne.add(h, e);
     }
     ne.sum_sq = sum_sq;
     ne.rows = rows;

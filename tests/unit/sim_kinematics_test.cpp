@@ -6,9 +6,11 @@
 
 #include "jointflow/sim/knee_model.hpp"
 #include "jointflow/sim/simulate.hpp"
+#include "finite_difference.hpp"
 
 using namespace jointflow;
 using namespace jointflow::sim;
+using jointflow::test::numeric_derivative;
 
 namespace {
 
@@ -142,10 +144,10 @@ TEST(SimKinematics, AngularAccelerationMatchesFiniteDifference) {
   const KneeModel m(p);
   const double h = 1e-5;
   for (double t = 4.5; t < 30.0; t += 0.713) {
-    const KinematicState a = m.evaluate(t - h), b = m.evaluate(t + h), c = m.evaluate(t);
-    const Vec3 fd = (body_rate(b.r_sensor_s) - body_rate(a.r_sensor_s)) / (2 * h);
+    const KinematicState c = m.evaluate(t);
+    const Vec3 fd = numeric_derivative([&](double x) { return body_rate(m.evaluate(x).r_sensor_s); }, t, h);
     EXPECT_LT((fd - body_rate_dot(c.r_sensor_s)).norm(), 1e-4 * std::max(1.0, fd.norm())) << t;
-    const Vec3 fdt = (body_rate(b.r_sensor_t) - body_rate(a.r_sensor_t)) / (2 * h);
+    const Vec3 fdt = numeric_derivative([&](double x) { return body_rate(m.evaluate(x).r_sensor_t); }, t, h);
     EXPECT_LT((fdt - body_rate_dot(c.r_sensor_t)).norm(), 1e-4 * std::max(1.0, fdt.norm())) << t;
   }
 }
@@ -159,26 +161,31 @@ TEST(SimKinematics, JetDerivativesMatchFiniteDifferences) {
   p.knee_swings.push_back({26.0, 4.0, 40.0, 0.7});
   const KneeModel m(p);
   const double h = 1e-5;
+  // d/dt of a member of the state at time x, by the shared central difference.
+  const auto ddt = [&](auto member_value, double t) { return numeric_derivative([&](double x) { return member_value(m.evaluate(x)); }, t, h); };
   for (double t = 3.7; t < 35.0; t += 0.577) {
-    const KinematicState a = m.evaluate(t - h), b = m.evaluate(t + h), c = m.evaluate(t);
-    auto check_rot = [&](const JetMat& ja, const JetMat& jb, const JetMat& jc, const char* what) {
-      EXPECT_LT(((jb.v - ja.v) / (2 * h) - jc.d).norm(), 1e-5 * std::max(1.0, jc.d.norm())) << what << t;
-      EXPECT_LT(((jb.d - ja.d) / (2 * h) - jc.dd).norm(), 1e-4 * std::max(1.0, jc.dd.norm())) << what << t;
-    };
-    check_rot(a.r_sensor_t, b.r_sensor_t, c.r_sensor_t, "R_T ");
-    check_rot(a.r_sensor_s, b.r_sensor_s, c.r_sensor_s, "R_S ");
-    check_rot(a.r_pelvis, b.r_pelvis, c.r_pelvis, "R_P ");
+    const KinematicState c = m.evaluate(t);
+    using RotMember = JetMat KinematicState::*;
+    for (const RotMember which : {RotMember{&KinematicState::r_sensor_t}, RotMember{&KinematicState::r_sensor_s},
+                                  RotMember{&KinematicState::r_pelvis}}) {
+      const JetMat& jc = c.*which;
+      const Mat3 dv = ddt([&](const KinematicState& k) { return Mat3((k.*which).v); }, t);
+      const Mat3 dd = ddt([&](const KinematicState& k) { return Mat3((k.*which).d); }, t);
+      EXPECT_LT((dv - jc.d).norm(), 1e-5 * std::max(1.0, jc.d.norm())) << t;
+      EXPECT_LT((dd - jc.dd).norm(), 1e-4 * std::max(1.0, jc.dd.norm())) << t;
+    }
     using Member = JetVec KinematicState::*;
     for (const Member which : {Member{&KinematicState::p_sensor_t}, Member{&KinematicState::p_sensor_s},
                                Member{&KinematicState::p_knee}}) {
-      const JetVec& ja = a.*which;
-      const JetVec& jb = b.*which;
       const JetVec& jc = c.*which;
-      EXPECT_LT(((jb.v - ja.v) / (2 * h) - jc.d).norm(), 1e-6 * std::max(1.0, jc.d.norm())) << t;
-      EXPECT_LT(((jb.d - ja.d) / (2 * h) - jc.dd).norm(), 1e-4 * std::max(1.0, jc.dd.norm())) << t;
+      const Vec3 dv = ddt([&](const KinematicState& k) { return Vec3((k.*which).v); }, t);
+      const Vec3 dd = ddt([&](const KinematicState& k) { return Vec3((k.*which).d); }, t);
+      EXPECT_LT((dv - jc.d).norm(), 1e-6 * std::max(1.0, jc.d.norm())) << t;
+      EXPECT_LT((dd - jc.dd).norm(), 1e-4 * std::max(1.0, jc.dd.norm())) << t;
     }
-    EXPECT_NEAR((b.knee.v - a.knee.v) / (2 * h), c.knee.d, 1e-6);
-    EXPECT_NEAR((b.knee.d - a.knee.d) / (2 * h), c.knee.dd, 1e-4 * std::max(1.0, std::abs(c.knee.dd)));
+    EXPECT_NEAR(ddt([](const KinematicState& k) { return k.knee.v; }, t), c.knee.d, 1e-6);
+    EXPECT_NEAR(ddt([](const KinematicState& k) { return k.knee.d; }, t), c.knee.dd,
+                1e-4 * std::max(1.0, std::abs(c.knee.dd)));
   }
 }
 
@@ -211,8 +218,8 @@ TEST(SimKinematics, SpecificForceIsAccelerationMinusGravity) {
   const double h = 1e-5;
   for (std::size_t k = 600; k < r.samples.size(); k += 97) {
     const double t = r.samples[k].t;
-    const KinematicState st = m.evaluate(t), a = m.evaluate(t - h), b = m.evaluate(t + h);
-    const Vec3 acc_fd = (b.p_sensor_s.d - a.p_sensor_s.d) / (2 * h);
+    const KinematicState st = m.evaluate(t);
+    const Vec3 acc_fd = numeric_derivative([&](double x) { return Vec3(m.evaluate(x).p_sensor_s.d); }, t, h);
     const Vec3 f_world = st.r_sensor_s.v * r.samples[k].acc_s;
     EXPECT_LT((f_world - (acc_fd - Vec3(0, 0, -9.81))).norm(), 1e-4) << t;
   }

@@ -19,7 +19,10 @@ inline Vec3 joint_centre_acceleration(const Vec3& a, const Vec3& g, const Vec3& 
 double position_residual(const Vec3& a_t, const Vec3& g_t, const Vec3& dg_t, const Vec3& o_t,
                          const Vec3& a_s, const Vec3& g_s, const Vec3& dg_s, const Vec3& o_s);
 
-// d|a~| / d o (eq. 13): ( ([g]x^2 + [g_dot]x) a~/|a~| )^T ... sign as derived in the .cpp.
+// |a~| with a~ = a - Gamma(o), and d|a~| / d o (eq. 13; sign as derived in the .cpp), zero where
+// |a~| < 1e-12. The one place this gradient is written; `grad` may be null.
+double centre_norm_and_gradient(const Vec3& a, const Vec3& g, const Vec3& g_dot, const Vec3& o,
+                                Eigen::RowVector3d* grad);
 Eigen::RowVector3d centre_norm_gradient(const Vec3& a, const Vec3& g, const Vec3& g_dot,
                                         const Vec3& o);
 
