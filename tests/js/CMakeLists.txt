@@ -13,5 +13,6 @@ target_link_libraries(make_js_recording PRIVATE jointflow_recording)
 target_compile_options(make_js_recording PRIVATE ${JOINTFLOW_WARNINGS})
 add_test(NAME js_mcap_reference_reader
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_js_test.sh ${CMAKE_CURRENT_SOURCE_DIR}
-                 ${CMAKE_BINARY_DIR}/js-deps $<TARGET_FILE:make_js_recording> ${CMAKE_CURRENT_BINARY_DIR}/work)
+                 ${CMAKE_BINARY_DIR}/js-deps $<TARGET_FILE:make_js_recording> ${CMAKE_CURRENT_BINARY_DIR}/work
+                 $<TARGET_FILE:jointflow-record>)
 set_tests_properties(js_mcap_reference_reader PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS "js;mcap")
