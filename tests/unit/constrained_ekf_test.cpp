@@ -40,21 +40,40 @@ TEST(ConstrainedEkf, InformationFormEqualsLiteralAxis) {
 TEST(ConstrainedEkf, InformationFormEqualsLiteralPosition) {
   for (unsigned s = 1; s <= 5; ++s) check_equal<6>(300, s);
 }
-TEST(ConstrainedEkf, LiteralFormMovesTowardsZeroResidual) {
-  // A linear problem e = H x - y: repeated updates must approach the least-squares solution.
-  std::mt19937 rng(7);
-  std::normal_distribution<double> nd(0.0, 1.0);
-  const int n = 100;
-  Eigen::MatrixXd h(n, 4);
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < 4; ++k) h(i, k) = nd(rng);
-  const Eigen::Vector4d truth(0.3, -0.2, 0.5, 1.0);
-  const Eigen::VectorXd y = h * truth;
+// A linear problem e = H x - y: repeated updates of each form must reach the least-squares
+// solution (here the exact truth, y having no noise). Both forms are checked on their own, so a
+// bug shared by the two (which the equality tests above cannot see) still fails here.
+struct LinearProblem {
+  Eigen::MatrixXd h;
+  Eigen::VectorXd y;
+  Eigen::Vector4d truth{0.3, -0.2, 0.5, 1.0};
+  LinearProblem() : h(100, 4) {
+    std::mt19937 rng(7);
+    std::normal_distribution<double> nd(0.0, 1.0);
+    for (int i = 0; i < h.rows(); ++i)
+      for (int k = 0; k < 4; ++k) h(i, k) = nd(rng);
+    y = h * truth;
+  }
+  Eigen::VectorXd residual(const Eigen::Vector4d& x) const { return h * x - y; }
+};
+
+TEST(ConstrainedEkf, InformationFormConvergesToLeastSquares) {
+  const LinearProblem lp;
   jf::EkfState<4> st{Eigen::Vector4d::Zero(), Eigen::Matrix4d::Identity()};
   for (int it = 0; it < 6; ++it) {
+    const Eigen::VectorXd e = lp.residual(st.x);
     jf::NormalEquations<4> ne;
-    for (int i = 0; i < n; ++i) ne.add(h.row(i), h.row(i).dot(st.x) - y[i]);
+    for (int i = 0; i < lp.h.rows(); ++i) ne.add(lp.h.row(i), e[i]);
     st = jf::information_update<4>(st, ne, 1e-3, 1e-3);
   }
-  EXPECT_LT((st.x - truth).norm(), 1e-4);
+  EXPECT_LT((st.x - lp.truth).norm(), 1e-4);
+}
+
+TEST(ConstrainedEkf, LiteralFormConvergesToLeastSquares) {
+  const LinearProblem lp;
+  jf::EkfState<4> st{Eigen::Vector4d::Zero(), Eigen::Matrix4d::Identity()};
+  const double start = lp.residual(st.x).norm();
+  for (int it = 0; it < 6; ++it) st = jf::literal_update<4>(st, lp.h, -lp.residual(st.x), 1e-3, 1e-3);
+  EXPECT_LT((st.x - lp.truth).norm(), 1e-4);
+  EXPECT_LT(lp.residual(st.x).norm(), 1e-4 * start);
 }
