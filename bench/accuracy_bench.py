@@ -5,12 +5,15 @@ runs jointflow-offline with its defaults (plus any --offline-args) and reports, 
   rates   RMSE (deg, one offset removed, first 8 s excluded) and slip refits, gait at 40-1000 Hz
   start   time of the first angle after motion starts (s), and the RMS / max error of the first
           4 s after the first fit against the offset of the rest of the run (deg)
+  sigma   the angle's 1-sigma (sigma_deg): share of samples with |error| <= sigma and <= 2 sigma
+          (error = angle - truth - one offset, t >= 8 s), gait at 100 Hz, 90 s, rigid and 1 deg
+          wobble, per seed and pooled
   slip    zero shift after a slip (deg: mean error from 10 s after the slip to the end minus the
           mean error over the 10 s before it) and the recovery time (s: from the slip until the
           trailing 1-s RMS error against the pre-slip offset stays below 2 deg)
 
 The metrics are computed here from the simulator's truth (ref_deg), independently of the estimator.
-Usage: bench/accuracy_bench.py [--bin build/bin] [--cases rates,start,slip] [--seeds 21,22,23]
+Usage: bench/accuracy_bench.py [--bin build/bin] [--cases rates,start,slip,sigma] [--seeds 21,22,23]
                                [--offline-args "--window 500"] [--tmp DIR]
 Runs under `nice`; keep the seed list short on a shared machine.
 """
@@ -42,8 +45,8 @@ def num(x):
         return math.nan
 
 
-def estimate(args, sim_args, tag):
-    """Simulates, runs the offline pipeline; returns (t, est_deg, ref_deg, slip_refits)."""
+def estimate(args, sim_args, tag, with_sigma=False):
+    """Simulates, runs the offline pipeline; returns (t, est_deg, ref_deg, slip_refits[, sigma_deg])."""
     d = args.tmp
     inp = os.path.join(d, tag + ".csv")
     out = os.path.join(d, tag + "_angles.csv")
@@ -62,7 +65,26 @@ def estimate(args, sim_args, tag):
         if r.get("status") == "slip_refit" and r.get("version") != last_version:
             refits += 1
         last_version = r.get("version")
+    if with_sigma:
+        return t, e, g, refits, [num(r["sigma_deg"]) for r in est]
     return t, e, g, refits
+
+
+def case_sigma(args):
+    print("sigma: gait 100 Hz 90 s; % of samples (t >= 8 s) with |error| <= sigma / <= 2 sigma")
+    for wobble in (0.0, 1.0):
+        cells, n, n1, n2 = [], 0, 0, 0
+        for seed in args.seeds:
+            sim = ["--rate", "100", "--duration", "90", "--seed", str(seed), "--gyr-noise", "0.01",
+                   "--acc-noise", "0.05"] + (["--wobble", str(wobble)] if wobble > 0 else [])
+            t, e, g, _, sg = estimate(args, sim, "sigma%g_%d" % (wobble, seed), with_sigma=True)
+            idx = [i for i in range(len(t)) if t[i] >= 8.0 and math.isfinite(e[i])]
+            m = mean([e[i] - g[i] for i in idx])
+            a1 = sum(1 for i in idx if abs(e[i] - g[i] - m) <= sg[i])
+            a2 = sum(1 for i in idx if abs(e[i] - g[i] - m) <= 2.0 * sg[i])
+            cells.append("%.1f/%.1f" % (100.0 * a1 / len(idx), 100.0 * a2 / len(idx)))
+            n, n1, n2 = n + len(idx), n1 + a1, n2 + a2
+        print("  wobble %g deg: %s  pooled %.1f/%.1f" % (wobble, "  ".join(cells), 100.0 * n1 / n, 100.0 * n2 / n))
 
 
 def mean(xs):
@@ -160,7 +182,7 @@ def main():
         tmp = tempfile.TemporaryDirectory()
         args.tmp = tmp.name
     for c in args.cases.split(","):
-        {"rates": case_rates, "start": case_start, "slip": case_slip}[c](args)
+        {"rates": case_rates, "start": case_start, "slip": case_slip, "sigma": case_sigma}[c](args)
 
 
 if __name__ == "__main__":

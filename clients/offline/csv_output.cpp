@@ -141,7 +141,7 @@ void append_params_row(std::string& out, const ParamsUpdate& u) {
 
 void append_angle_row(std::string& out, const AngleOutput& a) {
   io::append_angle_csv_row(out, a.t, a.angle, a.angle_gyro, a.angle_acc, a.params_version,
-                           to_string(a.status), to_string(a.zero_source));
+                           to_string(a.status), to_string(a.zero_source), a.sigma);
 }
 
 }  // namespace jointflow::offline

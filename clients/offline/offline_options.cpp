@@ -14,7 +14,7 @@ int parse_command_line(int argc, char** argv, OfflineOptions& opt) {
       "interchange CSV, running the online pipeline sample by sample exactly as the services do.\n"
       "\n"
       "Output CSV (one row per input row that passes the plausibility checks): t,angle_deg,angle_gyro_deg,angle_acc_deg,params_version,"
-      "status\n"
+      "status,zero,sigma_deg (sigma_deg: the angle's 1-sigma, docs/ACCURACY.md)\n"
       "Numbers as %.17g, 'nan' while initialising. Exit codes: 0 ok, 1 runtime failure, "
       "2 usage error or bad input.",
       "jointflow-offline"};

@@ -202,10 +202,10 @@ py::dict estimate(const py::handle& t, const py::handle& gyr_t, const py::handle
   }
 
   const std::size_t n = samples.size();
-  std::vector<double> out_t, angle, angle_gyro, angle_acc;
+  std::vector<double> out_t, angle, angle_gyro, angle_acc, sigma;
   std::vector<std::uint64_t> version;
   std::vector<std::uint8_t> status_code;
-  for (auto* v : {&out_t, &angle, &angle_gyro, &angle_acc}) v->reserve(n);
+  for (auto* v : {&out_t, &angle, &angle_gyro, &angle_acc, &sigma}) v->reserve(n);
   version.reserve(n);
   status_code.reserve(n);
   std::vector<ParamsUpdate> rows;
@@ -221,6 +221,7 @@ py::dict estimate(const py::handle& t, const py::handle& gyr_t, const py::handle
       angle.push_back(io::rad_to_deg(a.angle));
       angle_gyro.push_back(io::rad_to_deg(a.angle_gyro));
       angle_acc.push_back(io::rad_to_deg(a.angle_acc));
+      sigma.push_back(io::rad_to_deg(a.sigma));
       version.push_back(a.params_version);
       status_code.push_back(static_cast<std::uint8_t>(a.status));
     };
@@ -244,6 +245,7 @@ py::dict estimate(const py::handle& t, const py::handle& gyr_t, const py::handle
   d["angle_deg"] = float_array(angle);
   d["angle_gyro_deg"] = float_array(angle_gyro);
   d["angle_acc_deg"] = float_array(angle_acc);
+  d["sigma_deg"] = float_array(sigma);
   d["params_version"] = uint_array(version);
   d["status"] = str_array(status);
   d["status_code"] = byte_array(status_code);

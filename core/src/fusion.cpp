@@ -202,6 +202,7 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
     // and lets it converge (a 10 deg transient on the RING recording). Start at the first
     // accelerometer angle instead; P0 still lets the next measurements correct it.
     s_.ckf.set_estimate(s_.acc_angle - s_.gyro_angle);
+    s_.uncertainty.restart(s_.ckf.variance());
   }
   const double step_dt = s_.have_prev ? d.s.t - s_.prev_t : 0.0;
   s_.prev_rate = rate;
@@ -247,11 +248,16 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
     s_.last_innov_t = d.s.t;
     if (p_.adaptive_r_tau_s > 0.0) r = std::max(r, s_.innov_var);
     dx = s_.ckf.update(z_acc - z_gyro, r, step_q);
+    s_.uncertainty.correct(s_.ckf.gain(), z_acc - z_gyro, step_dt);
   } else {
     dx = s_.ckf.predict(step_q);
   }
   const double fused = s_.gyro_angle + dx;
   s_.out_angle[d.index % s_.out_angle.size()] = fused;
+  // The plane bases' coordinates of one vector differ by the raw accelerometer angle, which the
+  // fused angle tracks up to acc_offset.
+  s_.uncertainty.across_axis(s_.basis_t.project(d.s.gyr_t), s_.basis_s.project(d.s.gyr_s), fused - s_.acc_offset,
+                             step_dt);
   // Lowest precedence first, so a higher zero settling at the same sample has the last word.
   try_settle_standing();
   try_settle_zero(d.s.t);
@@ -259,6 +265,7 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
   o.angle = fused + s_.zero_offset;
   o.angle_gyro = s_.gyro_angle + s_.zero_offset;
   o.angle_acc = s_.acc_angle + s_.zero_offset;
+  o.sigma = s_.uncertainty.sigma();
   o.params_version = s_.version;
   o.zero_settled = s_.zero_settled;
   o.zero_source = s_.zero_source;

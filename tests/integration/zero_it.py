@@ -48,11 +48,12 @@ def t_lockstep_zero_warm(run):
     ref, err = offline(run, second, "offline.csv", "--zero-standing=2", "--params-in", run.path("knee.params"))
     check("zero: standing" in err, f"offline does not say the standing pose made the zero: {err}")
     rows_ref = read_angles(ref)
-    check(rows_ref[0][-1] == "zero", f"angle CSV header has no zero column: {rows_ref[0]}")
+    check("zero" in rows_ref[0], f"angle CSV header has no zero column: {rows_ref[0]}")
+    zc = rows_ref[0].index("zero")
     k = first_angle_row(rows_ref)
     check(k == 25, f"warm start: first angle at sample {k}, expected 25 (the first boundary)")
     # Angles from sample 25 (warm start); the stand (0..3 s) calibrates once 1 s of it is seen.
-    zs = [r[-1] for r in rows_ref[1:]]
+    zs = [r[zc] for r in rows_ref[1:]]
     s0 = zs.index("standing") if "standing" in zs else None
     check(s0 is not None and abs(float(rows_ref[1 + s0][0]) - 1.0) < 0.015,
           f"standing zero from row {s0} (t = {rows_ref[1 + s0][0] if s0 else None}), expected t = 1.0 s")
@@ -113,12 +114,13 @@ def t_live_sim_standing(run):
     check(fusion.stop() == 0, "fusion exit")
     check(fitter.stop() == 0, "fitter exit")
     rows = read_angles(run.path("angles-knee.csv"))
-    check(rows[0][-1] == "zero", f"header {rows[0]}")
+    check("zero" in rows[0], f"header {rows[0]}")
+    zc = rows[0].index("zero")
     with_angle = [r for r in rows[1:] if r[1] != "nan"]
     check(len(with_angle) > 300, f"only {len(with_angle)} angles")
-    zeros = {r[-1] for r in with_angle}
+    zeros = {r[zc] for r in with_angle}
     check(zeros == {"standing"}, f"zero states of the published angles: {zeros}")
-    check({r[-1] for r in rows[1:] if r[1] == "nan"} <= {"uncalibrated"}, "a NaN angle claims a zero")
+    check({r[zc] for r in rows[1:] if r[1] == "nan"} <= {"uncalibrated"}, "a NaN angle claims a zero")
 
 
 TESTS = {

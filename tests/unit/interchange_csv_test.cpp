@@ -737,11 +737,11 @@ TEST(AngleCsv, MatchesPrintf17g) {
 TEST(AngleCsv, Row) {
   std::string row;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  append_angle_csv_row(row, 0.025, nan, nan, nan, 0, "initialising", "uncalibrated");
-  EXPECT_EQ(row, "0.025000000000000001,nan,nan,nan,0,initialising,uncalibrated");
+  append_angle_csv_row(row, 0.025, nan, nan, nan, 0, "initialising", "uncalibrated", nan);
+  EXPECT_EQ(row, "0.025000000000000001,nan,nan,nan,0,initialising,uncalibrated,nan");
   row.clear();
-  append_angle_csv_row(row, 1.0, M_PI / 2, M_PI, -M_PI / 4, 3, "tracking", "standing");
-  EXPECT_EQ(row, "1,90,180,-45,3,tracking,standing");
+  append_angle_csv_row(row, 1.0, M_PI / 2, M_PI, -M_PI / 4, 3, "tracking", "standing", M_PI / 180);
+  EXPECT_EQ(row, "1,90,180,-45,3,tracking,standing,1");
   EXPECT_EQ(rad_to_deg(M_PI), 180.0);
 }
 

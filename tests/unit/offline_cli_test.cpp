@@ -241,20 +241,22 @@ TEST_F(OfflineCli, RingRecordingOneRowPerInputRowAndWindowRows) {
 
   const std::vector<std::string> out = lines_of(slurp(path("angles.csv")));
   ASSERT_EQ(out.size(), rows + 1);
-  EXPECT_EQ(out[0], "t,angle_deg,angle_gyro_deg,angle_acc_deg,params_version,status,zero");
+  EXPECT_EQ(out[0], "t,angle_deg,angle_gyro_deg,angle_acc_deg,params_version,status,zero,sigma_deg");
   std::size_t tracking = 0;
   for (std::size_t i = 1; i < out.size(); ++i) {
     const std::vector<std::string> f = split(out[i]);
-    ASSERT_EQ(f.size(), 7u) << "line " << i + 1 << ": " << out[i];
+    ASSERT_EQ(f.size(), 8u) << "line " << i + 1 << ": " << out[i];
     EXPECT_EQ(f[6], "uncalibrated") << "line " << i + 1;  // no zero option given
     // Same time as the input row, to the bit.
     EXPECT_EQ(std::stod(f[0]), std::stod(split(input[i])[0])) << "line " << i + 1;
     if (f[5] == "initialising") {
       EXPECT_EQ(f[1], "nan");
       EXPECT_EQ(f[4], "0");
+      EXPECT_EQ(f[7], "nan");  // no sigma without an angle
     } else {
       ++tracking;
       EXPECT_TRUE(std::isfinite(std::stod(f[1]))) << out[i];
+      EXPECT_GT(std::stod(f[7]), 0.0) << out[i];  // every angle has a finite, positive sigma
     }
   }
   EXPECT_GT(tracking, rows / 2);
@@ -371,7 +373,7 @@ TEST_F(OfflineCli, OutputIsExactlyThePipelinesOutput) {
   for (const jointflow::AngleOutput& a : run_ref.angles) {
     jointflow::io::append_angle_csv_row(expected, a.t, a.angle, a.angle_gyro, a.angle_acc,
                                         a.params_version, jointflow::to_string(a.status),
-                                        jointflow::to_string(a.zero_source));
+                                        jointflow::to_string(a.zero_source), a.sigma);
     expected += '\n';
   }
   RunResult r = run("'" + kRing + "' -q");

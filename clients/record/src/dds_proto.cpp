@@ -1,5 +1,7 @@
 #include "dds_proto.hpp"
 
+#include <limits>
+
 namespace jointflow::record {
 
 namespace {
@@ -110,6 +112,7 @@ void to_proto(const msg::JointAngle& d, recording::JointAngle& p) {
   p.set_publish_ns(d.publish_ns());
   p.set_input_publish_ns(d.input_publish_ns());
   p.set_zero_source(d.zero_source());
+  p.set_angle_sigma(d.angle_sigma());
 }
 
 void from_proto(const recording::JointAngle& p, msg::JointAngle& d) {
@@ -128,6 +131,8 @@ void from_proto(const recording::JointAngle& p, msg::JointAngle& d) {
   d.input_publish_ns(p.input_publish_ns());
   // A recording from before zero_source existed reads as uncalibrated; an unknown code too.
   d.zero_source(p.zero_source() <= 3 ? static_cast<uint8_t>(p.zero_source()) : 0);
+  // A recording from before angle_sigma existed has none: NaN, not a made-up figure.
+  d.angle_sigma(p.has_angle_sigma() ? p.angle_sigma() : std::numeric_limits<double>::quiet_NaN());
 }
 
 void to_proto(const msg::Progress& d, recording::Progress& p) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <vector>
 
@@ -144,7 +145,8 @@ int write_angles(const std::string& path, std::vector<recording::JointAngle> row
   std::string out = std::string(io::kAngleCsvHeader) + "\n";
   for (const auto& a : rows) {
     io::append_angle_csv_row(out, a.time_s(), a.angle(), a.angle_gyro(), a.angle_acc(), a.params_version(),
-                             to_string(AngleStatus(a.status())), zero_source_name(static_cast<int>(a.zero_source())));
+                             to_string(AngleStatus(a.status())), zero_source_name(static_cast<int>(a.zero_source())),
+                             a.has_angle_sigma() ? a.angle_sigma() : std::numeric_limits<double>::quiet_NaN());
     out += '\n';
   }
   std::ofstream f(path, std::ios::binary | std::ios::trunc);

@@ -14,6 +14,7 @@ class ComplementaryFilter {
   double update(double z, double r, double q) {
     p_ += q;                        // predict (x stays)
     const double k = p_ / (p_ + r);
+    gain_ = k;
     x_ += k * (z - x_);
     p_ = (1.0 - k) * p_;
     return x_;
@@ -26,12 +27,14 @@ class ComplementaryFilter {
   }
   double estimate() const { return x_; }
   double variance() const { return p_; }
+  double gain() const { return gain_; }  // the Kalman gain of the last correction
   void set_estimate(double x) { x_ = x; }
   void shift(double dx) { x_ += dx; }
 
  private:
   double q_, r_, p_;
   double x_ = 0.0;
+  double gain_ = 0.0;
 };
 
 }  // namespace jointflow

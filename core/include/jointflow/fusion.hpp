@@ -79,6 +79,9 @@ struct AngleOutput {
   double angle = std::numeric_limits<double>::quiet_NaN();        // rad, alpha = gyro + dAlpha
   double angle_gyro = std::numeric_limits<double>::quiet_NaN();   // rad
   double angle_acc = std::numeric_limits<double>::quiet_NaN();    // rad, unwrapped
+  // rad, 1-sigma of `angle` (angle_uncertainty.hpp): the filter's error and the gyro angle's fast
+  // error; not the arbitrary constant of an uncalibrated zero. NaN while initialising.
+  double sigma = std::numeric_limits<double>::quiet_NaN();
   std::uint64_t params_version = 0;
   AngleStatus status = AngleStatus::Initialising;
   bool zero_settled = false;   // the zero reference offset is applied

@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include "jointflow/angle_uncertainty.hpp"
 #include "jointflow/complementary_filter.hpp"
 #include "jointflow/gyro_derivative.hpp"
 #include "jointflow/params_update.hpp"
@@ -50,6 +51,7 @@ struct FusionState {
   bool have_innov = false;
   double innov_var = 0.0;           // rad^2, running variance of the CKF innovation
   double last_innov_t = 0.0;        // s
+  AngleUncertainty uncertainty;     // the 1-sigma of each output (AngleOutput::sigma)
 
   // --- Accelerometer smoothing (FusionParams::acc_smoothing_s) ---
   // Each sample's joint-centre acceleration is stored in a frame that does not turn with its

@@ -39,7 +39,7 @@ void append_double_shortest(std::string& out, double v) {
 
 void append_angle_csv_row(std::string& out, double t, double angle_rad, double angle_gyro_rad,
                           double angle_acc_rad, std::uint64_t params_version, const char* status,
-                          const char* zero) {
+                          const char* zero, double sigma_rad) {
   append_double_17g(out, t);
   out += ',';
   append_double_17g(out, rad_to_deg(angle_rad));
@@ -53,6 +53,8 @@ void append_angle_csv_row(std::string& out, double t, double angle_rad, double a
   out += status;
   out += ',';
   out += zero;
+  out += ',';
+  append_double_17g(out, rad_to_deg(sigma_rad));
 }
 
 namespace detail {

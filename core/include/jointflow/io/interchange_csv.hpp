@@ -114,13 +114,14 @@ bool parse_acc_unit(const std::string& text, AccUnit& out);
 // ---- Angle output CSV ------------------------------------------------------------------------
 // The output of jointflow-offline; the services' recordings are compared to it bit for bit, so
 // everyone formats it with these functions. One row per input sample:
-//   t,angle_deg,angle_gyro_deg,angle_acc_deg,params_version,status,zero
+//   t,angle_deg,angle_gyro_deg,angle_acc_deg,params_version,status,zero,sigma_deg
 // zero: what made the angle's zero (ZeroSource names): uncalibrated (right up to a constant),
-// standing, zero_at or command.
+// standing, zero_at or command. sigma_deg: the angle's 1-sigma (AngleOutput::sigma; added last,
+// so readers of the former columns still work).
 // numbers as printf("%.17g") in the C locale, "nan" for any NaN (never "-nan"), degrees computed
 // as rad_to_deg(rad) = rad * (180.0 / pi).
 inline constexpr const char* kAngleCsvHeader =
-    "t,angle_deg,angle_gyro_deg,angle_acc_deg,params_version,status,zero";
+    "t,angle_deg,angle_gyro_deg,angle_acc_deg,params_version,status,zero,sigma_deg";
 
 double rad_to_deg(double rad);
 // Appends v exactly as printf("%.17g") in the C locale would, but "nan" for every NaN.
@@ -130,6 +131,6 @@ void append_double_shortest(std::string& out, double v);
 // Appends one angle row (without the newline); angles in radians, converted with rad_to_deg.
 void append_angle_csv_row(std::string& out, double t, double angle_rad, double angle_gyro_rad,
                           double angle_acc_rad, std::uint64_t params_version, const char* status,
-                          const char* zero);
+                          const char* zero, double sigma_rad);
 
 }  // namespace jointflow::io

@@ -1,0 +1,97 @@
+// The angle's 1-sigma (AngleOutput::sigma, angle_uncertainty.hpp) against the simulator's truth:
+// the share of samples with |error| <= sigma and <= 2 sigma, on rigid and on wobbly gait.
+// Seeds 9-12 were not used while the uncertainty's constants were chosen (seeds 1-4 were).
+// Measured (docs/ACCURACY.md): rigid 61.7 % / 90.0 %, 1 deg wobble 69.9 % / 94.8 %; the bounds
+// are 4 points either side of the 1-sigma figure and 2 points below the 2-sigma one.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "jointflow/pipeline.hpp"
+#include "jointflow/sim/simulate.hpp"
+
+namespace jf = jointflow;
+
+namespace {
+struct Coverage {
+  double within_1 = 0.0, within_2 = 0.0;  // %, of the samples from 8 s on
+  bool all_finite = true;                 // every sigma with an angle is finite and > 0
+};
+
+// Error = angle - truth - one offset (the constant of an uncalibrated zero, which sigma does not
+// cover), from 8 s on, pooled over the seeds.
+Coverage coverage(double wobble_deg, std::initializer_list<std::uint64_t> seeds) {
+  Coverage c;
+  std::size_t n = 0, n1 = 0, n2 = 0;
+  for (std::uint64_t seed : seeds) {
+    jf::sim::SimParams sp;
+    sp.seed = seed;
+    sp.gyr_noise = 0.01;  // rad/s
+    sp.acc_noise = 0.05;  // m/s^2
+    sp.wobble_deg = wobble_deg;
+    auto r = jf::sim::simulate(sp);
+    EXPECT_TRUE(r.is_ok());
+    const jf::sim::SimResult s = std::move(r).value();
+    const jf::PipelineRun run = jf::run_pipeline(jf::PipelineParams{}, s.samples);
+    double mean = 0.0;
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < run.angles.size(); ++i) {
+      const jf::AngleOutput& a = run.angles[i];
+      if (std::isfinite(a.angle) && !(std::isfinite(a.sigma) && a.sigma > 0.0)) c.all_finite = false;
+      if (a.t < 8.0 || !std::isfinite(a.angle)) continue;
+      mean += a.angle * 180.0 / M_PI - s.angle_deg[i];
+      ++m;
+    }
+    mean /= static_cast<double>(m);
+    for (std::size_t i = 0; i < run.angles.size(); ++i) {
+      const jf::AngleOutput& a = run.angles[i];
+      if (a.t < 8.0 || !std::isfinite(a.angle)) continue;
+      const double err = std::abs(a.angle * 180.0 / M_PI - s.angle_deg[i] - mean);
+      const double sigma = a.sigma * 180.0 / M_PI;
+      n1 += err <= sigma;
+      n2 += err <= 2.0 * sigma;
+      ++n;
+    }
+  }
+  c.within_1 = 100.0 * static_cast<double>(n1) / static_cast<double>(n);
+  c.within_2 = 100.0 * static_cast<double>(n2) / static_cast<double>(n);
+  return c;
+}
+}  // namespace
+
+TEST(AngleUncertainty, CoversRigidGaitOnUntunedSeeds) {
+  const Coverage c = coverage(0.0, {9, 10, 11, 12});
+  EXPECT_TRUE(c.all_finite);
+  EXPECT_GE(c.within_1, 57.7);
+  EXPECT_LE(c.within_1, 65.7);
+  EXPECT_GE(c.within_2, 88.0);
+}
+
+TEST(AngleUncertainty, CoversWobblyGaitOnUntunedSeeds) {
+  const Coverage c = coverage(1.0, {9, 10, 11, 12});
+  EXPECT_TRUE(c.all_finite);
+  EXPECT_GE(c.within_1, 65.9);
+  EXPECT_LE(c.within_1, 73.9);
+  EXPECT_GE(c.within_2, 92.8);
+}
+
+// Sigma follows the data: wobble makes the angle ~20x worse, and sigma must say so.
+TEST(AngleUncertainty, SigmaGrowsWithWobble) {
+  jf::sim::SimParams sp;
+  sp.seed = 9;
+  sp.duration_s = 40;
+  sp.gyr_noise = 0.01;
+  sp.acc_noise = 0.05;
+  const auto rigid = jf::run_pipeline({}, jf::sim::simulate(sp).value().samples);
+  sp.wobble_deg = 1.0;
+  const auto wobbly = jf::run_pipeline({}, jf::sim::simulate(sp).value().samples);
+  auto mean_sigma_deg = [](const jf::PipelineRun& r) {
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& a : r.angles)
+      if (a.t >= 8.0 && std::isfinite(a.sigma)) sum += a.sigma * 180.0 / M_PI, ++n;
+    return sum / n;
+  };
+  EXPECT_LT(mean_sigma_deg(rigid), 0.2);
+  EXPECT_GT(mean_sigma_deg(wobbly), 1.0);
+}
