@@ -8,7 +8,8 @@ add_executable(jointflow-offline
   csv_output.cpp
   progress.cpp
   run_summary.cpp
-  reference_check.cpp)
+  reference_check.cpp
+  mot_output.cpp)
 target_include_directories(jointflow-offline PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(jointflow-offline PRIVATE jointflow_core)
 target_compile_options(jointflow-offline PRIVATE ${JOINTFLOW_WARNINGS})

@@ -3,13 +3,16 @@
 // input row. Option handling is in offline_options.cpp, output files in csv_output.cpp.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <string>
 #include <vector>
 
 #include "csv_output.hpp"
+#include "mot_output.hpp"
 #include "jointflow/io/interchange_csv.hpp"
+#include "jointflow/io/sensor_files.hpp"
 #include "jointflow/pipeline.hpp"
 #include "offline_options.hpp"
 #include "progress.hpp"
@@ -63,7 +66,17 @@ int run(int argc, char** argv) {
 
   RunSummary sum;
   const Clock::time_point t_read = Clock::now();
-  Result<io::InterchangeRecording> rec = io::read_interchange_csv(opt.input, read_opt);
+  Result<io::InterchangeRecording> rec = Status::ok();
+  if (opt.thigh.empty()) {
+    rec = io::read_interchange_csv(opt.input, read_opt);
+  } else {
+    io::SensorVendor vendor{};
+    io::parse_sensor_vendor(opt.vendor, vendor);  // checked by the option parser
+    auto joined = io::read_sensor_pair(opt.thigh, opt.shank, vendor, read_opt);
+    if (!joined) return fail(kExitUsage, joined.status().message());
+    if (!opt.quiet) std::fprintf(stderr, "jointflow-offline: %s\n", joined->stats.describe().c_str());
+    rec = std::move(joined->rec);
+  }
   sum.read_s = seconds_since(t_read);
   if (!rec) return fail(kExitUsage, rec.status().message());
   print_warnings(*rec, opt);
@@ -105,8 +118,13 @@ int run(int argc, char** argv) {
   CsvOutput params_out;
   const bool want_params = !opt.params_out.empty();
   if (want_params && !params_out.open(opt.params_out, error)) return fail(kExitFailure, error);
-  out.buffer() += io::kAngleCsvHeader;
-  out.row_done();
+  const bool mot = opt.format == "mot";
+  std::vector<MotRow> mot_rows;  // --format mot: written at the end (the header counts the rows)
+  std::size_t mot_nan_rows = 0;
+  if (!mot) {
+    out.buffer() += io::kAngleCsvHeader;
+    out.row_done();
+  }
   if (want_params) {
     params_out.buffer() += kParamsCsvHeader;
     params_out.row_done();
@@ -123,6 +141,14 @@ int run(int argc, char** argv) {
     ++expected_index;
     if (rec->has_ref) angle_deg.push_back(io::rad_to_deg(a.angle));
     sum.count(a);
+    if (mot) {
+      const double deg = io::rad_to_deg(a.angle);
+      if (std::isnan(deg))
+        ++mot_nan_rows;
+      else
+        mot_rows.push_back({a.t, deg});
+      return;
+    }
     append_angle_row(out.buffer(), a);
     out.row_done();
   };
@@ -169,6 +195,14 @@ int run(int argc, char** argv) {
     return fail(kExitFailure, "internal error: the pipeline produced " + std::to_string(sum.rows) +
                                   " rows (out of order: " + (order_broken ? "yes" : "no") +
                                   ") for " + std::to_string(used.size()) + " input rows passed on");
+  if (mot) {
+    out.buffer() += mot_text("jointflow-offline " + opt.mot_column, opt.mot_column, mot_rows);
+    if (!opt.quiet && mot_nan_rows > 0)
+      std::fprintf(stderr,
+                   "jointflow-offline: --format mot: %zu rows without an angle yet (initialising) left "
+                   "out, %zu written\n",
+                   mot_nan_rows, mot_rows.size());
+  }
   if (!out.commit(error)) return fail(kExitFailure, error);
   if (want_params && !params_out.commit(error)) return fail(kExitFailure, error);
   if (!opt.params_save.empty()) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <iostream>
 
+#include "mot_output.hpp"
 #include "zero_spec.hpp"
 
 namespace jointflow::offline {
@@ -20,9 +21,25 @@ int parse_command_line(int argc, char** argv, OfflineOptions& opt) {
       "jointflow-offline"};
   app.add_option("INPUT", opt.input,
                  "Interchange CSV (t, gyr_t_*, acc_t_*, gyr_s_*, acc_s_*, "
-                 "optional ref_deg); - reads stdin")
-      ->required();
+                 "optional ref_deg); - reads stdin. Or give --thigh and --shank instead");
+  app.add_option("--thigh", opt.thigh,
+                 "One file per sensor: the thigh (T) sensor's export, joined by time with --shank "
+                 "(layout: --vendor)");
+  app.add_option("--shank", opt.shank, "One file per sensor: the shank (S) sensor's export");
+  app.add_option("--vendor", opt.vendor,
+                 "Layout of --thigh/--shank: xsens-dot (Movella DOT CSV export: PacketCounter, "
+                 "SampleTimeFine in us, Acc_* in m/s^2, Gyr_* in deg/s)")
+      ->check(CLI::IsMember({"xsens-dot"}))
+      ->capture_default_str();
   app.add_option("-o,--output", opt.output, "Angle CSV to write (default: stdout)");
+  app.add_option("--format", opt.format,
+                 "Output format: csv (the angle CSV above) or mot (OpenSim motion file: time and the "
+                 "angle in degrees, header OpenSim reads, rows still initialising (nan) left out)")
+      ->check(CLI::IsMember({"csv", "mot"}))
+      ->capture_default_str();
+  app.add_option("--mot-column", opt.mot_column,
+                 "--format mot: the OpenSim coordinate the angle is written as (letters, digits, _)")
+      ->capture_default_str();
   app.add_option("--params-out", opt.params_out,
                  "Also write one row per scheduled window plus slip refits to this CSV");
   app.add_option("--gyro-unit", opt.gyro_unit, "Gyroscope unit in INPUT")
@@ -30,6 +47,22 @@ int parse_command_line(int argc, char** argv, OfflineOptions& opt) {
       ->capture_default_str();
   app.add_option("--acc-unit", opt.acc_unit, "Accelerometer unit in INPUT")
       ->check(CLI::IsMember({"m/s2", "g"}))
+      ->capture_default_str();
+  app.add_option("--time-unit", opt.time_unit,
+                 "Unit of INPUT's time column; a median step giving a rate outside 1..20000 Hz is "
+                 "refused with the unit that fits")
+      ->check(CLI::IsMember({"s", "ms", "us", "ns"}))
+      ->capture_default_str();
+  app.add_option("--columns", opt.columns,
+                 "OURS=THEIRS,... names INPUT's columns, e.g. t=Time,gyr_t_x=GyrX_thigh,... "
+                 "(ours: t, gyr_t_x..z, acc_t_x..z, gyr_s_x..z, acc_s_x..z, ref_deg; a column not "
+                 "named is looked up by our name)");
+  app.add_option("--delimiter", opt.delimiter,
+                 "Field separator of INPUT: auto (the one the header holds most of), ',', ';' or tab")
+      ->capture_default_str();
+  app.add_option("--decimal", opt.decimal,
+                 "Decimal mark of INPUT: auto (',' if the separator is ';' or tab and the first data "
+                 "line has commas), '.' or ','")
       ->capture_default_str();
   app.add_option("--window", opt.window,
                  "Samples per fitting window s_w (>= 10; the paper's 500 at 100 Hz); "
@@ -107,6 +140,41 @@ bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvRe
   if (!io::parse_acc_unit(opt.acc_unit, read.acc_unit)) {
     error = "--acc-unit must be m/s2 or g (got '" + opt.acc_unit + "')";
     return false;
+  }
+  const bool pair = !opt.thigh.empty() || !opt.shank.empty();
+  if (pair && (opt.thigh.empty() || opt.shank.empty())) {
+    error = "--thigh and --shank go together (one file per sensor)";
+    return false;
+  }
+  if (pair == !opt.input.empty()) {
+    error = pair ? "give either INPUT or --thigh/--shank, not both"
+                 : "INPUT is required (an interchange CSV, - for stdin), or --thigh and --shank";
+    return false;
+  }
+  if (opt.format == "mot" && !valid_mot_column(opt.mot_column)) {
+    error = "--mot-column must be letters, digits and _ (an OpenSim coordinate name; got '" +
+            opt.mot_column + "')";
+    return false;
+  }
+  if (!io::parse_time_unit(opt.time_unit, read.time_unit)) {
+    error = "--time-unit must be s, ms, us or ns (got '" + opt.time_unit + "')";
+    return false;
+  }
+  if (!io::parse_delimiter(opt.delimiter, read.delimiter)) {
+    error = "--delimiter must be auto, ',', ';' or tab (got '" + opt.delimiter + "')";
+    return false;
+  }
+  if (!io::parse_decimal(opt.decimal, read.decimal_comma)) {
+    error = "--decimal must be auto, '.' or ',' (got '" + opt.decimal + "')";
+    return false;
+  }
+  if (!opt.columns.empty()) {
+    auto map = io::parse_column_map(opt.columns);
+    if (!map) {
+      error = "--columns: " + map.status().message();
+      return false;
+    }
+    read.columns = *map;
   }
   read.repair = !opt.no_repair;
   read.check_units = !opt.no_unit_check;

@@ -16,11 +16,20 @@ inline constexpr int kExitFailure = 1;
 inline constexpr int kExitUsage = 2;
 
 struct OfflineOptions {
-  std::string input;
+  std::string input;       // interchange CSV; empty when thigh/shank are given
+  std::string thigh;       // one file per sensor (--thigh/--shank), joined by time
+  std::string shank;
+  std::string vendor = "xsens-dot";  // layout of --thigh/--shank files
+  std::string format = "csv";        // output: csv (angle CSV) or mot (OpenSim motion file)
+  std::string mot_column = "knee_angle_r";  // --format mot: the coordinate's column label
   std::string output;      // empty: stdout
   std::string params_out;  // empty: none
   std::string gyro_unit = "rad/s";
   std::string acc_unit = "m/s2";
+  std::string time_unit = "s";      // of INPUT's t column: s, ms, us, ns
+  std::string columns;              // "" = our names; else "t=Time,gyr_t_x=GyrX,..."
+  std::string delimiter = "auto";   // auto, ",", ";", tab
+  std::string decimal = "auto";     // auto, ".", ","
   int window = 0;          // samples; 0 = window_s at the data's rate
   double window_s = 5.0;   // s
   int order = 6;

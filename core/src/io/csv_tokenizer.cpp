@@ -32,11 +32,11 @@ std::string_view trim(std::string_view s) {
 
 bool is_blank(std::string_view s) { return trim(s).empty(); }
 
-void split_fields(std::string_view line, std::vector<std::string_view>& out) {
+void split_fields(std::string_view line, std::vector<std::string_view>& out, char delimiter) {
   out.clear();
   std::size_t start = 0;
   while (true) {
-    const std::size_t comma = line.find(',', start);
+    const std::size_t comma = line.find(delimiter, start);
     if (comma == std::string_view::npos) {
       out.push_back(trim(line.substr(start)));
       return;
@@ -44,6 +44,18 @@ void split_fields(std::string_view line, std::vector<std::string_view>& out) {
     out.push_back(trim(line.substr(start, comma - start)));
     start = comma + 1;
   }
+}
+
+char detect_delimiter(std::string_view header_line) {
+  std::size_t n_comma = 0, n_semi = 0, n_tab = 0;
+  for (char c : header_line) {
+    n_comma += c == ',';
+    n_semi += c == ';';
+    n_tab += c == '\t';
+  }
+  if (n_semi > n_comma && n_semi >= n_tab) return ';';
+  if (n_tab > n_comma && n_tab > n_semi) return '\t';
+  return ',';
 }
 
 }  // namespace jointflow::io::detail

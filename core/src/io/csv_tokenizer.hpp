@@ -1,7 +1,7 @@
 #pragma once
 // Splitting a whole CSV file held in memory into lines and comma-separated fields, without
 // copying: every piece is a std::string_view into the caller's buffer. The interchange layout
-// has no quoting (all fields are numbers), so a plain split on ',' is exact.
+// has no quoting (all fields are numbers), so a plain split on the delimiter is exact.
 #include <cstddef>
 #include <string_view>
 #include <vector>
@@ -33,7 +33,12 @@ std::string_view trim(std::string_view s);
 // True when the line holds nothing but whitespace (such lines are skipped, not errors).
 bool is_blank(std::string_view s);
 
-// Splits on ',' into trimmed fields; `out` is cleared first and reused to avoid allocations.
-void split_fields(std::string_view line, std::vector<std::string_view>& out);
+// Splits on `delimiter` into trimmed fields; `out` is cleared first and reused to avoid
+// allocations.
+void split_fields(std::string_view line, std::vector<std::string_view>& out, char delimiter = ',');
+
+// The delimiter of a header line: whichever of ',', ';' and tab it holds most of (ties and none:
+// ','). A header of names holds no other punctuation of these kinds, so this is reliable.
+char detect_delimiter(std::string_view header_line);
 
 }  // namespace jointflow::io::detail

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <cstring>
 #include <limits>
 
@@ -66,7 +67,7 @@ std::string quoted(std::string_view s) {
 class Parser {
  public:
   Parser(const std::string& path, const CsvReadOptions& opt, std::vector<std::string>& warnings)
-      : path_(path), opt_(opt), warnings_(warnings) {}
+      : path_(path), opt_(opt), warnings_(warnings), wanted_(wanted_names(opt.columns)) {}
 
   Status parse(std::string_view text, RawTable& t) {
     LineCursor cur(text);
@@ -74,12 +75,21 @@ class Parser {
     bool have_header = false;
     while (cur.next(line)) {
       if (is_blank(line)) continue;
-      split_fields(line, fields_);
       if (!have_header) {
-        if (Status s = map_header(fields_, where(path_, cur.line_number()), map_); !s) return s;
+        delimiter_ = opt_.delimiter != 0 ? opt_.delimiter : detect_delimiter(line);
+        split_fields(line, fields_, delimiter_);
+        if (Status s = map_header(fields_, where(path_, cur.line_number()), wanted_, opt_.names,
+                                  delimiter_, map_);
+            !s)
+          return s;
         have_header = true;
         t.has_ref = map_.ref != kNoColumn;
+        t.name = map_.name;
         continue;
+      }
+      split_fields(line, fields_, delimiter_);
+      if (decimal_comma_ < 0) {
+        if (Status s = decide_decimal(cur.line_number()); !s) return s;
       }
       if (opt_.repair && cur.unterminated() && fields_.size() < map_.field_count) {
         warnings_.push_back(where(path_, cur.line_number()) + ": last line is incomplete (" +
@@ -98,6 +108,44 @@ class Parser {
   std::size_t dropped() const { return dropped_; }
 
  private:
+  // Decimal commas are only possible when the delimiter is not ',': then a ',' in a number of
+  // the first data line means "1,5" = 1.5 (spreadsheets in many locales write that).
+  Status decide_decimal(std::size_t line_no) {
+    if (opt_.decimal_comma >= 0) {
+      decimal_comma_ = opt_.decimal_comma;
+    } else {
+      decimal_comma_ = 0;
+      if (delimiter_ != ',')
+        for (std::string_view f : fields_)
+          if (f.find(',') != std::string_view::npos) decimal_comma_ = 1;
+    }
+    if (decimal_comma_ == 1 && delimiter_ == ',')
+      return Status::parse(where(path_, line_no) +
+                           ": decimal commas need another field separator (';' or tab), but the "
+                           "fields are separated by ','");
+    return Status::ok();
+  }
+
+  // A field as a number, with a decimal comma turned into a point first.
+  ParsedField parse(std::string_view f) {
+    if (decimal_comma_ != 1 || f.find(',') == std::string_view::npos) return parse_field(f);
+    buf_.assign(f);
+    for (char& c : buf_)
+      if (c == ',') c = '.';
+    return parse_field(buf_);
+  }
+
+  // "'1,5' is not a number", with what to do when it looks like a decimal comma.
+  std::string not_a_number(std::string_view f) const {
+    std::string m = quoted(f) + " is not a number";
+    if (decimal_comma_ != 1 && f.find(',') != std::string_view::npos)
+      m += " (decimal comma? pass " + fill(opt_.names.decimal, ",") + ")";
+    else if (decimal_comma_ == 1 && f.find('.') != std::string_view::npos)
+      m += " (the file was read with decimal commas; pass " + fill(opt_.names.decimal, ".") +
+           " if '.' is its decimal point)";
+    return m;
+  }
+
   std::string at(std::size_t line, std::size_t column_field) const {
     return where(path_, line) + ": field '" + map_.header[column_field] + "': ";
   }
@@ -118,9 +166,9 @@ class Parser {
     // step (dt, gap detection, interpolation weights) depends on it.
     {
       const std::size_t f = map_.field[0];
-      const ParsedField p = parse_field(fields_[f]);
+      const ParsedField p = parse(fields_[f]);
       if (p.kind == FieldKind::Garbage)
-        return Status::parse(at(line_no, f) + quoted(fields_[f]) + " is not a number");
+        return Status::parse(at(line_no, f) + not_a_number(fields_[f]));
       if (p.kind == FieldKind::Missing)
         return Status::data(at(line_no, f) + "time is " +
                             (fields_[f].empty() ? std::string("empty") : quoted(fields_[f])) +
@@ -140,9 +188,9 @@ class Parser {
     }
     for (std::size_t c = 1; c < kRequiredColumns; ++c) {
       const std::size_t f = map_.field[c];
-      const ParsedField p = parse_field(fields_[f]);
+      const ParsedField p = parse(fields_[f]);
       if (p.kind == FieldKind::Garbage)
-        return Status::parse(at(line_no, f) + quoted(fields_[f]) + " is not a number");
+        return Status::parse(at(line_no, f) + not_a_number(fields_[f]));
       if (p.kind == FieldKind::Missing) {
         if (!opt_.repair)
           return Status::data(at(line_no, f) + "missing value " +
@@ -156,9 +204,9 @@ class Parser {
     }
     if (t.has_ref) {
       const std::size_t f = map_.ref;
-      const ParsedField p = parse_field(fields_[f]);
+      const ParsedField p = parse(fields_[f]);
       if (p.kind == FieldKind::Garbage)
-        return Status::parse(at(line_no, f) + quoted(fields_[f]) + " is not a number");
+        return Status::parse(at(line_no, f) + not_a_number(fields_[f]));
       t.ref.push_back(p.kind == FieldKind::Number ? p.value
                                                   : std::numeric_limits<double>::quiet_NaN());
     }
@@ -173,29 +221,20 @@ class Parser {
   std::vector<std::string_view> fields_;
   std::vector<std::string>& warnings_;
   std::size_t dropped_ = 0;
+  WantedNames wanted_;
+  char delimiter_ = ',';
+  int decimal_comma_ = -1;  // decided on the first data line
+  std::string buf_;         // a field with its decimal comma replaced
 };
 
 }  // namespace
 
-Result<InterchangeRecording> read_interchange_csv(const std::string& file,
-                                                  const CsvReadOptions& opt) {
-  Result<std::string> text = load_file(file);
-  const std::string path = file == "-" ? std::string("(stdin)") : file;  // name in messages
-  if (!text) return text.status();
-  if (text->empty()) return Status::parse(path + ": empty file (no header line)");
+namespace detail {
 
-  RawTable t;
-  // ~100 bytes per row in practice: reserve once instead of growing 13 vectors repeatedly.
-  const std::size_t guess = text->size() / 100 + 16;
-  for (auto& c : t.col) c.reserve(guess);
-  t.line.reserve(guess);
-
-  InterchangeRecording rec;
-  Parser parser(path, opt, rec.warnings);
-  if (Status s = parser.parse(*text, t); !s) return s;
+Result<InterchangeRecording> finish_table(RawTable& t, const std::string& path,
+                                          const CsvReadOptions& opt, InterchangeRecording rec) {
   if (Status s = repair_missing(t, path, rec.warnings); !s) return s;
   rec.repaired_values = t.missing.size();
-  rec.dropped_lines = parser.dropped();
   convert_to_si(t, opt);
   if (opt.check_units)
     if (Status s = check_units(t, path, opt); !s) return s;
@@ -221,6 +260,30 @@ Result<InterchangeRecording> read_interchange_csv(const std::string& file,
   return rec;
 }
 
+
+}  // namespace detail
+
+Result<InterchangeRecording> read_interchange_csv(const std::string& file,
+                                                  const CsvReadOptions& opt) {
+  Result<std::string> text = load_file(file);
+  const std::string path = file == "-" ? std::string("(stdin)") : file;  // name in messages
+  if (!text) return text.status();
+  if (text->empty()) return Status::parse(path + ": empty file (no header line)");
+
+  if (Status s = check_column_map(opt.columns); !s) return Status::invalid(path + ": " + s.message());
+  RawTable t;
+  // ~100 bytes per row in practice: reserve once instead of growing 13 vectors repeatedly.
+  const std::size_t guess = text->size() / 100 + 16;
+  for (auto& c : t.col) c.reserve(guess);
+  t.line.reserve(guess);
+
+  InterchangeRecording rec;
+  Parser parser(path, opt, rec.warnings);
+  if (Status s = parser.parse(*text, t); !s) return s;
+  rec.dropped_lines = parser.dropped();
+  return finish_table(t, path, opt, std::move(rec));
+}
+
 const std::vector<std::string>& interchange_column_names() {
   static const std::vector<std::string> names(detail::kColumnNames.begin(),
                                               detail::kColumnNames.end());
@@ -235,6 +298,66 @@ bool parse_gyro_unit(const std::string& text, GyroUnit& out) {
   else
     return false;
   return true;
+}
+
+bool parse_time_unit(const std::string& text, TimeUnit& out) {
+  if (text == "s")
+    out = TimeUnit::Second;
+  else if (text == "ms")
+    out = TimeUnit::Millisecond;
+  else if (text == "us" || text == "\xC2\xB5s")
+    out = TimeUnit::Microsecond;
+  else if (text == "ns")
+    out = TimeUnit::Nanosecond;
+  else
+    return false;
+  return true;
+}
+
+bool parse_delimiter(const std::string& text, char& out) {
+  if (text == "auto")
+    out = 0;
+  else if (text == "," || text == ";" || text == "\t")
+    out = text[0];
+  else if (text == "tab")
+    out = '\t';
+  else
+    return false;
+  return true;
+}
+
+bool parse_decimal(const std::string& text, int& out) {
+  if (text == "auto")
+    out = -1;
+  else if (text == ".")
+    out = 0;
+  else if (text == ",")
+    out = 1;
+  else
+    return false;
+  return true;
+}
+
+Result<std::vector<std::pair<std::string, std::string>>> parse_column_map(const std::string& text) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    const std::string entry(trim(std::string_view(text).substr(start, end - start)));
+    start = end + 1;
+    if (entry.empty()) {
+      if (end == text.size()) break;
+      continue;
+    }
+    const std::size_t eq = entry.find('=');
+    if (eq == std::string::npos)
+      return Status::invalid("column map: '" + entry + "' is not OURS=THEIRS (e.g. t=Time)");
+    out.emplace_back(std::string(trim(std::string_view(entry).substr(0, eq))),
+                     std::string(trim(std::string_view(entry).substr(eq + 1))));
+  }
+  if (out.empty()) return Status::invalid("column map: empty (expected e.g. t=Time,gyr_t_x=GyrX)");
+  if (Status s = check_column_map(out); !s) return s;
+  return out;
 }
 
 bool parse_acc_unit(const std::string& text, AccUnit& out) {

@@ -49,7 +49,7 @@ Status drop_implausible_rows(RawTable& t, const std::string& path, const CsvRead
       const std::size_t c = offending_column(t, r, first, why, *lim);
       const bool gyro = c < first + 3;
       const double limit = gyro ? lim->max_gyro_rad_s : lim->max_acc_m_s2;
-      warnings.push_back(where(path, t.line[r]) + ": field '" + std::string(kColumnNames[c]) + "': " +
+      warnings.push_back(where(path, t.line[r]) + ": field '" + t.name[c] + "': " +
                          num(t.col[c][r]) + (gyro ? " rad/s" : " m/s^2") + " (in SI) is beyond the " +
                          "plausibility limit +-" + num(limit) + (gyro ? " rad/s (--max-gyro)" : " m/s^2 (--max-acc)") +
                          ": row dropped (" + to_string(why) + ")");

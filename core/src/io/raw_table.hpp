@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "interchange_columns.hpp"
+#include "jointflow/io/interchange_csv.hpp"
 
 namespace jointflow::io::detail {
 
@@ -25,7 +26,14 @@ struct RawTable {
   bool has_ref = false;
   std::vector<std::size_t> line;      // physical line number of each row
   std::vector<MissingValue> missing;  // in file order
+  std::array<std::string, kRequiredColumns> name;  // the file's name of each column, for messages
 };
+
+// The steps after parsing, common to every input layout: repair of missing values, conversion
+// to SI, unit checks, dropping implausible rows, gap warnings, and the samples. `rec` may already
+// hold warnings and counts of the parsing step.
+Result<InterchangeRecording> finish_table(RawTable& t, const std::string& path,
+                                          const CsvReadOptions& opt, InterchangeRecording rec);
 
 // "path:line" / "path:lines a-b", the prefix of every message about rows.
 std::string where(const std::string& path, std::size_t line);

@@ -32,7 +32,7 @@ Status repair_missing(RawTable& t, const std::string& path, std::vector<std::str
            m[run.end].row == m[run.end - 1].row + 1)
       ++run.end;
     const std::size_t c = m[i].column;
-    const std::string field = "field '" + std::string(kColumnNames[c]) + "'";
+    const std::string field = "field '" + t.name[c] + "'";
     const std::size_t first = m[run.begin].row;
     const std::size_t last = m[run.end - 1].row;
     const std::size_t len = run.end - run.begin;

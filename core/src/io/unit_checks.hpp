@@ -13,7 +13,7 @@ namespace jointflow::io::detail {
 inline constexpr double kStandardGravity = 9.80665;  // m/s^2 per g
 inline constexpr double kPi = 3.14159265358979323846;
 
-// Scales the gyro columns to rad/s and the accelerometer columns to m/s^2.
+// Scales the time column to s, the gyro columns to rad/s and the accelerometer columns to m/s^2.
 void convert_to_si(RawTable& t, const CsvReadOptions& opt);
 
 // Accelerometer: the median |a| of each sensor over the first second (at least the first 25
@@ -23,7 +23,10 @@ void convert_to_si(RawTable& t, const CsvReadOptions& opt);
 // Gyroscope: 35 rad/s (2000 deg/s) is beyond the range of typical MEMS gyros and far beyond
 // human or robot joint motion; if at least 1% of the rows (and at least 3) of one sensor exceed
 // it, the file is almost certainly in deg/s. (The reverse, rad/s declared as deg/s, looks like
-// slow motion and cannot be told apart reliably, so it is not checked.)
+// slow motion by itself; it is caught by comparing the rotation the gyro integrates to with the
+// tilt the accelerometer sees, which on real data are about equal.)
+// Time: the median step must give a rate in [1, 20000] Hz (ms read as s at 100 Hz is 0.1 Hz).
+// Every problem found is listed in the one message returned, each with the option that fixes it.
 Status check_units(const RawTable& t, const std::string& path, const CsvReadOptions& opt);
 
 }  // namespace jointflow::io::detail

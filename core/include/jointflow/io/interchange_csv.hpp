@@ -46,18 +46,34 @@
 //     corrupt, and the result is then exactly that of the file without the row. If every row is
 //     dropped, that is an error [DataError].
 //
-// Unit checks (CsvReadOptions::check_units, default true), done on the values converted to SI:
+// Dialects (what spreadsheets and vendor tools write), all detected from the file unless given:
+//   - delimiter: ',' ';' or tab, the one the header line holds most of (ties: ','), or
+//     CsvReadOptions::delimiter;
+//   - decimal comma ("1,25"): with a ';' or tab delimiter, a ',' inside the first data line's
+//     fields means decimal commas (CsvReadOptions::decimal_comma forces either);
+//   - column names: CsvReadOptions::columns maps our names to the file's ("t" -> "Time"); a name
+//     not in the map is looked up as itself. Messages then name the file's column.
+//
+// Unit checks (CsvReadOptions::check_units, default true), done on the values converted to SI.
+// Every problem found is reported in one message (one line each), each with the option that
+// fixes it as the program's user spells it (CsvReadOptions::names):
+//   - time: the median step must give a rate in [1, 20000] Hz; otherwise the units that would give
+//     a typical IMU rate (10..10000 Hz) are suggested ("time in ms? pass --time-unit ms").
 //   - accelerometer: median |a| of each sensor over the first second (at least 25 rows) between
 //     0.49 and 1.96 m/s^2 with m/s^2 declared -> "looks like g, pass --acc-unit g"; between
 //     5 g and 20 g with g declared -> "looks like m/s^2, pass --acc-unit m/s2".
 //   - gyroscope, rad/s declared: |g| > 35 rad/s (2000 deg/s) in at least 1% (and 3) of the rows
 //     of one sensor -> "looks like deg/s, pass --gyro-unit deg/s".
+//   - gyroscope, deg/s declared: the rotation the gyro integrates to is under 0.2x the tilt the
+//     accelerometer sees (it is 1.1..1.5x on the bundled recordings; rad/s read as deg/s gives
+//     1/57x), over at least 45 deg of tilt -> "looks like rad/s, pass --gyro-unit rad/s".
 // The reader is fast: the whole file is read at once and fields parsed with std::from_chars.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "jointflow/input_guard.hpp"
@@ -68,10 +84,30 @@ namespace jointflow::io {
 
 enum class GyroUnit { RadPerSec, DegPerSec };
 enum class AccUnit { MeterPerSec2, G };
+enum class TimeUnit { Second, Millisecond, Microsecond, Nanosecond };
+
+// How the program reading the file spells its options, so that messages say what the user types
+// ("pass --acc-unit g" on a command line, "acc_unit: \"g\"" in a config). "%s" is the value.
+struct OptionNames {
+  std::string gyro_unit = "--gyro-unit %s";
+  std::string acc_unit = "--acc-unit %s";
+  std::string time_unit = "--time-unit %s";
+  std::string columns = "--columns %s";
+  std::string delimiter = "--delimiter %s";
+  std::string decimal = "--decimal %s";
+  std::string no_unit_check = "--no-unit-check";
+};
 
 struct CsvReadOptions {
   GyroUnit gyro_unit = GyroUnit::RadPerSec;
   AccUnit acc_unit = AccUnit::MeterPerSec2;
+  TimeUnit time_unit = TimeUnit::Second;  // of the t column; converted to s on reading
+  // Our column name -> the file's header name (e.g. {"t", "Time"}); names not listed are looked
+  // up as themselves. Checked by parse_column_map / check_column_map.
+  std::vector<std::pair<std::string, std::string>> columns;
+  char delimiter = 0;      // ',', ';' or '\t'; 0 = detect from the header line
+  int decimal_comma = -1;  // 1 = "1,5", 0 = "1.5", -1 = detect
+  OptionNames names;       // for messages
   // Recovery policy for isolated bad samples (NaN/Inf/empty sensor fields) and time gaps;
   // documented above. When false, any bad sample is an error.
   bool repair = true;
@@ -110,6 +146,16 @@ const std::vector<std::string>& interchange_column_names();
 // Unit names as the command line spells them: "rad/s", "deg/s", "m/s2", "g".
 bool parse_gyro_unit(const std::string& text, GyroUnit& out);
 bool parse_acc_unit(const std::string& text, AccUnit& out);
+// "s", "ms", "us" (or "µs") and "ns".
+bool parse_time_unit(const std::string& text, TimeUnit& out);
+// "," ";" "tab" (or a tab character) and "auto" (-> 0).
+bool parse_delimiter(const std::string& text, char& out);
+// "." -> 0, "," -> 1, "auto" -> -1.
+bool parse_decimal(const std::string& text, int& out);
+
+// "t=Time,gyr_t_x=GyrX_thigh,..." -> pairs; an error names the entry: not NAME=HEADER, a name that
+// is not one of ours (interchange_column_names() or ref_deg), a name given twice.
+Result<std::vector<std::pair<std::string, std::string>>> parse_column_map(const std::string& text);
 
 // ---- Angle output CSV ------------------------------------------------------------------------
 // The output of jointflow-offline; the services' recordings are compared to it bit for bit, so
