@@ -13,7 +13,7 @@ foreach(src ${JOINTFLOW_UNIT_TESTS})
 endforeach()
 
 # Tests that start executables (CLI tests, multi-process DDS tests) live in their own folders.
-foreach(sub cli integration browser js mcap python foxglove fuzz)
+foreach(sub cli integration browser js mcap python foxglove fuzz formats)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

@@ -314,6 +314,12 @@ int main(int argc, char** argv) {
   unsigned udp_port = 0;
   std::string udp_address;
   app.add_option("--csv", so.csv, "Replay this interchange CSV (first joint's sensors)")->check(CLI::ExistingFile);
+  app.add_option("--gyro-unit", so.gyro_unit, "--csv: gyroscope unit, rad/s (default) or deg/s");
+  app.add_option("--acc-unit", so.acc_unit, "--csv: accelerometer unit, m/s2 (default) or g");
+  app.add_option("--time-unit", so.time_unit, "--csv: unit of the time column, s (default), ms, us or ns");
+  app.add_option("--columns", so.columns, "--csv: OURS=THEIRS,... names the file's columns (t=Time,...)");
+  app.add_option("--delimiter", so.delimiter, "--csv: field separator, auto (default), ',', ';' or tab");
+  app.add_option("--decimal", so.decimal, "--csv: decimal mark, auto (default), '.' or ','");
   app.add_flag("--sim", so.sim, "Replay the built-in simulator");
   app.add_option("--sim-duration", so.sim_duration_s, "Simulated seconds");
   app.add_option("--sim-rate", so.sim_rate_hz, "Simulated sample rate, Hz");

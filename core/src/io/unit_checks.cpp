@@ -195,8 +195,10 @@ Status check_units(const RawTable& t, const std::string& path, const CsvReadOpti
                                                " unit problems:";
   if (problems.size() > 1)
     for (const std::string& p : problems) msg += "\n  " + p;
-  msg += problems.size() == 1 ? "" : "\n ";
-  msg += " (if the units are right after all, " + opt.names.no_unit_check + " skips these checks)";
+  if (!opt.names.no_unit_check.empty()) {
+    msg += problems.size() == 1 ? "" : "\n ";
+    msg += " (if the units are right after all, " + opt.names.no_unit_check + " skips these checks)";
+  }
   return Status::data(msg);
 }
 

@@ -34,6 +34,55 @@ Status add_pair(SourceTable& tab, const std::vector<ImuPairSample>& s, const std
   return Status::ok();
 }
 
+config::CsvSource cli_entry(const SourceOverrides& o) {
+  config::CsvSource c;
+  c.set_gyro_unit(o.gyro_unit);
+  c.set_acc_unit(o.acc_unit);
+  c.set_time_unit(o.time_unit);
+  c.set_columns(o.columns);
+  c.set_delimiter(o.delimiter);
+  c.set_decimal(o.decimal);
+  return c;
+}
+
+// The reading options of one CSV source, from its config entry or the command line (--csv with
+// --gyro-unit etc.); messages then name what the user wrote.
+Status csv_read_options(const config::CsvSource& c, bool from_cli, const std::string& entry,
+                        io::CsvReadOptions& ro) {
+  auto bad = [&](const char* field, const char* cli, const std::string& v, const char* allowed) {
+    return Status::invalid((from_cli ? std::string(cli) : entry + ": " + field) + " '" + v +
+                           "' is not one of " + allowed);
+  };
+  if (!c.gyro_unit().empty() && !io::parse_gyro_unit(c.gyro_unit(), ro.gyro_unit))
+    return bad("gyro_unit", "--gyro-unit", c.gyro_unit(), "rad/s, deg/s");
+  if (!c.acc_unit().empty() && !io::parse_acc_unit(c.acc_unit(), ro.acc_unit))
+    return bad("acc_unit", "--acc-unit", c.acc_unit(), "m/s2, g");
+  if (!c.time_unit().empty() && !io::parse_time_unit(c.time_unit(), ro.time_unit))
+    return bad("time_unit", "--time-unit", c.time_unit(), "s, ms, us, ns");
+  if (!c.delimiter().empty() && !io::parse_delimiter(c.delimiter(), ro.delimiter))
+    return bad("delimiter", "--delimiter", c.delimiter(), "',', ';', tab, auto");
+  if (!c.decimal().empty() && !io::parse_decimal(c.decimal(), ro.decimal_comma))
+    return bad("decimal", "--decimal", c.decimal(), "'.', ',', auto");
+  if (!c.columns().empty()) {
+    auto map = io::parse_column_map(c.columns());
+    if (!map) return Status::invalid((from_cli ? std::string("--columns") : entry + ": columns") + ": " + map.status().message());
+    ro.columns = *map;
+  }
+  if (!from_cli) {
+    // Messages say what to write in the config, not a command-line option the gateway
+    // only has for --csv.
+    const std::string at = " in " + entry;
+    ro.names.gyro_unit = "gyro_unit: \"%s\"" + at;
+    ro.names.acc_unit = "acc_unit: \"%s\"" + at;
+    ro.names.time_unit = "time_unit: \"%s\"" + at;
+    ro.names.columns = "columns: \"%s\"" + at;
+    ro.names.delimiter = "delimiter: \"%s\"" + at;
+    ro.names.decimal = "decimal: \"%s\"" + at;
+  }
+  ro.names.no_unit_check.clear();  // the gateway always checks units
+  return Status::ok();
+}
+
 }  // namespace
 
 Result<SourceTable> load_replay_source(const LoadedConfig& cfg, const SourceOverrides& o) {
@@ -72,6 +121,8 @@ Result<SourceTable> load_replay_source(const LoadedConfig& cfg, const SourceOver
   for (std::size_t i = 0; i < files.size(); ++i) {
     const auto path = o.csv.empty() ? cfg.resolve(files[i].path()) : files[i].path();
     io::CsvReadOptions ro;  // the sensors' plausibility limits: implausible rows are dropped
+    const std::string entry = cfg.path + ": gateway.csv[" + std::to_string(i) + "]";
+    if (Status s = csv_read_options(o.csv.empty() ? files[i] : cli_entry(o), !o.csv.empty(), entry, ro); !s) return s;
     ro.limits_t = sensor_input_limits(cfg.pb, files[i].t_sensor());
     ro.limits_s = sensor_input_limits(cfg.pb, files[i].s_sensor());
     auto rec = io::read_interchange_csv(path, ro);

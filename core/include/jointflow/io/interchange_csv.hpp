@@ -95,7 +95,7 @@ struct OptionNames {
   std::string columns = "--columns %s";
   std::string delimiter = "--delimiter %s";
   std::string decimal = "--decimal %s";
-  std::string no_unit_check = "--no-unit-check";
+  std::string no_unit_check = "--no-unit-check";  // "" = the program cannot skip the checks
 };
 
 struct CsvReadOptions {

@@ -23,6 +23,8 @@ struct SourceTable {
 
 struct SourceOverrides {
   std::string csv;        // --csv: one file for the first joint's proximal/distal
+  // How to read --csv (as jointflow-offline's options of the same names; "" = default / detect).
+  std::string gyro_unit, acc_unit, time_unit, columns, delimiter, decimal;
   bool sim = false;       // --sim
   double sim_duration_s = 0.0;
   double sim_rate_hz = 0.0;
