@@ -7,6 +7,7 @@
 #   deploy/run-pipeline.sh                           # simulator, live, real time (deploy/knee-sim.pbtxt)
 #   deploy/run-pipeline.sh deploy/knee-recording.pbtxt   # bundled recording, lockstep
 #   deploy/run-pipeline.sh deploy/knee-sim.pbtxt -- --rate 5
+#   deploy/run-pipeline.sh -- --rate 5               # the default config, gateway at 5x
 #   deploy/run-pipeline.sh --webview                 # also jointflow-webview: open http://127.0.0.1:8088/
 # Env: JF_BIN (default build/bin), JF_PRINT_EVERY (default 25), JF_ANGLES_OUT (fusion --angles-out),
 #      JF_LOG_LEVEL (default info).
@@ -18,9 +19,18 @@ case "${1:-}" in
   --webview) webview_port=8088; shift ;;
   --webview=*) webview_port="${1#--webview=}"; shift ;;
 esac
-cfg="${1:-$here/knee-sim.pbtxt}"
-[ $# -gt 0 ] && shift
+# "--" right away means: the default config, then gateway options (run-pipeline.sh -- --rate 5).
+if [ "${1:-}" = "--" ]; then
+  cfg="$here/knee-sim.pbtxt"
+else
+  cfg="${1:-$here/knee-sim.pbtxt}"
+  [ $# -gt 0 ] && shift
+fi
 [ "${1:-}" = "--" ] && shift
+case "$cfg" in
+  -*) echo "run-pipeline: '$cfg' is an option, not a config file; gateway options go after --" \
+           "(deploy/run-pipeline.sh [CONFIG] -- $cfg ...)" >&2; exit 2 ;;
+esac
 bin="${JF_BIN:-$root/build/bin}"
 for exe in jointflow-gateway jointflow-fitter jointflow-fusion; do
   [ -x "$bin/$exe" ] || { echo "run-pipeline: $bin/$exe not found (build first, or set JF_BIN)" >&2; exit 2; }

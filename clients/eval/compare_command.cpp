@@ -127,6 +127,13 @@ int run_compare(int argc, char** argv) {
   auto rs = load_series(ref_path, cols.ref_time_or_time(), cols.ref);
   if (!rs) {
     std::cerr << "jointflow-eval: " << rs.status().message() << "\n";
+    // The common case: jointflow-offline's output has no reference column; the reference is in
+    // the recording it was made from.
+    if (ref.empty())
+      std::cerr << "jointflow-eval: " << angles << " has no reference column '" << cols.ref
+                << "'; give the file holding the reference: jointflow-eval " << angles
+                << " --ref RECORDING.csv (e.g. the interchange CSV the angles were estimated from; "
+                   "--ref-col names its column)\n";
     return 1;
   }
   auto rep = eval::evaluate(a->angle_deg, *rs, opt);

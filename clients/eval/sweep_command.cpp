@@ -109,7 +109,7 @@ int run_sweep(int argc, char** argv) {
   CLI::App app{"jointflow-eval sweep: run the pipeline for every s_w x order cell of one recording and report "
                "the j cost, the o cost and the correlation / RMSE against its ref_deg (paper Figs. 5-7)."};
   app.name("jointflow-eval sweep");
-  std::string input, csv_out, plot_out;
+  std::string input, csv_out, plot_out, title_opt;
   std::vector<int> windows{100, 200, 500, 1000}, orders{1, 2, 6};
   eval::EvalOptions opt;
   bool json = false;
@@ -120,6 +120,8 @@ int run_sweep(int argc, char** argv) {
   app.add_flag("--allow-sign-flip", opt.allow_sign_flip, "also try the opposite reference sign; keep the better");
   app.add_option("--csv", csv_out, "also write the cells as CSV to this file");
   app.add_option("--plot", plot_out, "also write the heatmaps to this .svg or .html file");
+  app.add_option("--title", title_opt,
+                 "title of the --plot figure (default: \"Sweep of s_w x order: \" and INPUT's file name)");
   app.add_flag("--json", json, "print JSON instead of text");
   JF_EVAL_PARSE(app, argc, argv);
 
@@ -150,7 +152,9 @@ int run_sweep(int argc, char** argv) {
     return 1;
   }
   if (!plot_out.empty()) {
-    const std::string title = "Sweep of s_w x order: " + input;
+    // The file name, not the path: a figure is shown to people who do not have the author's disk.
+    const std::string title =
+        !title_opt.empty() ? title_opt : "Sweep of s_w x order: " + input.substr(input.find_last_of('/') + 1);
     const Status s = write_figure(plot_out, title, sweep_heatmaps_svg(cells, {"cost_j", "cost_o", "r", "rmse"}, title),
                                   "Each cell is one pipeline run over the whole recording. Red outline: best cell.");
     if (!s) {

@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -46,6 +47,7 @@ void print_table(const std::map<std::string, eval::LiveJointStats>& joints, cons
   std::string out;
   if (tty) out += "\x1b[H\x1b[2J";  // cursor home, clear screen: redraw in place
   char line[512];
+  double max_latency = 0.0;  // ms, over the joints (NaN = not stamped, ignored by max)
   std::snprintf(line, sizeof line, "jointflow-monitor  %.1f s  (%zu joint%s)\n", elapsed_s, joints.size(),
                 joints.size() == 1 ? "" : "s");
   out += line;
@@ -65,7 +67,10 @@ void print_table(const std::map<std::string, eval::LiveJointStats>& joints, cons
                   num(s.latency_ms, "%.3f").c_str(), num(s.e2e_latency_ms, "%.3f").c_str(),
                   num(s.max_e2e_latency_ms, "%.3f").c_str());
     out += line;
+    max_latency = std::max({max_latency, s.latency_ms, s.e2e_latency_ms});
   }
+  const std::string hint = eval::stale_latency_hint(max_latency);
+  if (!hint.empty()) out += "note: " + hint + "\n";
   std::fwrite(out.data(), 1, out.size(), stdout);
   std::fflush(stdout);
 }

@@ -30,7 +30,8 @@ set(JF_IT_FEATURE_TESTS
     "test_fleets:two_systems" "test_fleets:duplicate_publisher"
     "test_lossy_links:lossy_lockstep" "test_lossy_links:lossy_best_effort"
     "test_discovery_server:discovery_server" "test_systemd_units:systemd_units"
-    "test_input_formats:gateway_dialect" "test_input_formats:gateway_unit_message")
+    "test_input_formats:gateway_dialect" "test_input_formats:gateway_unit_message"
+    "test_input_formats:pipeline_default_args")
 foreach(entry ${JF_IT_FEATURE_TESTS})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 file)

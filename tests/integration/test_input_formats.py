@@ -7,13 +7,21 @@ fitter and fusion in lockstep:
     test_input_formats.py gateway_unit_message   a file in g without acc_unit is refused with what to
         write in the config (acc_unit: "g" in gateway.csv[0]), not a command-line option; the same
         through --csv names --acc-unit (domain 216).
+    test_input_formats.py pipeline_default_args   deploy/run-pipeline.sh -- --rate 5: the default
+        config with gateway options (it used to fail with "no config file '--'"); the gateway
+        replays at rate 5 and angles come out; Ctrl-C (SIGINT) stops it with exit 0. The default
+        config's domain 0, inside the test's own network namespace (/work/iso) (domain 217 is
+        only this test's shared-memory check).
 Env: JF_BIN_DIR, JF_SOURCE_DIR."""
 import csv
 import os
+import signal
+import subprocess
 import sys
+import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from harness import DATA, check, main  # noqa: E402
+from harness import BIN, DATA, SRC, check, main  # noqa: E402
 from jointflow_it import check_lockstep_joint  # noqa: E402
 
 REC = os.path.join(DATA, "openaxes_circle-100.csv")  # t with at most 3 decimals
@@ -80,5 +88,34 @@ def t_gateway_unit_message(run):
     del ix
 
 
+def t_pipeline_default_args(run):
+    log_path = run.path("pipeline.log")
+    env = dict(os.environ, JF_BIN=BIN, JF_PRINT_EVERY="25")
+    with open(log_path, "w") as log:
+        p = subprocess.Popen(["bash", os.path.join(SRC, "deploy", "run-pipeline.sh"), "--", "--rate", "5"],
+                             stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True, cwd=run.work)
+        deadline = time.time() + 90
+        text = ""
+        while time.time() < deadline and p.poll() is None:
+            time.sleep(0.5)
+            text = open(log_path).read()
+            if text.count("[angle] joint=knee") >= 3:
+                break
+        if p.poll() is None:
+            p.send_signal(signal.SIGINT)
+        try:
+            rc = p.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGKILL)
+            run.killed = True
+            rc = None
+    text = open(log_path).read()
+    check("no config file" not in text, f"the '--' was taken for a config file:\n{text[-2000:]}")
+    check("rate 5" in text, f"the gateway did not get --rate 5:\n{text[-2000:]}")
+    check(text.count("[angle] joint=knee") >= 3, f"no angles:\n{text[-2000:]}")
+    check(rc == 0, f"run-pipeline.sh exit {rc} after SIGINT:\n{text[-2000:]}")
+
+
 if __name__ == "__main__":
-    sys.exit(main({"gateway_dialect": (t_gateway_dialect, 215), "gateway_unit_message": (t_gateway_unit_message, 216)}))
+    sys.exit(main({"gateway_dialect": (t_gateway_dialect, 215), "gateway_unit_message": (t_gateway_unit_message, 216),
+                  "pipeline_default_args": (t_pipeline_default_args, 217)}))

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -116,6 +117,17 @@ TEST_F(EvalCli, MissingColumnIsADataErrorNamingTheColumn) {
   EXPECT_NE(r.out.find("no column"), std::string::npos) << r.out;
 }
 
+// jointflow-offline's output holds no reference: the message says to pass --ref (issue 11, 5).
+TEST_F(EvalCli, AnglesWithoutReferenceSuggestRef) {
+  const CliRun r = run(f("angles.csv"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("no column 'ref_deg'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("jointflow-eval " + f("angles.csv") + " --ref RECORDING.csv"), std::string::npos) << r.out;
+  // With --ref given, the missing column is the reference file's: no suggestion of --ref.
+  const CliRun g = run(f("angles.csv") + " --ref " + f("ref.csv"));
+  EXPECT_EQ(g.out.find("--ref RECORDING.csv"), std::string::npos) << g.out;
+}
+
 TEST_F(EvalCli, UsageErrorsExitWithCliCodes) {
   EXPECT_NE(run("").code, 0);
   EXPECT_NE(run(f("angles.csv") + " --events 1,x").code, 0);
@@ -131,4 +143,22 @@ TEST_F(EvalCli, PlotsAreWritten) {
   EXPECT_NE(ts.find("joint angle (deg)"), std::string::npos);
   EXPECT_NE(ss.find("<!DOCTYPE html>"), std::string::npos);
   EXPECT_NE(ss.find("Slip at t = 20.00 s"), std::string::npos);
+}
+
+// The sweep heatmap's title names the recording by its file name, not the author's absolute path,
+// and --title replaces it (issue 11, 5).
+TEST_F(EvalCli, SweepTitleIsTheFileNameOrTheGivenTitle) {
+  const std::string rec = std::string(JOINTFLOW_DATA_DIR) + "/ring_t2_rigid_34.csv";
+  auto svg_of = [&](const std::string& extra) {
+    const CliRun r = run("sweep " + rec + " --windows 200 --orders 1 --plot " + f("s.svg") + extra);
+    EXPECT_EQ(r.code, 0) << r.out;
+    std::ifstream in(f("s.svg"));
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string plain = svg_of("");
+  EXPECT_NE(plain.find("Sweep of s_w x order: ring_t2_rigid_34.csv"), std::string::npos);
+  EXPECT_EQ(plain.find(JOINTFLOW_DATA_DIR), std::string::npos) << "absolute path in the figure";
+  const std::string titled = svg_of(" --title 'Knee, subject 3'");
+  EXPECT_NE(titled.find("Knee, subject 3"), std::string::npos);
+  EXPECT_EQ(titled.find("Sweep of s_w x order"), std::string::npos);
 }

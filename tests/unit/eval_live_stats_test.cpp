@@ -59,3 +59,13 @@ TEST(EvalLiveStats, NaNAnglesAreSkippedForTheRate) {
   st.on_angle(3 * kMs, 0.02, 1.0 * kPi / 180.0, 0, 1, 0, 0);
   EXPECT_NEAR(st.snapshot(3 * kMs).rate_deg_s, 50.0, 1e-9);  // 1 deg over 0.02 s
 }
+
+// A replay without --restamp shows latencies of many seconds (recorded publish times): the
+// monitor then says why and what to do (issue 11, 5). Live values, NaN (not stamped) and the
+// threshold itself give no hint.
+TEST(LiveStats, StaleLatencyGetsAHint) {
+  EXPECT_EQ(jointflow::eval::stale_latency_hint(23840.0).find("--restamp") != std::string::npos, true);
+  EXPECT_TRUE(jointflow::eval::stale_latency_hint(12.5).empty());
+  EXPECT_TRUE(jointflow::eval::stale_latency_hint(jointflow::eval::kStaleLatencyMs).empty());
+  EXPECT_TRUE(jointflow::eval::stale_latency_hint(std::nan("")).empty());
+}

@@ -84,4 +84,11 @@ LiveSnapshot LiveJointStats::snapshot(std::int64_t now_ns) const {
   return s;
 }
 
+std::string stale_latency_hint(double max_latency_ms) {
+  if (!(max_latency_ms > kStaleLatencyMs)) return "";
+  return "lat_ms/e2e_ms of seconds: these angles carry old publish times (a replay of a recording "
+         "publishes the recorded ones); replay with jointflow-replay --restamp to measure latency, "
+         "otherwise ignore lat_ms/e2e_ms";
+}
+
 }  // namespace jointflow::eval

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <deque>
 #include <limits>
+#include <string>
 
 namespace jointflow::eval {
 
@@ -55,5 +56,11 @@ class LiveJointStats {
   LiveSnapshot last_;
   std::int64_t last_angle_recv_ns_ = 0, last_params_recv_ns_ = 0;
 };
+
+// A latency of seconds is not a slow pipeline but an old stamp: a replay publishes the
+// recorded publish times unless told to restamp them. Returns the line the monitor shows under
+// its table when any joint's latency exceeds kStaleLatencyMs; "" otherwise.
+inline constexpr double kStaleLatencyMs = 5000.0;  // ms; live latencies are well under 100 ms
+std::string stale_latency_hint(double max_latency_ms);
 
 }  // namespace jointflow::eval
