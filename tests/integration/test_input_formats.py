@@ -9,7 +9,8 @@ fitter and fusion in lockstep:
         through --csv names --acc-unit (domain 216).
     test_input_formats.py pipeline_default_args   deploy/run-pipeline.sh -- --rate 5: the default
         config with gateway options (it used to fail with "no config file '--'"); the gateway
-        replays at rate 5 and angles come out; Ctrl-C (SIGINT) stops it with exit 0. The default
+        replays at rate 5 and angles come out; Ctrl-C (SIGINT) stops every service cleanly (the
+        script's exit code is then 130). The default
         config's domain 0, inside the test's own network namespace (/work/iso) (domain 217 is
         only this test's shared-memory check).
 Env: JF_BIN_DIR, JF_SOURCE_DIR."""
@@ -113,7 +114,8 @@ def t_pipeline_default_args(run):
     check("no config file" not in text, f"the '--' was taken for a config file:\n{text[-2000:]}")
     check("rate 5" in text, f"the gateway did not get --rate 5:\n{text[-2000:]}")
     check(text.count("[angle] joint=knee") >= 3, f"no angles:\n{text[-2000:]}")
-    check(rc == 0, f"run-pipeline.sh exit {rc} after SIGINT:\n{text[-2000:]}")
+    # Ctrl-C: the script exits 130 by design, after every service stopped cleanly (exit 0).
+    check(rc == 130 and "exited with code" not in text, f"run-pipeline.sh exit {rc} after SIGINT:\n{text[-2000:]}")
 
 
 if __name__ == "__main__":
