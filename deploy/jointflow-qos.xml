@@ -93,6 +93,39 @@
       </topic>
     </data_reader>
 
+    <!-- jointflow/imu_frame: the same policy as jointflow/imu for the frame layout (one sample per
+         gateway tick, no key: one instance). 2000 frames cover lockstep's in-flight window. -->
+    <data_writer profile_name="jointflow_imu_frame_writer">
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>1</sec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>2000</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>2000</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="jointflow_imu_frame_reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>2000</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>2000</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+    </data_reader>
+
     <!-- jointflow/params: the newest parameters per joint; a late joiner gets them at once.
          max_instances sized for many joints (Fast DDS' default is 10). -->
     <data_writer profile_name="jointflow_params_writer">

@@ -3,6 +3,11 @@ include(GoogleTest)
 
 # Every tests/unit/*_test.cpp is its own executable so parts can be written independently.
 file(GLOB JOINTFLOW_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
+# Needs the generated DDS types: built only with DDS (below).
+list(FILTER JOINTFLOW_UNIT_TESTS EXCLUDE REGEX "imu_frame_codec_test")
+if(TARGET jointflow_svc_dds)
+  list(APPEND JOINTFLOW_UNIT_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/imu_frame_codec_test.cpp)
+endif()
 foreach(src ${JOINTFLOW_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -24,4 +29,8 @@ if(TARGET config_ranges_test)
   if(TARGET jointflow_svc_base)
     target_link_libraries(config_ranges_test PRIVATE jointflow_svc_base)
   endif()
+endif()
+
+if(TARGET imu_frame_codec_test)
+  target_link_libraries(imu_frame_codec_test PRIVATE jointflow_svc_dds)
 endif()

@@ -1,5 +1,6 @@
 #include "dds_feed.hpp"
 
+#include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
@@ -38,8 +39,10 @@ std::vector<Channel> bridged_channels() {
 
 class DdsFeed::Listener : public dds::DataReaderListener {
  public:
-  Listener(svc::TopicId id, std::uint32_t channel, BridgeServer& server)
-      : id_(id), channel_(channel), server_(server) {}
+  Listener(svc::TopicId id, std::uint32_t channel, BridgeServer& server, const svc::SensorTable* table = nullptr)
+      : id_(id), channel_(channel), server_(server), table_(table) {
+    if (table_) decoder_ = std::make_unique<svc::ImuFrameDecoder>(*table_);
+  }
   void on_data_available(dds::DataReader* r) override { drain(r); }
   void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& st) override {
     spdlog::info("{}: {} publisher(s)", svc::topic_name(id_), st.current_count);
@@ -52,6 +55,7 @@ class DdsFeed::Listener : public dds::DataReaderListener {
       case svc::TopicId::Boundary: take_all<msg::JointParameters, recording::JointParameters>(r); break;
       case svc::TopicId::Angle: take_all<msg::JointAngle, recording::JointAngle>(r); break;
       case svc::TopicId::Progress: break;
+      case svc::TopicId::ImuFrame: take_frames(r); break;
     }
   }
   std::atomic<std::uint64_t> received{0};
@@ -77,21 +81,61 @@ class DdsFeed::Listener : public dds::DataReaderListener {
       ++received;
     }
   }
+  void take_frames(dds::DataReader* r) {
+    dds::LoanableSequence<msg::ImuFrame> data;
+    dds::SampleInfoSeq infos;
+    std::vector<svc::DecodedReading> readings;
+    msg::ImuSample m;
+    recording::ImuSample pb;
+    std::string payload;
+    while (r->take(data, infos, 64) == ReturnCode_t::RETCODE_OK) {
+      for (dds::LoanableCollection::size_type i = 0; i < data.length(); ++i) {
+        if (!infos[i].valid_data) continue;
+        readings.clear();
+        decoder_->decode(data[i], readings);
+        std::int64_t ts = infos[i].source_timestamp.to_ns();
+        if (ts <= 0)
+          ts = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+                   .count();
+        for (const auto& d : readings) {
+          svc::to_sample(d, table_->id(d.sensor), data[i].publish_ns(), m);
+          record::to_proto(m, pb);
+          pb.SerializeToString(&payload);
+          server_.publish(channel_, std::uint64_t(ts), payload);
+          ++received;
+        }
+      }
+      r->return_loan(data, infos);
+    }
+    if (decoder_->rejects().total() > rejected_logged_) {
+      spdlog::warn("jointflow/imu_frame: frame content rejected: {}", decoder_->rejects().describe());
+      rejected_logged_ = decoder_->rejects().total();
+    }
+  }
   svc::TopicId id_;
   std::uint32_t channel_;
   BridgeServer& server_;
+  const svc::SensorTable* table_;
+  std::unique_ptr<svc::ImuFrameDecoder> decoder_;
+  std::uint64_t rejected_logged_ = 0;
   std::mutex m_;
 };
 
-DdsFeed::DdsFeed(svc::DdsNode& node, BridgeServer& server) {
+DdsFeed::DdsFeed(svc::DdsNode& node, BridgeServer& server, const std::vector<std::string>& sensor_ids)
+    : table_(std::make_unique<svc::SensorTable>(sensor_ids)) {
   std::uint32_t channel = 1;
+  std::vector<std::pair<svc::TopicId, std::uint32_t>> subs;  // topic, channel
   for (svc::TopicId t : bridged_topics()) {
+    if (t == svc::TopicId::Imu) subs.emplace_back(svc::TopicId::ImuFrame, channel);  // same channel
+    subs.emplace_back(t, channel++);
+  }
+  for (auto [t, ch] : subs) {
     dds::DataReader* r = node.reader(t);
     if (!r) {
       ok_ = false;
       return;
     }
-    auto l = std::make_unique<Listener>(t, channel++, server);
+    auto l = std::make_unique<Listener>(t, ch, server, t == svc::TopicId::ImuFrame ? table_.get() : nullptr);
     dds::StatusMask mask = dds::StatusMask::data_available();
     mask << dds::StatusMask::subscription_matched();
     r->set_listener(l.get(), mask);

@@ -5,10 +5,12 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "bridge_server.hpp"
 #include "jointflow/svc/dds.hpp"
+#include "jointflow/svc/imu_frame_codec.hpp"
 
 namespace jointflow::foxglove {
 
@@ -20,7 +22,9 @@ std::vector<Channel> bridged_channels();
 class DdsFeed {
  public:
   // Attaches a listener to each topic's reader of `node`; the listeners publish to `server`.
-  DdsFeed(svc::DdsNode& node, BridgeServer& server);
+  // ImuFrames (jointflow/imu_frame) go out on the jointflow/imu channel, one ImuSample per
+  // reading, their sensor indices resolved through `sensor_ids` (the config's sensor list).
+  DdsFeed(svc::DdsNode& node, BridgeServer& server, const std::vector<std::string>& sensor_ids);
   ~DdsFeed();  // detaches the listeners
   bool ok() const { return ok_; }
   std::uint64_t received() const;
@@ -28,6 +32,7 @@ class DdsFeed {
  private:
   class Listener;
   std::vector<std::pair<eprosima::fastdds::dds::DataReader*, std::unique_ptr<Listener>>> readers_;
+  std::unique_ptr<svc::SensorTable> table_;
   bool ok_ = true;
 };
 

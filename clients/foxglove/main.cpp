@@ -59,7 +59,9 @@ int main(int argc, char** argv) {
   }
   int rc = 0;
   {
-    foxglove::DdsFeed feed(**node, server);
+    std::vector<std::string> sensor_ids;
+    for (const auto& s : cfg->pb.sensor()) sensor_ids.push_back(s.id());
+    foxglove::DdsFeed feed(**node, server, sensor_ids);
     if (!feed.ok()) {
       spdlog::error("cannot create the DDS readers");
       rc = 3;

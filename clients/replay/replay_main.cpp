@@ -113,6 +113,7 @@ std::string key_of(const Sample& s) {
       recording::Progress p;
       return p.ParseFromArray(s.payload.data(), n) ? p.consumer() + "/" + p.joint_id() : std::string();
     }
+    case svc::TopicId::ImuFrame: break;  // recordings hold readings (jointflow/imu), never frames
   }
   return {};
 }
@@ -200,6 +201,7 @@ class Publisher {
         record::from_proto(p, progress_);
         return write(&progress_);
       }
+      case svc::TopicId::ImuFrame: break;  // never loaded (see key_of)
     }
     return false;
   }
@@ -208,7 +210,7 @@ class Publisher {
 
  private:
   bool restamp_;
-  svc::dds::DataWriter* writers_[5];
+  svc::dds::DataWriter* writers_[6];
   msg::ImuSample imu_;
   msg::JointParameters params_;
   msg::JointAngle angle_;

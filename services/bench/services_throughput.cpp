@@ -85,6 +85,12 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "Log level")->capture_default_str();
   bool best_effort = false;
   app.add_flag("--imu-best-effort", best_effort, "Config dds.imu_best_effort: IMU samples BEST_EFFORT");
+  std::string imu_layout = "frames";
+  unsigned batch_ticks = 1;
+  app.add_option("--imu-layout", imu_layout, "Config gateway.imu_layout: frames or per-reading")
+      ->capture_default_str()->check(CLI::IsMember({"frames", "per-reading"}));
+  app.add_option("--batch-ticks", batch_ticks, "Config gateway.batch_ticks (frames only)")
+      ->capture_default_str()->check(CLI::Range(1u, 128u));
   JF_PARSE_CLI(app, argc, argv);
   setup_logging("bench", log_level);
   install_shutdown_handlers();
@@ -108,7 +114,8 @@ int main(int argc, char** argv) {
     for (int j = 0; j < joints; ++j) c << "sensor { id: \"p" << j << "\" }\nsensor { id: \"d" << j << "\" }\n";
     for (int j = 0; j < joints; ++j) c << "joint { id: \"j" << j << "\" proximal: \"p" << j << "\" distal: \"d" << j << "\" }\n";
     c << "dds { domain_id: " << domain << " profiles_file: \"" << qos << "\" participant_profile: \"jointflow_localhost\"" << (best_effort ? " imu_best_effort: true" : "") << " }\n";
-    c << "mode: LIVE\ngateway { source: SOURCE_CSV rate: 1\n";
+    c << "mode: LIVE\ngateway { source: SOURCE_CSV rate: 1 imu_layout: "
+      << (imu_layout == "frames" ? "IMU_LAYOUT_FRAMES" : "IMU_LAYOUT_PER_READING") << " batch_ticks: " << batch_ticks << "\n";
     for (int j = 0; j < joints; ++j)
       c << "  csv { path: \"" << sim_csv << "\" t_sensor: \"p" << j << "\" s_sensor: \"d" << j << "\" }\n";
     c << "}\n";
@@ -181,6 +188,7 @@ int main(int argc, char** argv) {
   std::vector<double> l = lat_us, q = proc_us;
   std::printf("services_throughput: %d joints = %d sensors x %.0f Hz (%.0f IMU samples/s), %.0f s of data, IMU %s\n",
               joints, 2 * joints, rate, 2 * joints * rate, duration, best_effort ? "BEST_EFFORT" : "RELIABLE");
+  std::printf("  IMU layout: %s, batch_ticks %u\n", imu_layout.c_str(), batch_ticks);
   std::printf("  angles: %llu of %llu received (loss %llu = %.4f %%), %.1f s wall\n",
               static_cast<unsigned long long>(total), static_cast<unsigned long long>(expected),
               static_cast<unsigned long long>(expected - std::min(total, expected)),

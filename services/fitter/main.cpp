@@ -95,7 +95,8 @@ int main(int argc, char** argv) {
     return 3;
   }
   auto node = std::move(node_r).value();
-  auto* imu = node->reader(TopicId::Imu);
+  ImuInput input(*cfg);  // takes both IMU layouts (frames and per-reading samples)
+  const bool imu = input.open(*node);
   auto* params = node->writer(TopicId::Params);
   auto* boundary = lockstep ? node->writer(TopicId::Boundary) : nullptr;
   auto* progress_w = lockstep ? node->writer(TopicId::Progress) : nullptr;
@@ -103,7 +104,6 @@ int main(int argc, char** argv) {
 
   // A new session id per start lets the fusion tell a restarted fitter from an old one.
   const std::uint64_t session = std::random_device{}() | (std::uint64_t(std::random_device{}()) << 32);
-  ImuInput input(*cfg);
   std::vector<FitJoint> fits;
   for (const auto& j : cfg->joints) fits.emplace_back(j.params.fitter);
   std::vector<InputGuard> guards;  // per joint: an implausible pair never reaches the fitter
@@ -154,8 +154,7 @@ int main(int argc, char** argv) {
   };
 
   while (!shutdown_requested()) {
-    imu->wait_for_unread_message({0, 100'000'000});
-    input.take(imu);
+    input.wait_and_take(100);
     bool all_done = true;
     for (std::size_t k = 0; k < fits.size(); ++k) {
       auto& in = input.joints()[k];

@@ -96,7 +96,7 @@ class FusionService {
   FusionService(const LoadedConfig& cfg, DdsNode& node, AngleCsvFiles* csv, unsigned print_every)
       : cfg_(cfg), csv_(csv), print_every_(print_every), input_(cfg) {
     lockstep_ = cfg.lockstep();
-    imu_ = node.reader(TopicId::Imu);
+    imu_ = input_.open(node);  // both IMU layouts (frames and per-reading samples)
     // Lockstep: never overwrite an angle a reliable reader (a recorder) has not acknowledged.
     angle_ = node.writer(TopicId::Angle,
                          lockstep_ ? flow_window_per_instance(static_cast<int>(cfg.joints.size())) : 0);
@@ -129,8 +129,7 @@ class FusionService {
 
   // One pass: take IMU samples, process every complete pair. Returns true when all joints ended.
   bool step() {
-    imu_->wait_for_unread_message({0, 100'000'000});
-    input_.take(imu_);
+    input_.wait_and_take(100);
     if (!lockstep_) poll_params();
     bool all = true;
     for (std::size_t k = 0; k < joints_.size() && !shutdown_requested(); ++k) {
@@ -337,7 +336,7 @@ class FusionService {
   unsigned print_every_;
   bool lockstep_ = false;
   ImuInput input_;
-  svc::dds::DataReader* imu_ = nullptr;
+  bool imu_ = false;  // both IMU readers created
   svc::dds::DataReader* boundary_ = nullptr;
   svc::dds::DataReader* params_ = nullptr;
   svc::dds::DataWriter* angle_ = nullptr;

@@ -15,6 +15,7 @@
 
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/dds.hpp"
+#include "jointflow/svc/imu_frame_codec.hpp"
 #include "jointflow/svc/input_limits_config.hpp"
 #include "jointflow/svc/process.hpp"
 #include "jointflow/svc/sources.hpp"
@@ -99,50 +100,113 @@ bool row_plausible(const SourceTable& tab, std::size_t r, const std::vector<Inpu
   return true;
 }
 
+// Publishes readings in the configured layout (gateway.imu_layout): frames on jointflow/imu_frame
+// (one per tick, or per batch_ticks ticks) or one ImuSample per reading on jointflow/imu.
+// A tick is one row of a replay source or one poll of the UDP input: sample() adds readings to
+// it, end_tick() closes it (and publishes the frame once batch_ticks ticks are in it).
 class Publisher {
  public:
   static constexpr int kEndOfStreamCopies = 5;  // BEST_EFFORT writers only, see end_of_stream
-  explicit Publisher(svc::dds::DataWriter* w) : w_(w) {}
+  Publisher(svc::dds::DataWriter* w, const LoadedConfig& cfg)
+      : w_(w), frames_(cfg.imu_frames()), table_(sensor_ids(cfg)), builder_(table_.hash(), cfg.batch_ticks()) {}
   void sample(const std::string& sensor, std::uint64_t seq, std::int64_t ts, double t, const double* g,
               const double* a, bool gv, bool av) {
+    const auto flags = static_cast<uint16_t>((gv ? msg::IMU_GYRO_VALID : 0) | (av ? msg::IMU_ACCEL_VALID : 0));
+    ++published_;
+    if (frames_) {
+      add_to_frame(sensor, seq, ts, t, g, a, flags);
+      return;
+    }
     m_.sensor_id(sensor);
     m_.seq(seq);
     m_.timestamp_ns(ts);
     m_.time_s(t);
     m_.gyro({g[0], g[1], g[2]});
     m_.accel({a[0], a[1], a[2]});
-    m_.flags(static_cast<uint16_t>((gv ? msg::IMU_GYRO_VALID : 0) | (av ? msg::IMU_ACCEL_VALID : 0)));
+    m_.flags(flags);
     m_.publish_ns(monotonic_ns());
-    write();
-    ++published_;
+    write(&m_);
   }
-  void end_of_stream(const std::string& sensor, std::uint64_t seq) {
-    m_ = msg::ImuSample();
-    m_.sensor_id(sensor);
-    m_.seq(seq);
-    m_.flags(msg::IMU_END_OF_STREAM);
-    m_.publish_ns(monotonic_ns());
+  // Closes the tick; publishes the frame when it holds batch_ticks ticks.
+  void end_tick() {
+    if (!frames_) return;
+    builder_.end_tick();
+    if (builder_.ready()) flush();
+  }
+  // Publishes a partial frame now (lockstep, before waiting for the consumers; end of stream).
+  void flush() {
+    if (!frames_ || builder_.empty()) return;
+    write(&builder_.seal(monotonic_ns()));
+    builder_.clear();
+    ++frames_published_;
+  }
+  void end_of_stream(const std::vector<std::string>& sensors, std::uint64_t seq) {
     // A BEST_EFFORT marker is lost like any sample, and nothing else tells the readers that the
     // stream ended, nor how many samples it had (their loss count): send copies, which readers
     // count once. 5 copies at 10 % loss: all lost once in 100,000 streams.
     const bool best_effort = w_->get_qos().reliability().kind == svc::dds::BEST_EFFORT_RELIABILITY_QOS;
-    for (int i = 0; i < (best_effort ? kEndOfStreamCopies : 1); ++i) write();
+    const int copies = best_effort ? kEndOfStreamCopies : 1;
+    if (frames_) {
+      flush();
+      const double zero[3] = {0, 0, 0};
+      for (int i = 0; i < copies; ++i) {
+        for (const auto& s : sensors) add_to_frame(s, seq, 0, 0.0, zero, zero, msg::IMU_END_OF_STREAM);
+        flush();
+      }
+      return;
+    }
+    for (const auto& sensor : sensors) {
+      m_ = msg::ImuSample();
+      m_.sensor_id(sensor);
+      m_.seq(seq);
+      m_.flags(msg::IMU_END_OF_STREAM);
+      m_.publish_ns(monotonic_ns());
+      for (int i = 0; i < copies; ++i) write(&m_);
+    }
   }
   std::uint64_t published() const { return published_; }
+  std::uint64_t frames_published() const { return frames_published_; }
   std::uint64_t failed() const { return failed_; }
+  bool frames() const { return frames_; }
 
  private:
-  void write() {
-    if (!write_flow_controlled(w_, &m_)) ++failed_;
+  static std::vector<std::string> sensor_ids(const LoadedConfig& cfg) {
+    std::vector<std::string> ids;
+    for (const auto& s : cfg.pb.sensor()) ids.push_back(s.id());
+    return ids;
+  }
+  void add_to_frame(const std::string& sensor, std::uint64_t seq, std::int64_t ts, double t, const double* g,
+                    const double* a, std::uint16_t flags) {
+    const int idx = table_.index(sensor);
+    if (idx < 0) {  // sources only name configured sensors (config check); kept as a guard
+      if (unknown_++ == 0) spdlog::error("sensor '{}' is not in the config's sensor list: not published", sensor);
+      return;
+    }
+    if (!builder_.fits(1)) flush();  // a UDP poll with more readings than a frame holds
+    FrameReading r;
+    r.sensor = static_cast<std::uint16_t>(idx);
+    r.flags = flags;
+    r.seq = seq;
+    r.timestamp_ns = ts;
+    r.time_s = t;
+    r.gyro = {g[0], g[1], g[2]};
+    r.accel = {a[0], a[1], a[2]};
+    builder_.add(r);
+  }
+  void write(void* sample) {
+    if (!write_flow_controlled(w_, sample)) ++failed_;
   }
   svc::dds::DataWriter* w_;
+  bool frames_;
+  SensorTable table_;
+  ImuFrameBuilder builder_;
   msg::ImuSample m_;
-  std::uint64_t published_ = 0, failed_ = 0;
+  std::uint64_t published_ = 0, frames_published_ = 0, failed_ = 0, unknown_ = 0;
 };
 
 int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, DdsNode& node,
                svc::dds::DataWriter* w, int wait_readers) {
-  Publisher pub(w);
+  Publisher pub(w, cfg);
   // Live replays do not wait for anyone, unless asked: samples before matching are lost (VOLATILE).
   if (wait_readers > 0 && !cfg.lockstep()) {
     if (!wait_for_readers(w, wait_readers, static_cast<int>(cfg.consumers_wait_ms()))) {
@@ -187,6 +251,8 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
     }
     if (gate) {
       gate->poll();
+      // A partial frame must go out before waiting: the consumers' progress may need it.
+      if (r >= gate->min_processed() + window) pub.flush();
       auto stall = std::chrono::steady_clock::now();
       std::uint64_t seen = gate->min_processed();
       while (r >= gate->min_processed() + window && !shutdown_requested()) {
@@ -209,8 +275,9 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
       const auto& v = tab.data[s][r];
       pub.sample(tab.sensors[s], r, ts, tab.t[r], v.data(), v.data() + 3, true, true);
     }
+    pub.end_tick();
   }
-  for (const auto& s : tab.sensors) pub.end_of_stream(s, n);
+  pub.end_of_stream(tab.sensors, n);
   std::string per;
   std::uint64_t total = tab.rejected_rows;
   for (std::size_t s = 0; s < tab.sensors.size(); ++s) {
@@ -220,7 +287,8 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
   spdlog::log(total ? spdlog::level::warn : spdlog::level::info,
               "[input-rejected] csv_rows={}{}{} source_rows_by_sensor:{}", tab.rejected_rows,
               tab.rejected_detail.empty() ? "" : " (", tab.rejected_detail.empty() ? "" : tab.rejected_detail + ")", per);
-  spdlog::info("published {} samples ({} write failures) in {:.2f} s", pub.published(), pub.failed(),
+  spdlog::info("published {} samples{} ({} write failures) in {:.2f} s", pub.published(),
+               pub.frames() ? fmt::format(" in {} frames", pub.frames_published()) : std::string(), pub.failed(),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   if (gate) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg.consumers_wait_ms());
@@ -240,7 +308,7 @@ int run_udp(const LoadedConfig& cfg, const std::string& address, unsigned port, 
     return 2;
   }
   spdlog::info("listening for IMU packets on udp://{}:{}", address, in.port());
-  Publisher pub(w);
+  Publisher pub(w, cfg);
   std::vector<gateway::Reading> rd;
   std::vector<std::string> eos;
   std::map<std::string, bool> ended;
@@ -259,16 +327,15 @@ int run_udp(const LoadedConfig& cfg, const std::string& address, unsigned port, 
     eos.clear();
     in.poll(100, rd, eos);
     for (const auto& x : rd) pub.sample(x.sensor_id, x.seq, x.timestamp_ns, x.time_s, x.gyro, x.accel, x.gyro_valid, x.accel_valid);
+    if (!rd.empty()) pub.end_tick();  // a tick = what one poll returned
     if (in.stats().eos_ignored > eos_ignored) {
       if (eos_ignored == 0)
         spdlog::warn("udp: end_of_stream datagram ignored: live input ends only on a signal (end of stream is a "
                      "replay notion; run the gateway with --exit-at-end to honour it); further ones are counted");
       eos_ignored = in.stats().eos_ignored;
     }
-    for (const auto& s : eos) {
-      pub.end_of_stream(s, 0);
-      ended[s] = true;
-    }
+    if (!eos.empty()) pub.end_of_stream(eos, 0);
+    for (const auto& s : eos) ended[s] = true;
     const auto now = std::chrono::steady_clock::now();
     if (dropped() != last_dropped && now - last_log > std::chrono::seconds(2)) {
       std::string per;
@@ -287,6 +354,7 @@ int run_udp(const LoadedConfig& cfg, const std::string& address, unsigned port, 
       if (all) break;
     }
   }
+  pub.flush();
   w->wait_for_acknowledgments({2, 0});
   spdlog::info("[udp-stats] datagrams={} readings={} malformed={} published={} oversize={} eos_ignored={}",
                in.stats().datagrams, in.stats().readings, in.stats().malformed, pub.published(),
@@ -304,7 +372,7 @@ int run_udp(const LoadedConfig& cfg, const std::string& address, unsigned port, 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"jointflow-gateway: publishes ImuSamples from a CSV, the simulator or live UDP boards"};
+  CLI::App app{"jointflow-gateway: publishes IMU readings (ImuFrames, or ImuSamples per reading) from a CSV, the simulator or live UDP boards"};
   CommonOptions co;
   add_common_options(app, co);
   SourceOverrides so;
@@ -371,8 +439,15 @@ int main(int argc, char** argv) {
   }
   auto node = std::move(node_r).value();
   // Lockstep: flow-controlled, so that no reliable reader (a recorder too) ever loses a sample.
-  auto* w = node->writer(TopicId::Imu, cfg->lockstep() ? flow_window_per_instance(cfg->pb.sensor_size()) : 0);
+  // Frames: one instance (no key), so the whole in-flight window is this writer's.
+  const int instances = cfg->imu_frames() ? 1 : cfg->pb.sensor_size();
+  auto* w = node->writer(cfg->imu_frames() ? TopicId::ImuFrame : TopicId::Imu,
+                         cfg->lockstep() ? flow_window_per_instance(instances) : 0);
   if (!w) return 3;
+  if (cfg->imu_frames())
+    spdlog::info("publishing ImuFrames on {} ({} tick(s) per frame)", topic_name(TopicId::ImuFrame), cfg->batch_ticks());
+  else
+    spdlog::info("publishing one ImuSample per reading on {} (gateway.imu_layout PER_READING)", topic_name(TopicId::Imu));
   int rc;
   if (udp) {
     const std::string addr = !udp_address.empty() ? udp_address

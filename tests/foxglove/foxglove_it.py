@@ -98,7 +98,7 @@ def t_lockstep_angles_equal_fusion(run):
             p.p.send_signal(signal.SIGSTOP)
         try:
             gateway = run.start("gateway", "jointflow-gateway", "-c", cfg)
-            bridge.wait_log(r"jointflow/imu: 1 publisher", 30)
+            bridge.wait_log(r"jointflow/imu_frame: 1 publisher", 30)  # the gateway's frames
             # That is the bridge's reader side; the gateway's writer learns of the reader in its own
             # endpoint discovery, a moment later (without this pause 1 run in ~10 lost the first
             # 52 samples). The gateway cannot start while its consumers are held, so it costs nothing.

@@ -7,7 +7,7 @@ endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(JF_IT_TESTS lockstep_recording lockstep_simulated two_joints_shared_sensor fitter_killed
                 late_fusion udp_emulator bad_input fast_replay_shutdown live_best_effort two_nodes
-                security)
+                security lockstep_batch_ticks lockstep_per_reading)
 foreach(t ${JF_IT_TESTS})
   add_test(NAME integration.${t}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/jointflow_it.py ${t})

@@ -20,9 +20,10 @@ from harness import (BIN, DATA, TestSkipped, check, main, offline, read_angles, 
 REC = os.path.join(DATA, "openaxes_circle-100.csv")
 
 
-def lockstep_pipeline(run, csv_sources, joints, sensors):
+def lockstep_pipeline(run, csv_sources, joints, sensors, gateway_extra=""):
     """Starts fitter + fusion (lockstep, --exit-at-end) and the gateway; returns the processes."""
     gw = " ".join(f'csv {{ path: "{p}" t_sensor: "{t}" s_sensor: "{s}" }}' for p, t, s in csv_sources)
+    gw += " " + gateway_extra
     cfg = run.config("LOCKSTEP", sensors=sensors, joints=joints, gateway=gw)
     fitter = run.start("fitter", "jointflow-fitter", "-c", cfg, "--exit-at-end")
     fusion = run.start("fusion", "jointflow-fusion", "-c", cfg, "--exit-at-end",
@@ -113,6 +114,30 @@ def t_two_joints_shared_sensor(run):
         [("knee", "thigh", "shank"), ("ankle", "shank", "foot")], ("thigh", "shank", "foot"))
     check_lockstep_joint(run, fitter, fusion, "knee", kp)
     check_lockstep_joint(run, fitter, fusion, "ankle", ap)
+
+
+def t_lockstep_batch_ticks(run):
+    # ImuFrames of 7 ticks x 3 sensors (a sensor shared by two joints): the batching (and the
+    # partial frame flushed whenever the gateway waits for its consumers, and at the end) must not
+    # change one bit of either joint's angles. 7 divides neither the rows nor the 256-row window.
+    _, fitter, fusion = lockstep_pipeline(run, [(REC, "thigh", "shank")], [("knee", "thigh", "shank")],
+                                          ("thigh", "shank"), gateway_extra="batch_ticks: 7")
+    gateway_text = run.procs[-1].text()
+    check("publishing ImuFrames on jointflow/imu_frame (7 tick(s) per frame)" in gateway_text,
+          "the gateway did not publish 7-tick frames")
+    m = re.search(r"published (\d+) samples in (\d+) frames", gateway_text)
+    check(m and int(m.group(2)) < int(m.group(1)) // 2 // 6, f"not batched: {m.group(0) if m else None}")
+    check_lockstep_joint(run, fitter, fusion, "knee", REC)
+
+
+def t_lockstep_per_reading(run):
+    # The layout before frames (one ImuSample per reading, keyed by sensor id) is kept as an option;
+    # the consumers still take it, and lockstep still equals jointflow-offline.
+    _, fitter, fusion = lockstep_pipeline(run, [(REC, "thigh", "shank")], [("knee", "thigh", "shank")],
+                                          ("thigh", "shank"), gateway_extra="imu_layout: IMU_LAYOUT_PER_READING")
+    check("publishing one ImuSample per reading on jointflow/imu" in run.procs[-1].text(),
+          "the gateway did not publish per reading")
+    check_lockstep_joint(run, fitter, fusion, "knee", REC)
 
 
 def t_fitter_killed(run):
@@ -222,8 +247,10 @@ def t_live_best_effort(run):
     fusion.wait_log("ready")
     gateway = run.start("gateway", "jointflow-gateway", "-c", cfg, "--wait-readers", "2")
     check(gateway.wait_exit(60) == 0, "gateway failed")
-    check("jointflow/imu writer: BEST_EFFORT" in gateway.text() and "jointflow/imu reader: BEST_EFFORT" in fusion.text()
-          and "jointflow/imu reader: BEST_EFFORT" in fitter.text(), "IMU endpoints are not BEST_EFFORT")
+    # The gateway writes frames (the default layout); the consumers read both layouts.
+    check("jointflow/imu_frame writer: BEST_EFFORT" in gateway.text()
+          and all(f"{t} reader: BEST_EFFORT" in p.text() for p in (fusion, fitter)
+                  for t in ("jointflow/imu", "jointflow/imu_frame")), "IMU endpoints are not BEST_EFFORT")
     m = fusion.wait_log(r"joint knee: end of stream, (\d+) angles published \((\d+) unpaired, \d+ invalid, (\d+) missing",
                         20)
     angles, unpaired, missing = int(m.group(1)), int(m.group(2)), int(m.group(3))
@@ -490,6 +517,8 @@ TESTS = {
     "live_best_effort": (t_live_best_effort, 49),
     "two_nodes": (t_two_nodes, 50),
     "security": (t_security, 51),
+    "lockstep_batch_ticks": (t_lockstep_batch_ticks, 211),
+    "lockstep_per_reading": (t_lockstep_per_reading, 212),
 }
 
 if __name__ == "__main__":

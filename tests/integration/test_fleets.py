@@ -61,6 +61,12 @@ def t_two_systems(run):
               f"{value}: exit {r.returncode}, message {r.stderr!r}")
 
 
+# The gateway publishes ImuFrames (gateway.imu_layout default FRAMES): its one instance is watched.
+# The group keeps the regex's group numbers as they were with "sensor (thigh|shank)".
+IMU_KEY = r"gateway (frames) on jointflow/imu_frame"
+IMU_KEY_NC = r"gateway frames on jointflow/imu_frame"
+
+
 def t_duplicate_publisher(run):
     sim = "source: SOURCE_SIM rate: 4 sim {{ duration_s: {} rate_hz: 100 seed: {} }}"
     cfg1 = run.config("LIVE", gateway=sim.format(8, 1), dds_extra='system_id: "exo-A"', name="g1.pbtxt")
@@ -74,7 +80,7 @@ def t_duplicate_publisher(run):
     check(g1.wait_exit(60) == 0, "gateway1 failed")
     g2 = run.start("gateway2", "jointflow-gateway", "-c", cfg1, "--wait-readers", "2")
     for p in (fitter, fusion):
-        p.wait_log(r"sensor thigh on jointflow/imu: a new publisher \(GUID prefix [0-9a-f.]+\) took over", 30)
+        p.wait_log(IMU_KEY_NC + r": a new publisher \(GUID prefix [0-9a-f.]+\) took over", 30)
     check(g2.wait_exit(60) == 0, "gateway2 failed")
     for p in (fitter, fusion):
         check(p.stop(20) == 0, f"{p.name} did not stop cleanly")
@@ -89,7 +95,7 @@ def t_duplicate_publisher(run):
     g3 = run.start("gateway3", "jointflow-gateway", "-c", cfg2, "--wait-readers", "3")
     g4 = run.start("gateway4", "jointflow-gateway", "-c", cfg2, "--wait-readers", "3")
     for p in (fitter, fusion):
-        m = p.wait_log(r"sensor (thigh|shank) on jointflow/imu: " + TWO, 30)
+        m = p.wait_log(IMU_KEY + ": " + TWO, 30)
         check(m.group(2) != m.group(3), f"{p.name}: the two publishers have the same GUID prefix {m.group(2)}")
     m = fusion.wait_log(r"joint knee on jointflow/params: " + TWO, 30)
     check(m.group(1) != m.group(2), "fusion: the two fitters have the same GUID prefix")
@@ -98,9 +104,9 @@ def t_duplicate_publisher(run):
         check(p.stop(20) == 0, f"{p.name} did not stop cleanly")
     for p in (fitter, fusion):
         text = p.text()
-        check(len(re.findall(r"sensor thigh on jointflow/imu: TWO PUBLISHERS", text)) == 1,
+        check(len(re.findall(IMU_KEY_NC + r": TWO PUBLISHERS", text)) == 1,
               f"{p.name}: the error is not logged exactly once per sensor")
-        m = re.search(r"\[publishers\] sensor thigh on jointflow/imu: (\d+) switches", text)
+        m = re.search(r"\[publishers\] " + IMU_KEY_NC + r": (\d+) switches", text)
         check(m and int(m.group(1)) > 10, f"{p.name}: no switch count at exit ({m.group(0) if m else None})")
         print(f"{p.name}: {m.group(0)}")
     m = re.search(r"\[publishers\] joint knee on jointflow/params: (\d+) switches", fusion.text())

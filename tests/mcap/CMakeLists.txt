@@ -31,4 +31,10 @@ if(TARGET jointflow-record AND TARGET jointflow-replay AND TARGET jointflow-gate
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_replay_offline.sh ${CMAKE_BINARY_DIR}/bin
                    ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lockstep 89)
   set_tests_properties(mcap_lockstep_replay_equals_offline PROPERTIES TIMEOUT 600 LABELS "mcap;dds" RUN_SERIAL TRUE)
+  # The same with the per-reading layout: a recording as the gateway made it before ImuFrames.
+  add_test(NAME mcap_lockstep_replay_equals_offline_per_reading
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_replay_offline.sh ${CMAKE_BINARY_DIR}/bin
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lockstep_per_reading 210 IMU_LAYOUT_PER_READING)
+  set_tests_properties(mcap_lockstep_replay_equals_offline_per_reading PROPERTIES TIMEOUT 600 LABELS "mcap;dds"
+                       RUN_SERIAL TRUE)
 endif()

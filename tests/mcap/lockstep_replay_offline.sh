@@ -9,17 +9,20 @@
 #      (same angles, cmp), and export --angles equals the fusion service's own angle CSV;
 #   2. jointflow-replay --lockstep of the recorded IMU samples into a fresh fitter + fusion gives
 #      those same angles, bit for bit.
-# usage: lockstep_replay_offline.sh BIN_DIR SOURCE_DIR WORK_DIR DOMAIN
+# LAYOUT (default IMU_LAYOUT_FRAMES) is the gateway's gateway.imu_layout: the recorder unpacks
+# frames into one ImuSample per reading, so with IMU_LAYOUT_PER_READING the recording is what the
+# gateway wrote before frames existed (an "old" recording), replayed into today's consumers.
+# usage: lockstep_replay_offline.sh BIN_DIR SOURCE_DIR WORK_DIR DOMAIN [LAYOUT]
 set -euo pipefail
 source "$(dirname "$0")/checks.sh"
-bin=$(cd "$1" && pwd) src=$(cd "$2" && pwd) work=$3 domain=$4
+bin=$(cd "$1" && pwd) src=$(cd "$2" && pwd) work=$3 domain=$4 layout=${5:-IMU_LAYOUT_FRAMES}
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
 cat > cfg.pbtxt <<CFG
 sensor { id: "proximal" } sensor { id: "distal" }
 joint { id: "joint" proximal: "proximal" distal: "distal" }
 dds { domain_id: $domain profiles_file: "$src/deploy/jointflow-qos.xml" participant_profile: "jointflow_localhost" }
 mode: LOCKSTEP
-gateway { source: SOURCE_CSV csv { path: "$src/data/openaxes_circle-100.csv" t_sensor: "proximal" s_sensor: "distal" } }
+gateway { imu_layout: $layout source: SOURCE_CSV csv { path: "$src/data/openaxes_circle-100.csv" t_sensor: "proximal" s_sensor: "distal" } }
 CFG
 pids=()
 cleanup() {
@@ -58,6 +61,11 @@ kill -STOP "$(cat rec.pid)"
 sleep 2
 kill -CONT "$(cat rec.pid)"
 wait_exit gateway
+# The layout asked for is the one used (a gateway ignoring the option would pass the rest).
+case $layout in
+  IMU_LAYOUT_FRAMES) grep -q "publishing ImuFrames on jointflow/imu_frame" gateway.log || fail "gateway: no frames" ;;
+  *) grep -q "publishing one ImuSample per reading on jointflow/imu" gateway.log || fail "gateway: not per reading" ;;
+esac
 wait_exit fitter
 wait_exit fusion
 sleep 1

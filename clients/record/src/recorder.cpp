@@ -5,6 +5,7 @@
 // recorder's event channel, so a recording never hides a loss.
 #include "recorder.hpp"
 
+#include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/core/status/BaseStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -27,6 +28,7 @@
 #include "jointflow/recording/recording_writer.hpp"
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/dds.hpp"
+#include "jointflow/svc/imu_frame_codec.hpp"
 #include "jointflow/svc/sequence_gaps.hpp"
 
 namespace jointflow::record {
@@ -111,7 +113,12 @@ mcap::KeyValues describe_qos(const dds::DataReaderQos& q) {
 // Per-topic listener: take, convert, queue; sequence accounting per key.
 class TopicRecorder : public dds::DataReaderListener {
  public:
-  TopicRecorder(svc::TopicId id, std::uint16_t channel, Queue& q) : id_(id), channel_(channel), q_(q) {}
+  // `table`: the config's sensors, for jointflow/imu_frame (whose readings are recorded one
+  // ImuSample each on the jointflow/imu channel, the recording format before frames).
+  TopicRecorder(svc::TopicId id, std::uint16_t channel, Queue& q, const svc::SensorTable* table = nullptr)
+      : id_(id), channel_(channel), q_(q), table_(table) {
+    if (table_) decoder_ = std::make_unique<svc::ImuFrameDecoder>(*table_);
+  }
 
   void on_data_available(dds::DataReader* r) override { drain(r); }
 
@@ -123,6 +130,7 @@ class TopicRecorder : public dds::DataReaderListener {
       case svc::TopicId::Boundary: take_all<msg::JointParameters, recording::JointParameters>(r); break;
       case svc::TopicId::Angle: take_all<msg::JointAngle, recording::JointAngle>(r); break;
       case svc::TopicId::Progress: take_all<msg::Progress, recording::Progress>(r); break;
+      case svc::TopicId::ImuFrame: take_frames(r); break;
     }
   }
 
@@ -168,6 +176,42 @@ class TopicRecorder : public dds::DataReaderListener {
     }
   }
 
+  // Each reading of each frame becomes one ImuSample message, stamped as its frame.
+  void take_frames(dds::DataReader* r) {
+    dds::LoanableSequence<msg::ImuFrame> data;
+    dds::SampleInfoSeq infos;
+    std::vector<svc::DecodedReading> readings;
+    msg::ImuSample m;
+    recording::ImuSample pb;
+    while (r->take(data, infos, 64) == ReturnCode_t::RETCODE_OK) {
+      const std::uint64_t now = realtime_ns();
+      for (dds::LoanableCollection::size_type i = 0; i < data.length(); ++i) {
+        if (!infos[i].valid_data) continue;
+        readings.clear();
+        const std::uint64_t rejected = decoder_->rejects().total();
+        decoder_->decode(data[i], readings);
+        if (decoder_->rejects().total() != rejected)
+          spdlog::warn("jointflow/imu_frame: frame content rejected ({} so far: {})", decoder_->rejects().total(),
+                       decoder_->rejects().describe());
+        const std::int64_t src = infos[i].source_timestamp.to_ns();
+        for (const auto& d : readings) {
+          svc::to_sample(d, table_->id(d.sensor), data[i].publish_ns(), m);
+          to_proto(m, pb);
+          account(pb);
+          Item it;
+          it.channel = channel_;
+          it.sequence = std::uint32_t(infos[i].sample_identity.sequence_number().to64long());
+          it.log_time = now;
+          it.publish_time = src > 0 ? std::uint64_t(src) : now;
+          pb.SerializeToString(&it.payload);
+          ++received_;
+          q_.push(std::move(it));
+        }
+      }
+      r->return_loan(data, infos);
+    }
+  }
+
   void account(const recording::ImuSample& s) {
     if (s.flags() & 4u) return;  // end-of-stream marker: not a sample
     check(s.sensor_id(), s.seq());
@@ -208,6 +252,8 @@ class TopicRecorder : public dds::DataReaderListener {
   svc::TopicId id_;
   std::uint16_t channel_;
   Queue& q_;
+  const svc::SensorTable* table_;
+  std::unique_ptr<svc::ImuFrameDecoder> decoder_;
   std::mutex take_m_;
   svc::SequenceGaps gaps_;  // per key (sensor, joint, joint#session)
   std::uint64_t received_ = 0, lost_ = 0;
@@ -274,14 +320,22 @@ int run_record(const RecordOptions& opt) {
     return 1;
   }
 
-  // Readers first: their QoS goes into the header metadata.
+  // Readers first: their QoS goes into the header metadata. jointflow/imu stands for both IMU
+  // layouts: frames are unpacked into the jointflow/imu channel (one ImuSample per reading), so a
+  // recording looks the same whatever gateway.imu_layout was.
   std::vector<std::pair<svc::TopicId, dds::DataReader*>> readers;
   recording::RecordingOptions ropt;
-  for (auto id : topics) {
+  std::vector<svc::TopicId> subscribed = topics;
+  if (std::find(topics.begin(), topics.end(), svc::TopicId::Imu) != topics.end())
+    subscribed.push_back(svc::TopicId::ImuFrame);
+  std::vector<std::string> sensor_ids;
+  for (const auto& s : cfg->pb.sensor()) sensor_ids.push_back(s.id());
+  const svc::SensorTable table(sensor_ids);
+  for (auto id : subscribed) {
     dds::DataReader* r = (*node)->reader(id);
     if (!r) return 1;
     readers.emplace_back(id, r);
-    ropt.qos[svc::topic_name(id)] = describe_qos(r->get_qos());
+    if (id != svc::TopicId::ImuFrame) ropt.qos[svc::topic_name(id)] = describe_qos(r->get_qos());
   }
   ropt.path = opt.output;
   ropt.writer.chunk_size = opt.chunk_size;
@@ -306,12 +360,13 @@ int run_record(const RecordOptions& opt) {
   recording::RecordingWriter& w = **rec;
 
   for (auto [id, r] : readers) {
-    auto ch = w.channel(svc::topic_name(id));
+    const bool frames = id == svc::TopicId::ImuFrame;
+    auto ch = w.channel(svc::topic_name(frames ? svc::TopicId::Imu : id));
     if (!ch) {
       spdlog::error("{}", ch.status().message());
       return 1;
     }
-    listeners.push_back(std::make_unique<TopicRecorder>(id, *ch, queue));
+    listeners.push_back(std::make_unique<TopicRecorder>(id, *ch, queue, frames ? &table : nullptr));
     dds::StatusMask mask = dds::StatusMask::data_available();
     mask << dds::StatusMask::sample_lost() << dds::StatusMask::subscription_matched();
     r->set_listener(listeners.back().get(), mask);

@@ -168,6 +168,14 @@ Status check_between_fields(const LoadedConfig& out, const Locator& loc, const p
                              g.udp().bind_address() + "' is not an IPv4 address (a.b.c.d)");
     }
   }
+  // A frame carries at most 128 readings (idl/jointflow.idl ImuFrame): every sensor of each tick.
+  if (static_cast<unsigned>(c.sensor_size()) * out.batch_ticks() > 128) {
+    return Status::invalid(loc.at(gt, g, g.batch_ticks() ? "batch_ticks" : "imu_layout") + ": gateway." +
+                           (g.batch_ticks() ? "batch_ticks" : "imu_layout") + ": " + std::to_string(c.sensor_size()) +
+                           " sensors x batch_ticks " + std::to_string(out.batch_ticks()) +
+                           " exceeds the 128 readings of an ImuFrame (lower batch_ticks or use imu_layout: "
+                           "IMU_LAYOUT_PER_READING)");
+  }
   // The simulated source is held in memory (about 200 bytes per row): at most 1e7 rows.
   const double sim_rows = (g.sim().duration_s() > 0 ? g.sim().duration_s() : 90.0) *
                           (g.sim().rate_hz() > 0 ? g.sim().rate_hz() : 100.0);

@@ -39,7 +39,8 @@ const std::map<std::string, std::vector<ParamRange>>& service_tables() {
         {"knee_standing_deg", -360, 360, "deg"}}},
       {"UdpSource", {{"port", 1, 65535, ""}}},
       // Below 0.01x a 100 Hz source sleeps 1 s per sample; above 1000x pacing is meaningless.
-      {"GatewayConfig", {{"rate", 0.01, 1000, "x real time"}}},
+      // batch_ticks <= 128: ImuFrame carries at most 128 readings (one sensor x 128 ticks).
+      {"GatewayConfig", {{"rate", 0.01, 1000, "x real time"}, {"batch_ticks", 1, 128, "ticks"}}},
       {"LiveConfig",
        {{"stale_after_boundaries", 1, 100000, "boundaries"},
         {"pair_tolerance_ns", 1, 1e9, "ns"},

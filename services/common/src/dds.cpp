@@ -44,6 +44,7 @@ const TopicInfo kTopics[] = {
     {"jointflow/boundary", "jointflow::msg::JointParameters", "jointflow_boundary_writer", "jointflow_boundary_reader"},
     {"jointflow/angle", "jointflow::msg::JointAngle", "jointflow_angle_writer", "jointflow_angle_reader"},
     {"jointflow/progress", "jointflow::msg::Progress", "jointflow_progress_writer", "jointflow_progress_reader"},
+    {"jointflow/imu_frame", "jointflow::msg::ImuFrame", "jointflow_imu_frame_writer", "jointflow_imu_frame_reader"},
 };
 const TopicInfo& info(TopicId t) { return kTopics[static_cast<int>(t)]; }
 
@@ -60,6 +61,14 @@ void builtin_history(TopicId t, dds::HistoryQosPolicy& h, dds::DurabilityQosPoli
       rl.max_instances = 64;
       rl.max_samples_per_instance = 2000;
       rl.max_samples = 2000 * 64;  // Fast DDS requires >= instances x per instance
+      break;
+    case TopicId::ImuFrame:  // one instance (no key); a frame holds a tick of every sensor
+      h.kind = dds::KEEP_LAST_HISTORY_QOS;
+      h.depth = 2000;
+      d.kind = dds::VOLATILE_DURABILITY_QOS;
+      rl.max_instances = 1;
+      rl.max_samples_per_instance = 2000;
+      rl.max_samples = 2000;
       break;
     case TopicId::Params:    // the newest parameters per joint, also for late joiners
     case TopicId::Progress:
@@ -214,7 +223,8 @@ Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int do
   for (auto* t : {static_cast<dds::TopicDataType*>(new msg::ImuSamplePubSubType()),
                   static_cast<dds::TopicDataType*>(new msg::JointParametersPubSubType()),
                   static_cast<dds::TopicDataType*>(new msg::JointAnglePubSubType()),
-                  static_cast<dds::TopicDataType*>(new msg::ProgressPubSubType())}) {
+                  static_cast<dds::TopicDataType*>(new msg::ProgressPubSubType()),
+                  static_cast<dds::TopicDataType*>(new msg::ImuFramePubSubType())}) {
     dds::TypeSupport ts(t);
     ts.register_type(n->participant_);
   }
@@ -283,9 +293,9 @@ dds::DataWriter* DdsNode::writer(TopicId t, int flow_window_per_instance) {
     q.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
     q.reliability().max_blocking_time = {1, 0};
   }
-  if (t == TopicId::Imu && imu_best_effort_) {
+  if ((t == TopicId::Imu || t == TopicId::ImuFrame) && imu_best_effort_) {
     q.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
-    spdlog::info("jointflow/imu writer: BEST_EFFORT (dds.imu_best_effort)");
+    spdlog::info("{} writer: BEST_EFFORT (dds.imu_best_effort)", info(t).name);
   }
   if (flow_window_per_instance > 0 && q.reliability().kind == dds::RELIABLE_RELIABILITY_QOS &&
       q.history().kind == dds::KEEP_LAST_HISTORY_QOS && q.history().depth > 1) {
@@ -310,9 +320,9 @@ dds::DataReader* DdsNode::reader(TopicId t) {
     q.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;  // reader default is BEST_EFFORT
     builtin_history(t, q.history(), q.durability(), q.resource_limits());
   }
-  if (t == TopicId::Imu && imu_best_effort_) {
+  if ((t == TopicId::Imu || t == TopicId::ImuFrame) && imu_best_effort_) {
     q.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
-    spdlog::info("jointflow/imu reader: BEST_EFFORT (dds.imu_best_effort)");
+    spdlog::info("{} reader: BEST_EFFORT (dds.imu_best_effort)", info(t).name);
   }
   apply_fitter_failover(failover_, t, q);
   auto* r = sub_->create_datareader(topic(t), q);

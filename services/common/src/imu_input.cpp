@@ -1,5 +1,6 @@
 #include "jointflow/svc/imu_input.hpp"
 
+#include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
 
@@ -7,58 +8,144 @@
 
 namespace jointflow::svc {
 
+namespace {
+std::vector<std::string> sensor_ids(const LoadedConfig& cfg) {
+  std::vector<std::string> ids;
+  for (const auto& s : cfg.pb.sensor()) ids.push_back(s.id());
+  return ids;
+}
+constexpr std::int32_t kBatch = 256;  // samples per take(): a few ms of frames, or of ImuSamples
+}  // namespace
+
 ImuInput::ImuInput(const LoadedConfig& cfg)
-    : publishers_("sensor", topic_name(TopicId::Imu), cfg.pb.dds().system_id()) {
-  for (const auto& j : cfg.joints) joints_.push_back({j, JointPairer(cfg.pair_tolerance_ns()), 0});
+    : table_(sensor_ids(cfg)),
+      routes_(table_.size()),
+      decoder_(table_),
+      publishers_("sensor", topic_name(TopicId::Imu), cfg.pb.dds().system_id()),
+      frame_publishers_("gateway", topic_name(TopicId::ImuFrame), cfg.pb.dds().system_id()) {
+  for (const auto& j : cfg.joints) {
+    const std::size_t k = joints_.size();
+    joints_.push_back({j, JointPairer(cfg.pair_tolerance_ns()), 0});
+    // A joint whose two sides name one sensor gets it as proximal only, as before frames.
+    if (const int p = table_.index(j.proximal); p >= 0) routes_[p].push_back({k, true});
+    if (const int d = table_.index(j.distal); d >= 0 && j.distal != j.proximal) routes_[d].push_back({k, false});
+  }
+  decoded_.reserve(msg::IMU_FRAME_MAX_READINGS * 4);
+}
+
+ImuInput::~ImuInput() {
+  for (auto* r : {samples_r_, frames_r_})
+    if (r) waitset_.detach_condition(r->get_statuscondition());
+}
+
+bool ImuInput::open(DdsNode& node) {
+  samples_r_ = node.reader(TopicId::Imu);
+  frames_r_ = node.reader(TopicId::ImuFrame);
+  if (!samples_r_ || !frames_r_) return false;
+  for (auto* r : {samples_r_, frames_r_}) {
+    r->get_statuscondition().set_enabled_statuses(dds::StatusMask::data_available());
+    waitset_.attach_condition(r->get_statuscondition());
+  }
+  return true;
+}
+
+int ImuInput::wait_and_take(int timeout_ms) {
+  dds::ConditionSeq active;
+  waitset_.wait(active, {timeout_ms / 1000, static_cast<std::uint32_t>(timeout_ms % 1000) * 1'000'000u});
+  return take_frames(frames_r_) + take(samples_r_);
 }
 
 int ImuInput::take(dds::DataReader* r) {
-  msg::ImuSample m;
-  dds::SampleInfo info;
+  dds::LoanableSequence<msg::ImuSample> data;
+  dds::SampleInfoSeq infos;
   int n = 0;
-  while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data) continue;
-    ++n;
-    publishers_.observe(m.sensor_id(), info);
-    const bool eos = m.flags() & msg::IMU_END_OF_STREAM;
-    const bool valid = (m.flags() & msg::IMU_GYRO_VALID) && (m.flags() & msg::IMU_ACCEL_VALID);
-    // The end-of-stream marker carries the count of samples (replays) or 0 (UDP): not a sample.
-    if (eos) {
-      count_unseen_at_end(m.sensor_id(), m.seq());
-    } else {
-      ++received_[m.sensor_id()];
-      const auto o = gaps_.observe(m.sensor_id(), m.seq());
-      if (o.kind == SequenceGaps::Kind::Gap && gaps_.missing(m.sensor_id()) == o.missing)
-        spdlog::warn("sensor {}: {} IMU sample(s) never received (seq {} to {}); further gaps are counted "
-                     "in the end-of-stream summary", m.sensor_id(), o.missing, o.expected, o.got - 1);
-    }
-    StampedReading rd;
-    rd.seq = m.seq();
-    rd.timestamp_ns = m.timestamp_ns();
-    rd.time_s = m.time_s();
-    rd.gyr = Vec3(m.gyro()[0], m.gyro()[1], m.gyro()[2]);
-    rd.acc = Vec3(m.accel()[0], m.accel()[1], m.accel()[2]);
-    rd.publish_ns = m.publish_ns();
-    bool used = false;
-    for (auto& j : joints_) {
-      const bool prox = j.spec.proximal == m.sensor_id();
-      const bool dist = j.spec.distal == m.sensor_id();
-      if (!prox && !dist) continue;
-      used = true;
-      if (eos) {
-        if (prox) j.pairer.end_proximal();
-        if (dist) j.pairer.end_distal();
-      } else if (!valid) {
-        ++j.invalid;
-      } else if (prox) {
-        j.pairer.add_proximal(rd);
-      } else {
-        j.pairer.add_distal(rd);
+  while (r->take(data, infos, kBatch) == ReturnCode_t::RETCODE_OK) {
+    for (dds::LoanableCollection::size_type i = 0; i < data.length(); ++i) {
+      if (!infos[i].valid_data) continue;
+      const msg::ImuSample& m = data[i];
+      ++n;
+      publishers_.observe(m.sensor_id(), infos[i]);
+      const int s = table_.index(m.sensor_id());
+      if (s < 0) {
+        handle_unknown(m.sensor_id());
+        continue;
       }
+      StampedReading rd;
+      rd.seq = m.seq();
+      rd.timestamp_ns = m.timestamp_ns();
+      rd.time_s = m.time_s();
+      rd.gyr = Vec3(m.gyro()[0], m.gyro()[1], m.gyro()[2]);
+      rd.acc = Vec3(m.accel()[0], m.accel()[1], m.accel()[2]);
+      rd.publish_ns = m.publish_ns();
+      handle(static_cast<std::size_t>(s), rd, m.flags());
     }
-    if (!used && unknown_++ == 0) spdlog::warn("ignoring ImuSamples of sensor '{}' (no joint uses it)", m.sensor_id());
+    r->return_loan(data, infos);
   }
   return n;
+}
+
+int ImuInput::take_frames(dds::DataReader* r) {
+  dds::LoanableSequence<msg::ImuFrame> data;
+  dds::SampleInfoSeq infos;
+  int n = 0;
+  while (r->take(data, infos, kBatch) == ReturnCode_t::RETCODE_OK) {
+    decoded_.clear();
+    for (dds::LoanableCollection::size_type i = 0; i < data.length(); ++i) {
+      if (!infos[i].valid_data) continue;
+      frame_publishers_.observe("frames", infos[i]);
+      decoder_.decode(data[i], decoded_);
+    }
+    r->return_loan(data, infos);
+    for (const auto& d : decoded_) handle(d.sensor, d.r, d.flags);
+    n += static_cast<int>(decoded_.size());
+  }
+  if (decoder_.rejects().total() > rejected_logged_) {
+    if (rejected_logged_ == 0)
+      spdlog::warn("ImuFrame content rejected: {} (foreign_table: the gateway's config lists other sensors or "
+                   "another order; further rejections are counted in the end-of-stream summary)",
+                   decoder_.rejects().describe());
+    rejected_logged_ = decoder_.rejects().total();
+  }
+  return n;
+}
+
+void ImuInput::handle_unknown(const std::string& sensor_id) {
+  if (unknown_++ == 0) spdlog::warn("ignoring ImuSamples of sensor '{}' (no joint uses it)", sensor_id);
+}
+
+void ImuInput::handle(std::size_t sensor, const StampedReading& rd, std::uint16_t flags) {
+  const std::string& id = table_.id(sensor);
+  const bool eos = flags & msg::IMU_END_OF_STREAM;
+  const bool valid = (flags & msg::IMU_GYRO_VALID) && (flags & msg::IMU_ACCEL_VALID);
+  // The end-of-stream marker carries the count of samples (replays) or 0 (UDP): not a sample.
+  if (eos) {
+    count_unseen_at_end(id, rd.seq);
+  } else {
+    ++received_[id];
+    const auto o = gaps_.observe(id, rd.seq);
+    if (o.kind == SequenceGaps::Kind::Gap && gaps_.missing(id) == o.missing)
+      spdlog::warn("sensor {}: {} IMU sample(s) never received (seq {} to {}); further gaps are counted "
+                   "in the end-of-stream summary", id, o.missing, o.expected, o.got - 1);
+  }
+  if (routes_[sensor].empty()) {
+    handle_unknown(id);
+    return;
+  }
+  for (const auto& route : routes_[sensor]) {
+    auto& j = joints_[route.joint];
+    if (eos) {
+      if (route.proximal) j.pairer.end_proximal();
+      else j.pairer.end_distal();
+      // The old per-reading code ended both sides of a joint whose sides name one sensor.
+      if (j.spec.proximal == j.spec.distal) j.pairer.end_distal();
+    } else if (!valid) {
+      ++j.invalid;
+    } else if (route.proximal) {
+      j.pairer.add_proximal(rd);
+    } else {
+      j.pairer.add_distal(rd);
+    }
+  }
 }
 
 void ImuInput::count_unseen_at_end(const std::string& sensor, std::uint64_t count) {

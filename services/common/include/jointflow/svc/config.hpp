@@ -39,6 +39,9 @@ struct LoadedConfig {
   unsigned progress_every() const;
   unsigned stale_after_boundaries() const;
   long long pair_tolerance_ns() const;
+  // gateway.imu_layout / batch_ticks: frames on jointflow/imu_frame (default) or per-reading ImuSamples.
+  bool imu_frames() const { return pb.gateway().imu_layout() == config::GatewayConfig::IMU_LAYOUT_FRAMES; }
+  unsigned batch_ticks() const { return pb.gateway().batch_ticks() ? pb.gateway().batch_ticks() : 1; }
   std::string resolve(const std::string& p) const;  // relative to dir
 };
 

@@ -1,14 +1,19 @@
 #pragma once
-// The consumer side of jointflow/imu for the fitter and the fusion: takes ImuSamples from the
-// reader and hands each one to the pairer of every joint that uses its sensor (a shank sensor
-// feeds both knee and ankle). Also reports lockstep progress on jointflow/progress.
+// The consumer side of the IMU topics for the fitter and the fusion: takes ImuFrames
+// (jointflow/imu_frame, the default layout) and per-reading ImuSamples (jointflow/imu, gateway
+// imu_layout PER_READING), many at once, and hands each reading to the pairer of every joint that
+// uses its sensor (a shank sensor feeds both knee and ankle). Also reports lockstep progress on
+// jointflow/progress.
+#include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <map>
+#include <memory>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/dds.hpp"
+#include "jointflow/svc/imu_frame_codec.hpp"
 #include "jointflow/svc/pairing.hpp"
 #include "jointflow/svc/publisher_watch.hpp"
 #include "jointflow/svc/sequence_gaps.hpp"
@@ -24,8 +29,16 @@ struct JointInput {
 class ImuInput {
  public:
   explicit ImuInput(const LoadedConfig& cfg);
-  // Takes every sample the reader holds now; returns how many.
+  ~ImuInput();
+  // Creates the readers of both layouts on `node`; false (logged) if one cannot be created.
+  bool open(DdsNode& node);
+  // Waits up to `timeout_ms` for data on either reader, then takes everything both hold; returns
+  // how many readings were taken (markers included).
+  int wait_and_take(int timeout_ms);
+  // Takes every ImuSample / ImuFrame the reader holds now, in batches; returns readings taken.
   int take(dds::DataReader* r);
+  int take_frames(dds::DataReader* r);
+  const FrameRejects& frame_rejects() const { return decoder_.rejects(); }
   std::vector<JointInput>& joints() { return joints_; }
   // IMU samples never received of this joint's two sensors: sequence gaps, plus, once a sensor's
   // end-of-stream marker says how many samples its stream had (replays), the ones before the
@@ -36,7 +49,22 @@ class ImuInput {
   }
 
  private:
+  // One reading of a configured sensor (index into table_), either layout.
+  void handle(std::size_t sensor, const StampedReading& rd, std::uint16_t flags);
+  void handle_unknown(const std::string& sensor_id);
+  struct Route {  // a joint using a sensor, and as which side
+    std::size_t joint;
+    bool proximal;
+  };
   std::vector<JointInput> joints_;
+  SensorTable table_;
+  std::vector<std::vector<Route>> routes_;  // per sensor index
+  ImuFrameDecoder decoder_;
+  std::vector<DecodedReading> decoded_;  // reused per batch
+  dds::DataReader* samples_r_ = nullptr;
+  dds::DataReader* frames_r_ = nullptr;
+  dds::WaitSet waitset_;
+  std::uint64_t rejected_logged_ = 0;
   void count_unseen_at_end(const std::string& sensor, std::uint64_t count);
   static std::uint64_t at(const std::map<std::string, std::uint64_t>& m, const std::string& k) {
     const auto it = m.find(k);
@@ -47,6 +75,7 @@ class ImuInput {
   std::map<std::string, std::uint64_t> unseen_at_end_;  // per sensor, see missing()
   std::set<std::string> ended_;                         // sensors whose end marker came
   PublisherWatch publishers_;  // a second gateway publishing one of our sensor ids
+  PublisherWatch frame_publishers_;  // a second gateway publishing frames
   std::uint64_t unknown_ = 0;
 };
 
