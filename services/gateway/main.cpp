@@ -287,9 +287,9 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
   spdlog::log(total ? spdlog::level::warn : spdlog::level::info,
               "[input-rejected] csv_rows={}{}{} source_rows_by_sensor:{}", tab.rejected_rows,
               tab.rejected_detail.empty() ? "" : " (", tab.rejected_detail.empty() ? "" : tab.rejected_detail + ")", per);
-  spdlog::info("published {} samples{} ({} write failures) in {:.2f} s", pub.published(),
-               pub.frames() ? fmt::format(" in {} frames", pub.frames_published()) : std::string(), pub.failed(),
-               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  spdlog::info("published {} samples ({} write failures) in {:.2f} s{}", pub.published(), pub.failed(),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+               pub.frames() ? fmt::format(", {} frames", pub.frames_published()) : std::string());
   if (gate) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg.consumers_wait_ms());
     while (!gate->all_finished() && !shutdown_requested() && std::chrono::steady_clock::now() < deadline) gate->wait(50);

@@ -125,8 +125,14 @@ def t_lockstep_batch_ticks(run):
     gateway_text = run.procs[-1].text()
     check("publishing ImuFrames on jointflow/imu_frame (7 tick(s) per frame)" in gateway_text,
           "the gateway did not publish 7-tick frames")
-    m = re.search(r"published (\d+) samples in (\d+) frames", gateway_text)
-    check(m and int(m.group(2)) < int(m.group(1)) // 2 // 6, f"not batched: {m.group(0) if m else None}")
+    m = re.search(r"published (\d+) samples \(0 write failures\) in [0-9.]+ s, (\d+) frames", gateway_text)
+    check(m is not None, "no frame count in the gateway log")
+    print(m.group(0))
+    rows = int(m.group(1)) // 2
+    # rows / 7 full frames, plus a partial one each time the gateway waits for its consumers (at
+    # most once per 32-row progress report: rows / 32) and the end-of-stream frame. Unbatched
+    # frames would be `rows`.
+    check(int(m.group(2)) <= rows // 7 + rows // 32 + 2, f"not batched 7 ticks per frame: {m.group(0)}")
     check_lockstep_joint(run, fitter, fusion, "knee", REC)
 
 

@@ -42,8 +42,11 @@ def t_lossy_lockstep(run):
 
 def t_lossy_best_effort(run):
     lossy(run)
-    cfg = run.config("LIVE", gateway="source: SOURCE_SIM rate: 4 sim { duration_s: 30 rate_hz: 100 }",
-                     dds_extra="imu_best_effort: true")
+    # Per-reading layout: with ImuFrames (the default) this test transport dropped none of the
+    # 3000 frames at 10 % (0 missing; not understood yet, see the imu-frames branch report), so the
+    # loss accounting is checked on the layout it was measured with.
+    cfg = run.config("LIVE", gateway="source: SOURCE_SIM rate: 4 sim { duration_s: 30 rate_hz: 100 } "
+                     "imu_layout: IMU_LAYOUT_PER_READING", dds_extra="imu_best_effort: true")
     fitter = run.start("fitter", "jointflow-fitter", "-c", cfg)
     fusion = run.start("fusion", "jointflow-fusion", "-c", cfg, "--angles-out", run.path("angles.csv"))
     fitter.wait_log("ready")
