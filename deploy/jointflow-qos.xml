@@ -17,9 +17,17 @@
              unable to find each other. 32 jointflow processes per host. -->
         <maxInitialPeersRange>32</maxInitialPeersRange>
       </transport_descriptor>
+      <!-- Shared memory between the processes of one host. One port (one ring of message
+           descriptors) per participant, shared by all its readers: 512 descriptors by default,
+           a message that finds the ring full is dropped by the sender and must be repaired.
+           4096 descriptors hold ~0.25 s of 16 sensors x 1 kHz per reading participant; the
+           segment (the sender's pool of message buffers, ~100-200 bytes each here) is sized to
+           match. Why it matters: docs/ARCHITECTURE.md ("Overload"). -->
       <transport_descriptor>
         <transport_id>jf_shm</transport_id>
         <type>SHM</type>
+        <segment_size>4194304</segment_size>
+        <port_queue_capacity>4096</port_queue_capacity>
       </transport_descriptor>
     </transport_descriptors>
 
@@ -34,12 +42,40 @@
       </rtps>
     </participant>
 
-    <!-- Never leaves the host: unicast discovery to 127.0.0.1, data over SHM. Integration tests. -->
+    <!-- Never leaves the host: unicast discovery to 127.0.0.1, data over SHM. Integration tests.
+         No defaultUnicastLocatorList here: a reader that sets one announces only those locators,
+         so a UDP address there sent every data sample over UDP loopback although SHM was listed.
+         Without it each reader announces its SHM locator and UDP on 127.0.0.1 (the whitelist);
+         a writer on the same host uses SHM (checked by integration.shm_data_path). -->
     <participant profile_name="jointflow_localhost">
       <rtps>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
           <transport_id>jf_shm</transport_id>
+          <transport_id>jf_udp_loopback</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>10</sec></leaseDuration>
+          </discovery_config>
+          <avoid_builtin_multicast>true</avoid_builtin_multicast>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- Never leaves the host, and no shared memory: discovery and data over UDP on 127.0.0.1.
+         The integration tests run once with each of the two localhost profiles
+         (JF_IT_TRANSPORT=udp|shm, tests/integration/harness.py). -->
+    <participant profile_name="jointflow_localhost_udp">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
           <transport_id>jf_udp_loopback</transport_id>
         </userTransports>
         <builtin>

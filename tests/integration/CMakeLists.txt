@@ -1,54 +1,71 @@
-# Multi-process tests: the real executables on loopback, one DDS domain per test (41-51, 130-149).
+# Multi-process tests: the real executables on loopback, one DDS domain per test (see each file).
 # two_nodes runs them on two network namespaces joined by a veth pair; it needs root and iproute2
-# and exits 77 (skipped) without them; security needs openssl and root (it captures loopback).
+# and exits 77 (skipped) without them; security and shm_data_path need root (they capture loopback).
+#
+# Each test runs once per transport (issue 12), as Fast DDS' blackbox tests do:
+#   integration.X      JF_IT_TRANSPORT=udp  profile jointflow_localhost_udp: everything over UDP 127.0.0.1
+#   integration.X.shm  JF_IT_TRANSPORT=shm  profile jointflow_localhost: data over shared memory
+# The shm variant uses another DDS domain (tests/integration/harness.py, transport_domain), so both
+# may run at once. Labels: integration plus integration-udp or integration-shm
+# (ctest -L integration-shm). Tests whose transport is fixed by the test itself run once.
 if(NOT JOINTFLOW_BUILD_DDS)
   return()
 endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-set(JF_IT_TESTS lockstep_recording lockstep_simulated two_joints_shared_sensor fitter_killed
-                late_fusion udp_emulator bad_input fast_replay_shutdown live_best_effort two_nodes
-                security)
-foreach(t ${JF_IT_TESTS})
-  add_test(NAME integration.${t}
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/jointflow_it.py ${t})
-  set_tests_properties(integration.${t} PROPERTIES
-    LABELS integration
-    TIMEOUT 180
-    # Each test owns its domain; these can run in parallel but share 2 cores, keep them serial.
-    RUN_SERIAL TRUE
-    SKIP_RETURN_CODE 77
-    ENVIRONMENT "JF_BIN_DIR=${CMAKE_BINARY_DIR}/bin;JF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+
+# jf_integration_test(<ctest name> <file.py> <test> <timeout s> ONCE|BOTH)
+function(jf_integration_test name file test timeout variants)
+  set(transports udp)
+  if(variants STREQUAL "BOTH")
+    list(APPEND transports shm)
+  endif()
+  foreach(tr ${transports})
+    set(n integration.${name})
+    if(tr STREQUAL "shm")
+      set(n integration.${name}.shm)
+    endif()
+    add_test(NAME ${n} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${file}.py ${test})
+    set_tests_properties(${n} PROPERTIES
+      LABELS "integration;integration-${tr}"
+      TIMEOUT ${timeout}
+      # Each test owns its domain; these could run in parallel but share 2 cores: keep them serial.
+      RUN_SERIAL TRUE
+      SKIP_RETURN_CODE 77
+      ENVIRONMENT "JF_BIN_DIR=${CMAKE_BINARY_DIR}/bin;JF_SOURCE_DIR=${CMAKE_SOURCE_DIR};JF_IT_TRANSPORT=${tr}")
+  endforeach()
+endfunction()
+
+# ONCE: no DDS data path (bad_input), or the test fixes the transport itself: two_nodes (two
+# namespaces, UDP between them), lossy_* (JOINTFLOW_TEST_UDP_LOSS_PERCENT replaces every transport
+# by a lossy UDP one), discovery_server (its own node profiles), shm_data_path (runs both
+# profiles itself).
+foreach(t lockstep_recording lockstep_simulated two_joints_shared_sensor fitter_killed late_fusion
+          udp_emulator fast_replay_shutdown live_best_effort security)
+  jf_integration_test(${t} jointflow_it ${t} 180 BOTH)
+endforeach()
+foreach(t bad_input two_nodes)
+  jf_integration_test(${t} jointflow_it ${t} 180 ONCE)
 endforeach()
 
-# One file per feature (issue 9): <file>.py <test>, each test on its own domain (see the file).
+# One file per feature (issue 9): <file>:<test>:<variants>, each test on its own domain (see the file).
 set(JF_IT_FEATURE_TESTS
-    "test_clean_stop:pipeline_timeout" "test_clean_stop:double_signal"
-    "test_launcher_failures:gateway_fails" "test_launcher_failures:usage_exit_codes"
-    "test_live_adoption:fitter_stopped" "test_live_adoption:gateway_and_fitter_restart"
-    "test_failover:kill_primary"
-    "zero_it:lockstep_zero_warm" "zero_it:live_sim_standing"
-    "test_fleets:two_systems" "test_fleets:duplicate_publisher"
-    "test_lossy_links:lossy_lockstep" "test_lossy_links:lossy_best_effort"
-    "test_discovery_server:discovery_server" "test_systemd_units:systemd_units")
+    "test_clean_stop:pipeline_timeout:BOTH" "test_clean_stop:double_signal:BOTH"
+    "test_launcher_failures:gateway_fails:BOTH" "test_launcher_failures:usage_exit_codes:ONCE"
+    "test_live_adoption:fitter_stopped:BOTH" "test_live_adoption:gateway_and_fitter_restart:BOTH"
+    "test_failover:kill_primary:BOTH"
+    "zero_it:lockstep_zero_warm:BOTH" "zero_it:live_sim_standing:BOTH"
+    "test_fleets:two_systems:BOTH" "test_fleets:duplicate_publisher:BOTH"
+    "test_lossy_links:lossy_lockstep:ONCE" "test_lossy_links:lossy_best_effort:ONCE"
+    "test_discovery_server:discovery_server:ONCE" "test_systemd_units:systemd_units:BOTH"
+    "test_transport:shm_data_path:ONCE")
 foreach(entry ${JF_IT_FEATURE_TESTS})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 file)
   list(GET parts 1 t)
-  add_test(NAME integration.${t}
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${file}.py ${t})
-  set_tests_properties(integration.${t} PROPERTIES
-    LABELS integration
-    TIMEOUT 240
-    RUN_SERIAL TRUE
-    SKIP_RETURN_CODE 77
-    ENVIRONMENT "JF_BIN_DIR=${CMAKE_BINARY_DIR}/bin;JF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  list(GET parts 2 variants)
+  jf_integration_test(${t} ${file} ${t} 240 ${variants})
 endforeach()
 
-# Hostile input (issue 9, section 1): one file per feature, domains 100-109.
-foreach(t udp limits_config)
-  add_test(NAME integration.hostile_${t}
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile_input.py ${t})
-  set_tests_properties(integration.hostile_${t} PROPERTIES
-    LABELS integration TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
-    ENVIRONMENT "JF_BIN_DIR=${CMAKE_BINARY_DIR}/bin;JF_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
-endforeach()
+# Hostile input (issue 9, section 1): domains 100-109.
+jf_integration_test(hostile_udp test_hostile_input udp 180 BOTH)
+jf_integration_test(hostile_limits_config test_hostile_input limits_config 180 ONCE)

@@ -1,6 +1,7 @@
 """Process harness for the multi-process integration tests: starts the real executables on
-loopback (deploy/jointflow-qos.xml, participant profile jointflow_localhost: SHM + UDP on
-127.0.0.1 only), each test on its own DDS domain, with timeouts on everything, and checks that
+loopback (deploy/jointflow-qos.xml, participant profile jointflow_localhost: data over SHM,
+discovery over UDP on 127.0.0.1; or jointflow_localhost_udp: all over UDP on 127.0.0.1, see
+TRANSPORT), each test on its own DDS domain, with timeouts on everything, and checks that
 no Fast DDS shared-memory segment is left behind."""
 import csv
 import glob
@@ -17,6 +18,32 @@ BIN = os.environ.get("JF_BIN_DIR", "")
 SRC = os.environ.get("JF_SOURCE_DIR", os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
 DATA = os.path.join(SRC, "data")
 QOS = os.path.join(SRC, "deploy", "jointflow-qos.xml")
+
+# Every integration test runs once per transport (issue 12): JF_IT_TRANSPORT=udp (participant
+# profile jointflow_localhost_udp: discovery and data over UDP on 127.0.0.1) or shm (the profile
+# jointflow_localhost: discovery over UDP on 127.0.0.1, data over shared memory). Unset = shm, the
+# profile as deployed. CMake registers integration.X (udp) and integration.X.shm.
+TRANSPORT = os.environ.get("JF_IT_TRANSPORT", "shm")
+PROFILES = {"udp": "jointflow_localhost_udp", "shm": "jointflow_localhost"}
+
+# The domains the tests own (one per test, chosen by the test) and, in the same order, free domains
+# for their shm variants, so that both variants of every test may run at the same time (e.g. two
+# ctest runs, or ctest -j without RUN_SERIAL). Domain ids go up to 232 (port 7400 + 250 d < 65536);
+# domain 0 (the deployed configs' default) is left alone. A test on a domain outside USED fails
+# with a message: add its range to both lists.
+_USED_DOMAINS = [*range(41, 53), *range(100, 102), *range(120, 136), *range(160, 171), *range(180, 230)]
+_SHM_DOMAINS = [*range(1, 41), *range(53, 100), *range(102, 120), *range(136, 160), *range(171, 180)]
+assert len(_SHM_DOMAINS) >= len(_USED_DOMAINS) and not set(_SHM_DOMAINS) & set(_USED_DOMAINS)
+
+
+def transport_domain(domain, transport=None):
+    """The DDS domain a test that owns `domain` uses under `transport` (default: JF_IT_TRANSPORT)."""
+    transport = transport or TRANSPORT
+    if transport == "udp":
+        return domain
+    if domain not in _USED_DOMAINS:
+        raise TestFailure(f"domain {domain} has no shm twin: add its range to harness._USED_DOMAINS")
+    return _SHM_DOMAINS[_USED_DOMAINS.index(domain)]
 
 
 class TestFailure(Exception):
@@ -130,7 +157,8 @@ class Run:
         return os.path.join(self.work, f)
 
     def config(self, mode="LOCKSTEP", sensors=("thigh", "shank"), joints=(("knee", "thigh", "shank"),),
-               gateway="", extra="", dds_extra="", qos=QOS, profile="jointflow_localhost", name="jointflow.pbtxt"):
+               gateway="", extra="", dds_extra="", qos=QOS, profile=None, name="jointflow.pbtxt"):
+        profile = profile or PROFILES[TRANSPORT]
         text = "".join(f'sensor {{ id: "{s}" }}\n' for s in sensors)
         text += "".join(f'joint {{ id: "{j}" proximal: "{p}" distal: "{d}" }}\n' for j, p, d in joints)
         text += (f'dds {{ domain_id: {self.domain} profiles_file: "{qos}" '
@@ -201,8 +229,12 @@ def main(tests):
     if name not in tests:
         print("usage: jointflow_it.py TEST  (" + ", ".join(tests) + ")")
         return 2
+    if TRANSPORT not in PROFILES:
+        print(f"JF_IT_TRANSPORT={TRANSPORT!r}: must be one of {sorted(PROFILES)}")
+        return 2
     fn, domain = tests[name]
-    run = Run(name, domain)
+    run = Run(name, transport_domain(domain))
+    print(f"{name}: transport {TRANSPORT} (participant profile {PROFILES[TRANSPORT]}), DDS domain {run.domain}")
     ok = False
     t0 = time.time()
     try:

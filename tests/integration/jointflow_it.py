@@ -14,7 +14,7 @@ import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from harness import (BIN, DATA, TestSkipped, check, main, offline, read_angles, same_file,  # noqa: E402
+from harness import (BIN, DATA, TRANSPORT, TestSkipped, check, main, offline, read_angles, same_file,  # noqa: E402
                      versions_change_only_at_boundaries)
 
 REC = os.path.join(DATA, "openaxes_circle-100.csv")
@@ -278,16 +278,38 @@ def t_two_nodes(run):
           f"equals jointflow-offline")
 
 
+def rtps_user_data(payload):
+    """Number of DATA / DATA_FRAG submessages of user (non-builtin) writers in one RTPS message:
+    the samples of jointflow's topics, as opposed to discovery, heartbeats, acknacks and gaps.
+    RTPS 2.x: 20-byte header ("RTPS", version, vendor, GUID prefix), then submessages of
+    id (1 byte), flags (bit 0: little endian), length (2 bytes); DATA (0x15) and DATA_FRAG (0x16)
+    carry extraFlags (2), octetsToInlineQos (2), readerId (4), writerId (4), whose last byte is
+    the entity kind: builtin entities have kinds 0xC0-0xFF, user writers 0x02 / 0x03."""
+    if len(payload) < 20 or payload[:4] != b"RTPS":
+        return 0
+    n, i = 0, 20
+    while i + 4 <= len(payload):
+        sid, flags = payload[i], payload[i + 1]
+        length = int.from_bytes(payload[i + 2:i + 4], "little" if flags & 1 else "big")
+        body = payload[i + 4:i + 4 + length]
+        if sid in (0x15, 0x16) and len(body) >= 12 and body[11] & 0xC0 == 0:
+            n += 1
+        if length == 0:  # "extends to the end of the message"
+            break
+        i += 4 + length
+    return n
+
+
 class LoopbackSniffer(threading.Thread):
     """Captures the UDP datagrams on the loopback interface to the ports of one DDS domain
-    (7400 + 250 d ... +250; the integration profile sends data over UDP on 127.0.0.1) and looks for a
-    byte string in them: unencrypted IMU samples carry their sensor id in clear. Needs root
+    (7400 + 250 d ... +250), counts the user data submessages in them (rtps_user_data) and looks
+    for a byte string in them: unencrypted IMU samples carry their sensor id in clear. Needs root
     (a raw AF_PACKET socket); raises TestSkipped without it."""
 
     def __init__(self, domain, needle):
         super().__init__(daemon=True)
         self.lo, self.hi = 7400 + 250 * domain, 7400 + 250 * (domain + 1)
-        self.needle, self.datagrams, self.hits = needle, 0, 0
+        self.needle, self.datagrams, self.hits, self.user_data = needle, 0, 0, 0
         self.done = threading.Event()
         try:
             self.sock = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.ntohs(0x0003))
@@ -309,6 +331,7 @@ class LoopbackSniffer(threading.Thread):
             dport = int.from_bytes(udp[2:4], "big")
             if self.lo <= dport < self.hi:
                 self.datagrams += 1
+                self.user_data += rtps_user_data(udp[8:])
                 if self.needle in udp[8:]:
                     self.hits += 1
 
@@ -318,9 +341,41 @@ class LoopbackSniffer(threading.Thread):
         self.sock.close()
 
 
+class ShmScanner(threading.Thread):
+    """Reads, twice a second, the Fast DDS shared-memory data segments (/dev/shm/fastrtps_*, not the
+    port rings) that appeared after it was made and looks for a byte string in them: with the shm
+    transport the samples sit there in the sender's segment. `segments` = how many were seen."""
+
+    def __init__(self, needle):
+        super().__init__(daemon=True)
+        self.needle, self.hits, self.seen = needle, 0, set()
+        self.before = set(self.data_segments())
+        self.done = threading.Event()
+
+    @staticmethod
+    def data_segments():
+        return [f for f in glob.glob("/dev/shm/fastrtps_*") if not os.path.basename(f).startswith("fastrtps_port")
+                and not f.endswith("_el")]
+
+    def run(self):
+        while not self.done.wait(0.5):
+            for f in set(self.data_segments()) - self.before:
+                self.seen.add(f)
+                try:
+                    with open(f, "rb") as fh:
+                        self.hits += fh.read().count(self.needle)
+                except OSError:
+                    pass  # removed meanwhile
+
+    def stop(self):
+        self.done.set()
+        self.join()
+
+
 def secured_lockstep(run, tag, security, *gateway_args, before_gateway=None):
     """Lockstep gateway -> fitter -> fusion on the bundled recording with `security` in the dds
-    block ("" = none), capturing its loopback traffic meanwhile; returns (fitter, fusion, sniffer)."""
+    block ("" = none), capturing its loopback traffic and reading its shared-memory segments
+    meanwhile; returns (fitter, fusion, sniffer, shm scanner)."""
     gw = f'csv {{ path: "{REC}" t_sensor: "thigh" s_sensor: "shank" }}'
     cfg = run.config("LOCKSTEP", gateway=gw, dds_extra=security, name=f"{tag}.pbtxt")
     fitter = run.start(f"{tag}-fitter", "jointflow-fitter", "-c", cfg, "--exit-at-end")
@@ -331,14 +386,17 @@ def secured_lockstep(run, tag, security, *gateway_args, before_gateway=None):
     if before_gateway:
         before_gateway()
     scan = LoopbackSniffer(run.domain, b"shank")
+    shm = ShmScanner(b"shank")
     scan.start()
+    shm.start()
     gateway = run.start(f"{tag}-gateway", "jointflow-gateway", "-c", cfg, *gateway_args)
     try:
         for p in (gateway, fitter, fusion):
             check(p.wait_exit(240) == 0, f"{p.name} failed:\n{p.text()[-2000:]}")
     finally:
         scan.stop()
-    return fitter, fusion, scan
+        shm.stop()
+    return fitter, fusion, scan, shm
 
 
 def t_security(run):
@@ -353,10 +411,18 @@ def t_security(run):
     sec = make_deployment(run.path("pki"), run.domain, "jointflow-ca", ["jointflow-node", "jointflow-recorder"])
     foreign = make_deployment(run.path("foreign"), run.domain, "other-ca", ["intruder"])
 
-    _, _, scan = secured_lockstep(run, "plain", "")
-    check(scan.hits > 1000, f"control: {scan.hits} of {scan.datagrams} datagrams of an unsecured run carry the "
-                            "sensor id in clear (the capture does not see what it should)")
-    control = (scan.hits, scan.datagrams)
+    # Where the data travels depends on the transport (JF_IT_TRANSPORT): UDP datagrams on loopback,
+    # or the senders' shared-memory segments. The control shows that the check sees the clear text
+    # there.
+    _, _, scan, shm = secured_lockstep(run, "plain", "")
+    if TRANSPORT == "udp":
+        check(scan.hits > 1000, f"control: {scan.hits} of {scan.datagrams} datagrams of an unsecured run carry the "
+                                "sensor id in clear (the capture does not see what it should)")
+    else:
+        check(shm.hits > 0 and scan.user_data == 0,
+              f"control: sensor id in clear {shm.hits} times in {len(shm.seen)} shm segments of an unsecured run, "
+              f"{scan.user_data} data submessages on loopback (expected > 0 and 0)")
+    control = (scan.hits, scan.datagrams, shm.hits)
 
     recorders = {}
     for name, block in (("granted", sec["jointflow-recorder"]), ("plain", ""), ("foreign", foreign["intruder"])):
@@ -368,7 +434,7 @@ def t_security(run):
     # Unpaced: in lockstep the fusion's angle writer waits for a reliable reader that is behind
     # (flow control), the recorder included. The angle topic is VOLATILE, so the granted recorder
     # must have matched the fusion (after the authentication handshake, about a second) first.
-    fitter, fusion, scan = secured_lockstep(
+    fitter, fusion, scan, shm = secured_lockstep(
         run, "secure", sec["jointflow-node"],
         before_gateway=lambda: recorders["granted"].wait_log(r"jointflow/angle: 1 publisher", 30))
     check("DDS Security on" in fusion.text(), "fusion did not report DDS Security")
@@ -384,9 +450,13 @@ def t_security(run):
           f"unauthenticated recorders received angles: plain {counts['plain']}, foreign CA {counts['foreign']}")
     check(scan.datagrams > 1000 and scan.hits == 0,
           f"security on: {scan.hits} of {scan.datagrams} datagrams carry the sensor id in clear")
+    check(shm.hits == 0, f"security on: the sensor id is in clear {shm.hits} times in the shm segments")
+    if TRANSPORT == "shm":
+        check(shm.seen, "security on, shm transport: no shared-memory segment was seen")
     check_lockstep_joint(run, fitter, fusion, "knee", REC)
     print(f"secured lockstep equals offline; angles recorded: granted {counts['granted']}, plain 0, foreign CA 0; "
-          f"sensor id in clear in 0 of {scan.datagrams} datagrams (unsecured control: {control[0]} of {control[1]})")
+          f"sensor id in clear in 0 of {scan.datagrams} datagrams and 0 times in {len(shm.seen)} shm segments "
+          f"(unsecured control: {control[0]} of {control[1]} datagrams, {control[2]} times in shm)")
 
 
 def t_bad_input(run):
