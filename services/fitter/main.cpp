@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
     return 3;
   }
   auto node = std::move(node_r).value();
-  auto* imu = node->reader(TopicId::Imu);
+  auto* imu = node->reader(TopicId::Imu, /*live_bounded=*/true);
   auto* params = node->writer(TopicId::Params);
   auto* boundary = lockstep ? node->writer(TopicId::Boundary) : nullptr;
   auto* progress_w = lockstep ? node->writer(TopicId::Progress) : nullptr;

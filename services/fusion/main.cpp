@@ -96,7 +96,7 @@ class FusionService {
   FusionService(const LoadedConfig& cfg, DdsNode& node, AngleCsvFiles* csv, unsigned print_every)
       : cfg_(cfg), csv_(csv), print_every_(print_every), input_(cfg) {
     lockstep_ = cfg.lockstep();
-    imu_ = node.reader(TopicId::Imu);
+    imu_ = node.reader(TopicId::Imu, /*live_bounded=*/true);
     // Lockstep: never overwrite an angle a reliable reader (a recorder) has not acknowledged.
     angle_ = node.writer(TopicId::Angle,
                          lockstep_ ? flow_window_per_instance(static_cast<int>(cfg.joints.size())) : 0);

@@ -22,7 +22,9 @@ const std::map<std::string, std::vector<ParamRange>>& service_tables() {
       // of timestamp + offset for timestamps below 5e18 ns.
       {"Sensor", {{"clock_offset_ns", -4e18, 4e18, "ns"}}},
       // domain_id: Fast DDS' port formula limit; discovery_server_id: the server's -i (one octet).
-      {"DdsConfig", {{"domain_id", 0, 232, ""}, {"discovery_server_id", 0, 255, ""}}},
+      // live_imu_depth: 8 samples is the shortest burst worth absorbing; 2000 is the profile's depth.
+      {"DdsConfig", {{"domain_id", 0, 232, ""}, {"discovery_server_id", 0, 255, ""},
+                     {"live_imu_depth", 8, 2000, "samples"}}},
       // The sensor ranges people use are far below these; above them a limit guards nothing.
       {"InputLimits", {{"max_gyro_rad_s", 1e-6, 1e4, "rad/s"}, {"max_acc_m_s2", 1e-6, 1e5, "m/s^2"}}},
       // As the core's validate(StandingZero) (zero_calibration.cpp).

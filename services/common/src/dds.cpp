@@ -150,6 +150,14 @@ int apply_test_udp_loss(dds::DomainParticipantQos& pq) {
   return static_cast<int>(pct);
 }
 
+// KEEP_LAST `depth` per instance (dds.live_imu_depth), resource limits to match.
+void bound_history(int depth, dds::HistoryQosPolicy& h, dds::ResourceLimitsQosPolicy& rl) {
+  h.kind = dds::KEEP_LAST_HISTORY_QOS;
+  h.depth = depth;
+  rl.max_samples_per_instance = depth;
+  rl.max_samples = depth * rl.max_instances;  // Fast DDS requires >= instances x per instance
+}
+
 }  // namespace
 
 const char* topic_name(TopicId t) { return info(t).name; }
@@ -168,6 +176,8 @@ Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int do
   }
   n->domain_ = domain_override >= 0 ? domain_override : cfg.pb.dds().domain_id();
   n->imu_best_effort_ = cfg.pb.dds().imu_best_effort();
+  if (!cfg.lockstep())
+    n->live_imu_depth_ = cfg.pb.dds().live_imu_depth() ? static_cast<int>(cfg.pb.dds().live_imu_depth()) : kLiveImuDepth;
   auto failover = fitter_failover(cfg);
   if (!failover) return failover.status();
   n->failover_ = *failover;
@@ -287,6 +297,10 @@ dds::DataWriter* DdsNode::writer(TopicId t, int flow_window_per_instance) {
     q.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
     spdlog::info("jointflow/imu writer: BEST_EFFORT (dds.imu_best_effort)");
   }
+  if (t == TopicId::Imu && live_imu_depth_ > 0 && flow_window_per_instance <= 0) {
+    bound_history(live_imu_depth_, q.history(), q.resource_limits());
+    spdlog::debug("jointflow/imu writer: KEEP_LAST {} per sensor (live)", live_imu_depth_);
+  }
   if (flow_window_per_instance > 0 && q.reliability().kind == dds::RELIABLE_RELIABILITY_QOS &&
       q.history().kind == dds::KEEP_LAST_HISTORY_QOS && q.history().depth > 1) {
     q.resource_limits().max_samples_per_instance = std::min(q.history().depth, flow_window_per_instance);
@@ -303,7 +317,7 @@ dds::DataWriter* DdsNode::writer(TopicId t, int flow_window_per_instance) {
   return w;
 }
 
-dds::DataReader* DdsNode::reader(TopicId t) {
+dds::DataReader* DdsNode::reader(TopicId t, bool live_bounded) {
   dds::DataReaderQos q = sub_->get_default_datareader_qos();
   if (!xml_ || sub_->get_datareader_qos_from_profile(info(t).rprof, q) != ReturnCode_t::RETCODE_OK) {
     if (xml_) spdlog::warn("no XML profile '{}': using built-in QoS", info(t).rprof);
@@ -313,6 +327,10 @@ dds::DataReader* DdsNode::reader(TopicId t) {
   if (t == TopicId::Imu && imu_best_effort_) {
     q.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
     spdlog::info("jointflow/imu reader: BEST_EFFORT (dds.imu_best_effort)");
+  }
+  if (t == TopicId::Imu && live_bounded && live_imu_depth_ > 0) {
+    bound_history(live_imu_depth_, q.history(), q.resource_limits());
+    spdlog::debug("jointflow/imu reader: KEEP_LAST {} per sensor (live)", live_imu_depth_);
   }
   apply_fitter_failover(failover_, t, q);
   auto* r = sub_->create_datareader(topic(t), q);

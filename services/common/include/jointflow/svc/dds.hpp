@@ -42,8 +42,13 @@ class DdsNode {
   // write() then waits for the readers (up to 1 s per call, then fails and the caller retries), so a
   // replay never makes a recorder lose samples. KEEP_LAST 1 topics and BEST_EFFORT writers are
   // unchanged. The window must be small: see flow_window_per_instance().
+  // In live mode the IMU writer (without a window) and the IMU readers of the services
+  // (`live_bounded`: the fitter and the fusion; recorders and tools keep the profile's depth) keep
+  // only dds.live_imu_depth samples per sensor (default kLiveImuDepth): a consumer behind by more
+  // loses the oldest, counted as missing, instead of queueing seconds and dragging the writer into
+  // repairing them. Why: docs/ARCHITECTURE.md, "Overload".
   dds::DataWriter* writer(TopicId t, int flow_window_per_instance = 0);
-  dds::DataReader* reader(TopicId t);
+  dds::DataReader* reader(TopicId t, bool live_bounded = false);
   dds::DomainParticipant* participant() { return participant_; }
   int domain() const { return domain_; }
 
@@ -52,6 +57,7 @@ class DdsNode {
   dds::Topic* topic(TopicId t);
   bool xml_ = false;
   bool imu_best_effort_ = false;  // config dds.imu_best_effort (live mode)
+  int live_imu_depth_ = 0;        // live mode: dds.live_imu_depth or kLiveImuDepth; lockstep: 0 (profile's)
   FitterFailover failover_;       // config live.fitter_failover (see fitter_failover.hpp)
   int domain_ = 0;
   dds::DomainParticipant* participant_ = nullptr;
@@ -60,6 +66,10 @@ class DdsNode {
   dds::Topic* topics_[5] = {};
   std::vector<dds::DataWriter*> writers_;  // emptied before deletion, see ~DdsNode
 };
+
+// Default of dds.live_imu_depth: samples per sensor (256 ms at 1 kHz) a live IMU writer and the
+// services' IMU readers keep (config.proto has the measurements behind it).
+constexpr int kLiveImuDepth = 256;
 
 // The per-instance window of a flow-controlled writer that publishes `instances` keys in all
 // (every flow-controlled writer of the process together).
