@@ -1,10 +1,17 @@
-// services_throughput: the 3-service benchmark (issue 3, section 7). Starts jointflow-gateway,
-// -fitter and -fusion on loopback with J joints (2J sensors) replayed in real time at R Hz, listens
-// to jointflow/angle and reports loss and the gateway-publish -> angle-publish latency (both
-// stamps are CLOCK_MONOTONIC on this host, written into ImuSample/JointAngle by the services).
+// services_throughput: the 3-service benchmark (issue 3 section 7, issue 12 item 5). Starts
+// jointflow-gateway, -fitter and -fusion on one host with J joints (2J sensors) replayed in real
+// time at R Hz, over UDP loopback or shared memory, listens to jointflow/angle and reports loss,
+// CPU per reading per process and the processing and end-to-end latencies (both stamps are
+// CLOCK_MONOTONIC on this host, written into ImuSample/JointAngle by the services).
+//
+// Whatever happens, the services stop with the benchmark: they run in their own process group,
+// get SIGTERM when the benchmark dies (PR_SET_PDEATHSIG, also after SIGKILL of the benchmark),
+// and the whole run is bounded by --timeout.
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,6 +21,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -27,9 +35,19 @@ using namespace jointflow::svc;
 namespace fs = std::filesystem;
 
 namespace {
+using Clock = std::chrono::steady_clock;
+
+pid_t g_group = 0;  // process group of the services (the first one's pid)
+
+// Starts a service in the services' process group. It gets SIGTERM (a clean shutdown) if the
+// benchmark dies first, however it dies.
 pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid == 0) {
+    setpgid(0, g_group);  // 0 = a new group led by this process
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(127);  // the benchmark died before prctl
     std::freopen(log.c_str(), "w", stderr);
     std::freopen(log.c_str(), "a", stdout);
     std::vector<char*> av;
@@ -38,15 +56,47 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
     execv(av[0], av.data());
     _exit(127);
   }
+  if (pid > 0) {
+    setpgid(pid, g_group);  // also from the parent: no race with the first kill
+    if (g_group == 0) g_group = pid;
+  }
   return pid;
 }
-int stop(pid_t pid) {
-  if (pid <= 0) return -1;
-  kill(pid, SIGINT);
+
+// What a reaped service cost: its CPU from wait4's rusage (all of it, start to exit).
+struct Reaped {
+  bool done = false;
+  int exit_code = -1;
+  double cpu_s = 0;
+};
+bool reap(pid_t pid, Reaped& r, bool block) {
+  if (r.done || pid <= 0) return r.done;
   int st = 0;
-  waitpid(pid, &st, 0);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  rusage ru{};
+  const pid_t got = wait4(pid, &st, block ? 0 : WNOHANG, &ru);
+  if (got != pid) return false;
+  r.done = true;
+  r.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+            1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  return true;
 }
+// SIGINT, then SIGKILL after `grace`; returns when reaped.
+void stop(pid_t pid, Reaped& r, std::chrono::seconds grace) {
+  if (pid <= 0 || r.done) return;
+  kill(pid, SIGINT);
+  const auto end = Clock::now() + grace;
+  while (!reap(pid, r, false)) {
+    if (Clock::now() > end) {
+      spdlog::warn("pid {} still running {} s after SIGINT: SIGKILL", pid, grace.count());
+      kill(pid, SIGKILL);
+      reap(pid, r, true);
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
 // CPU seconds (user + system) a live child has used so far, from /proc/PID/stat fields 14-15.
 double cpu_seconds(pid_t pid) {
   std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
@@ -68,38 +118,70 @@ double pct(std::vector<double>& v, double p) {
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
 }
+// The fusion's own count of IMU samples it never got (sequence gaps), from its end-of-stream lines.
+std::uint64_t missing_in_log(const std::string& path) {
+  std::ifstream f(path);
+  const std::regex rx(R"(end of stream, \d+ angles published \(\d+ unpaired, \d+ invalid, (\d+) missing\))");
+  std::uint64_t n = 0;
+  for (std::string line; std::getline(f, line);) {
+    std::smatch m;
+    if (std::regex_search(line, m, rx)) n += std::stoull(m[1]);
+  }
+  return n;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"services_throughput: loss and latency of gateway -> fitter/fusion -> angle over DDS"};
+  CLI::App app{"services_throughput: loss, CPU and latency of gateway -> fitter/fusion -> angle over DDS "
+               "(docs/SERVICES-BENCH.md). Exit 0 = zero loss, 1 = loss, 2 = usage, 3 = the run failed "
+               "or timed out."};
   int joints = 4, domain = 60;
-  double rate = 1000, duration = 20;
+  double rate = 1000, duration = 10, timeout = 0;
   std::string bin = fs::absolute(fs::path(argv[0])).parent_path().string();
-  std::string qos = JF_DEFAULT_QOS, log_level = "warn";
-  app.add_option("--joints", joints, "Joints (2 sensors each)")->capture_default_str()->check(CLI::Range(1, 16));
-  app.add_option("--rate-hz", rate, "Sample rate of every sensor, Hz")->capture_default_str();
-  app.add_option("--duration", duration, "Seconds of data, replayed in real time")->capture_default_str();
-  app.add_option("--domain", domain, "DDS domain")->capture_default_str();
+  std::string qos = JF_DEFAULT_QOS, log_level = "warn", transport = "shm";
+  std::string config_extra, gateway_extra, dds_extra;
+  app.add_option("--joints", joints, "Joints (2 sensors each)")->capture_default_str()->check(CLI::Range(1, 32));
+  app.add_option("--rate-hz", rate, "Sample rate of every sensor, Hz")->capture_default_str()->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--duration", duration, "Seconds of data, replayed in real time")->capture_default_str()->check(CLI::Range(1.0, 3600.0));
+  app.add_option("--timeout", timeout, "Bound on the whole run, s (0 = duration + 60); then everything is stopped "
+                 "and the run reported as failed")->capture_default_str()->check(CLI::Range(0.0, 7200.0));
+  app.add_option("--transport", transport, "udp: participant profile jointflow_localhost_udp (UDP on 127.0.0.1); "
+                 "shm: jointflow_localhost (data over shared memory)")->capture_default_str()
+      ->check(CLI::IsMember({"udp", "shm"}));
+  app.add_option("--domain", domain, "DDS domain")->capture_default_str()->check(CLI::Range(0, 232));
   app.add_option("--bin-dir", bin, "Directory of the jointflow executables")->capture_default_str();
   app.add_option("--qos", qos, "Fast DDS XML profiles")->capture_default_str();
-  app.add_option("--log-level", log_level, "Log level")->capture_default_str();
+  app.add_option("--log-level", log_level, "Log level of the benchmark and the services")->capture_default_str();
+  app.add_option("--config-extra", config_extra, "Text appended to the services' config (protobuf text, "
+                 "top-level fields, e.g. 'live { pair_tolerance_ns: 3000000 }')");
+  app.add_option("--gateway-extra", gateway_extra, "Text inserted into the config's gateway { } block");
+  app.add_option("--dds-extra", dds_extra, "Text inserted into the config's dds { } block");
   bool best_effort = false;
   app.add_flag("--imu-best-effort", best_effort, "Config dds.imu_best_effort: IMU samples BEST_EFFORT");
   JF_PARSE_CLI(app, argc, argv);
-  setup_logging("bench", log_level);
+  if (!setup_logging("bench", log_level)) return 2;
   install_shutdown_handlers();
+  if (timeout <= 0) timeout = duration + 60;
+  const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long>(timeout * 1000));
 
   const fs::path work = fs::temp_directory_path() / ("jf-bench-" + std::to_string(getpid()));
   fs::create_directories(work);
   const std::string sim_csv = (work / "sim.csv").string();
   {
-    const pid_t p = spawn({bin + "/jointflow-sim", "--out", sim_csv, "--rate", std::to_string(rate), "--duration",
-                           std::to_string(duration)}, (work / "sim.log").string());
+    const pid_t p = fork();
+    if (p == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGTERM);
+      std::freopen((work / "sim.log").c_str(), "w", stderr);
+      const std::string r = std::to_string(rate), d = std::to_string(duration), exe = bin + "/jointflow-sim";
+      execl(exe.c_str(), exe.c_str(), "--out", sim_csv.c_str(), "--rate", r.c_str(), "--duration", d.c_str(),
+            static_cast<char*>(nullptr));
+      _exit(127);
+    }
     int st = 0;
     waitpid(p, &st, 0);
     if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
       spdlog::error("jointflow-sim failed (see {})", (work / "sim.log").string());
-      return 1;
+      return 3;
     }
   }
   const std::string cfg_path = (work / "bench.pbtxt").string();
@@ -107,16 +189,18 @@ int main(int argc, char** argv) {
     std::ofstream c(cfg_path);
     for (int j = 0; j < joints; ++j) c << "sensor { id: \"p" << j << "\" }\nsensor { id: \"d" << j << "\" }\n";
     for (int j = 0; j < joints; ++j) c << "joint { id: \"j" << j << "\" proximal: \"p" << j << "\" distal: \"d" << j << "\" }\n";
-    c << "dds { domain_id: " << domain << " profiles_file: \"" << qos << "\" participant_profile: \"jointflow_localhost\"" << (best_effort ? " imu_best_effort: true" : "") << " }\n";
+    c << "dds { domain_id: " << domain << " profiles_file: \"" << qos << "\" participant_profile: \""
+      << (transport == "udp" ? "jointflow_localhost_udp" : "jointflow_localhost") << "\""
+      << (best_effort ? " imu_best_effort: true" : "") << " " << dds_extra << " }\n";
     c << "mode: LIVE\ngateway { source: SOURCE_CSV rate: 1\n";
     for (int j = 0; j < joints; ++j)
       c << "  csv { path: \"" << sim_csv << "\" t_sensor: \"p" << j << "\" s_sensor: \"d" << j << "\" }\n";
-    c << "}\n";
+    c << "  " << gateway_extra << "\n}\n" << config_extra << "\n";
   }
   auto cfg = load_config(cfg_path);
   if (!cfg) {
     spdlog::error("{}", cfg.status().message());
-    return 1;
+    return 2;
   }
   std::size_t rows = 0;
   {
@@ -125,32 +209,39 @@ int main(int argc, char** argv) {
     while (std::getline(f, line)) ++rows;
     rows -= 1;
   }
+  const std::uint64_t readings = rows * 2 * static_cast<std::uint64_t>(joints);
   auto node_r = DdsNode::create(*cfg, -1, "services_throughput");
-  if (!node_r) return 1;
+  if (!node_r) return 3;
   auto node = std::move(node_r).value();
   auto* reader = node->reader(TopicId::Angle);
   const pid_t fitter = spawn({bin + "/jointflow-fitter", "-c", cfg_path, "--log-level", log_level}, (work / "fitter.log").string());
-  const pid_t fusion = spawn({bin + "/jointflow-fusion", "-c", cfg_path, "--log-level", log_level}, (work / "fusion.log").string());
+  const pid_t fusion = spawn({bin + "/jointflow-fusion", "-c", cfg_path, "--log-level", "info"}, (work / "fusion.log").string());
+  Reaped r_fitter, r_fusion, r_gateway;
+  pid_t gateway = -1;
+  const auto stop_all = [&] {
+    stop(gateway, r_gateway, std::chrono::seconds(10));
+    stop(fitter, r_fitter, std::chrono::seconds(10));
+    stop(fusion, r_fusion, std::chrono::seconds(10));
+  };
   if (!wait_for_writers(reader, 1, 20000)) {
-    spdlog::error("fusion did not appear");
-    stop(fitter);
-    stop(fusion);
-    return 1;
+    spdlog::error("fusion did not appear (logs in {})", work.string());
+    stop_all();
+    return 3;
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  const pid_t gateway = spawn({bin + "/jointflow-gateway", "-c", cfg_path, "--wait-readers", "2", "--log-level", log_level},
-                              (work / "gateway.log").string());
+  // CPU from here on is what the stream costs (the fitter's and the fusion's start-up excluded).
+  const double fitter_cpu0 = cpu_seconds(fitter), fusion_cpu0 = cpu_seconds(fusion);
+  const auto t_start = Clock::now();
+  gateway = spawn({bin + "/jointflow-gateway", "-c", cfg_path, "--wait-readers", "2", "--log-level", "info"},
+                  (work / "gateway.log").string());
   std::map<std::string, std::uint64_t> count;
   std::vector<double> lat_us, proc_us;  // from the sample's own publish / from the look-ahead's
   lat_us.reserve(rows * static_cast<std::size_t>(joints));
   proc_us.reserve(rows * static_cast<std::size_t>(joints));
-  double gw_cpu = 0;
   msg::JointAngle a;
   svc::dds::SampleInfo info;
-  bool gw_done = false;
-  auto last_rx = std::chrono::steady_clock::now();
-  const auto t_start = last_rx;
-  auto first_rx = last_rx;
+  auto last_rx = t_start, first_rx = t_start;
+  bool any = false, timed_out = false;
   while (!shutdown_requested()) {
     reader->wait_for_unread_message({0, 100'000'000});
     while (reader->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
@@ -158,51 +249,68 @@ int main(int argc, char** argv) {
       ++count[a.joint_id()];
       lat_us.push_back(static_cast<double>(a.publish_ns() - a.source_publish_ns()) * 1e-3);
       proc_us.push_back(static_cast<double>(a.publish_ns() - a.input_publish_ns()) * 1e-3);
-      if (count.size() == 1 && count.begin()->second == 1) first_rx = std::chrono::steady_clock::now();
-      last_rx = std::chrono::steady_clock::now();
+      last_rx = Clock::now();
+      if (!any) first_rx = last_rx;
+      any = true;
     }
-    if (!gw_done) {
-      const double c = cpu_seconds(gateway);  // sampled while alive: a reaped child has no /proc entry
-      int st = 0;
-      if (waitpid(gateway, &st, WNOHANG) == gateway) gw_done = true;
-      else gw_cpu = c;
+    reap(gateway, r_gateway, false);
+    // Done when the gateway has exited and nothing came for 2 s (the last angles drained).
+    if (r_gateway.done && Clock::now() - std::max(last_rx, t_start) > std::chrono::seconds(2)) break;
+    if (Clock::now() > deadline) {
+      timed_out = true;
+      spdlog::error("--timeout {} s reached: stopping the services", timeout);
+      break;
     }
-    if (gw_done && std::chrono::steady_clock::now() - last_rx > std::chrono::seconds(2)) break;
   }
-  const double elapsed = std::chrono::duration<double>(last_rx - t_start).count();
-  const double streaming = std::chrono::duration<double>(last_rx - first_rx).count();
-  const double fitter_cpu = cpu_seconds(fitter), fusion_cpu = cpu_seconds(fusion);
-  stop(fitter);
-  stop(fusion);
-  if (!gw_done) stop(gateway);
+  // The fitter's and fusion's stream cost: sampled now, before their shutdown (which is not the stream's).
+  const double fitter_cpu = cpu_seconds(fitter) - fitter_cpu0, fusion_cpu = cpu_seconds(fusion) - fusion_cpu0;
+  stop_all();
+  const double gw_cpu = r_gateway.cpu_s;  // whole life: start-up, stream, shutdown (rusage at exit)
+  // Wall time the stream occupied: gateway start to last angle; at least the data's own length.
+  const double data_s = static_cast<double>(rows - 1) / rate;
+  const double wall = std::max(std::chrono::duration<double>(last_rx - t_start).count(), data_s);
+  const double streaming = any ? std::chrono::duration<double>(last_rx - first_rx).count() : 0.0;
   std::uint64_t total = 0;
   for (auto& [j, n] : count) total += n;
   const std::uint64_t expected = rows * static_cast<std::uint64_t>(joints);
+  const std::uint64_t lost = expected - std::min(total, expected);
+  const std::uint64_t counted = missing_in_log((work / "fusion.log").string());
   std::vector<double> l = lat_us, q = proc_us;
-  std::printf("services_throughput: %d joints = %d sensors x %.0f Hz (%.0f IMU samples/s), %.0f s of data, IMU %s\n",
-              joints, 2 * joints, rate, 2 * joints * rate, duration, best_effort ? "BEST_EFFORT" : "RELIABLE");
-  std::printf("  angles: %llu of %llu received (loss %llu = %.4f %%), %.1f s wall\n",
+  const double per_reading = 1e6 / static_cast<double>(readings);
+  std::printf("services_throughput: %d joints = %d sensors x %.0f Hz (%.0f IMU samples/s), %.0f s of data, "
+              "transport %s, IMU %s%s\n", joints, 2 * joints, rate, 2 * joints * rate, duration, transport.c_str(),
+              best_effort ? "BEST_EFFORT" : "RELIABLE", timed_out ? ", TIMED OUT" : "");
+  std::printf("  angles: %llu of %llu received (loss %llu = %.4f %%; the fusion counted %llu IMU samples missing)\n",
               static_cast<unsigned long long>(total), static_cast<unsigned long long>(expected),
-              static_cast<unsigned long long>(expected - std::min(total, expected)),
-              expected ? 100.0 * static_cast<double>(expected - std::min(total, expected)) / static_cast<double>(expected) : 0.0,
-              elapsed);
-  std::printf("  streaming: first to last angle %.2f s for %.2f s of data (%.3f x real time)\n", streaming,
-              static_cast<double>(rows - 1) / rate, streaming / (static_cast<double>(rows - 1) / rate));
-  std::printf("  latency, publish of the sample's own pair -> angle publish (includes the 2-sample look-ahead, "
-              "%.0f us):\n    median %.0f us, p99 %.0f us, p99.9 %.0f us, max %.0f us\n", 2e6 / rate,
-              pct(l, 0.5), pct(l, 0.99), pct(l, 0.999), l.empty() ? 0.0 : *std::max_element(l.begin(), l.end()));
-  std::printf("  latency, publish of the look-ahead pair that released the angle -> angle publish (processing):\n"
-              "    median %.0f us, p99 %.0f us, p99.9 %.0f us, max %.0f us\n",
-              pct(q, 0.5), pct(q, 0.99), pct(q, 0.999), q.empty() ? 0.0 : *std::max_element(q.begin(), q.end()));
-  std::printf("  CPU (user+system) over %.1f s of streaming: gateway %.2f s (%.0f %%), fitter %.2f s (%.0f %%), "
-              "fusion %.2f s (%.0f %%) of one core\n", streaming, gw_cpu, 100 * gw_cpu / std::max(streaming, 1e-9),
-              fitter_cpu, 100 * fitter_cpu / std::max(streaming, 1e-9), fusion_cpu,
-              100 * fusion_cpu / std::max(streaming, 1e-9));
+              static_cast<unsigned long long>(lost), expected ? 100.0 * static_cast<double>(lost) / static_cast<double>(expected) : 0.0,
+              static_cast<unsigned long long>(counted));
+  std::printf("  streaming: first to last angle %.2f s for %.2f s of data (%.3f x real time)\n", streaming, data_s,
+              streaming / data_s);
+  std::printf("  processing latency (look-ahead pair's publish -> angle publish): p50 %.0f us, p99 %.0f us, "
+              "p99.9 %.0f us, max %.0f us\n", pct(q, 0.5), pct(q, 0.99), pct(q, 0.999),
+              q.empty() ? 0.0 : *std::max_element(q.begin(), q.end()));
+  std::printf("  end-to-end latency (own pair's publish -> angle publish, includes the %.0f us look-ahead): "
+              "p50 %.0f us, p99 %.0f us, p99.9 %.0f us\n", 2e6 / rate, pct(l, 0.5), pct(l, 0.99), pct(l, 0.999));
+  std::printf("  CPU (user+system) per IMU reading (%llu readings) and share of one core over %.1f s: gateway %.1f us "
+              "(%.0f %%), fitter %.1f us (%.0f %%), fusion %.1f us (%.0f %%), all three %.1f us\n",
+              static_cast<unsigned long long>(readings), wall, gw_cpu * per_reading, 100 * gw_cpu / wall,
+              fitter_cpu * per_reading, 100 * fitter_cpu / wall, fusion_cpu * per_reading, 100 * fusion_cpu / wall,
+              (gw_cpu + fitter_cpu + fusion_cpu) * per_reading);
+  // One line per run for tables (services/bench/run_matrix.sh).
+  std::printf("RESULT sensors=%d transport=%s imu=%s loss_pct=%.4f counted=%llu proc_p50=%.0f proc_p99=%.0f "
+              "proc_p999=%.0f e2e_p50=%.0f e2e_p99=%.0f e2e_p999=%.0f cpu_us_gateway=%.1f cpu_us_fitter=%.1f "
+              "cpu_us_fusion=%.1f cpu_us_all=%.1f realtime=%.3f timed_out=%d\n",
+              2 * joints, transport.c_str(), best_effort ? "best_effort" : "reliable",
+              expected ? 100.0 * static_cast<double>(lost) / static_cast<double>(expected) : 0.0,
+              static_cast<unsigned long long>(counted), pct(q, 0.5), pct(q, 0.99), pct(q, 0.999), pct(l, 0.5),
+              pct(l, 0.99), pct(l, 0.999), gw_cpu * per_reading, fitter_cpu * per_reading, fusion_cpu * per_reading,
+              (gw_cpu + fitter_cpu + fusion_cpu) * per_reading, streaming / data_s, timed_out ? 1 : 0);
+  std::fflush(stdout);
   node.reset();
-  if (total == expected) {
+  if (total == expected && !timed_out) {
     fs::remove_all(work);
     return 0;
   }
-  std::printf("  loss: the services' logs are kept in %s\n", work.string().c_str());
-  return 1;
+  std::printf("  the services' logs are kept in %s\n", work.string().c_str());
+  return timed_out ? 3 : 1;
 }
