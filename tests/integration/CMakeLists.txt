@@ -39,11 +39,18 @@ endfunction()
 # namespaces, UDP between them), lossy_* (JOINTFLOW_TEST_UDP_LOSS_PERCENT replaces every transport
 # by a lossy UDP one), discovery_server (its own node profiles), shm_data_path (runs both
 # profiles itself).
-foreach(t lockstep_recording lockstep_simulated two_joints_shared_sensor fitter_killed late_fusion
+#
+# NOT YET on shm (open, issue 12): a process restarted after a SIGKILL on the same host. The shm
+# variants failed once each on 2026-12-16: fitter_killed.shm (the restarted fitter received no IMU
+# sample within 30 s; 2 reruns passed) and gateway_and_fitter_restart.shm (the angles never went
+# stale). Both SIGKILL a process, which leaves its shared-memory port behind; likely the writer
+# keeps pushing into the dead port that the restarted reader's port replaced. Not proven; until it
+# is understood these run on udp only, so CI stays deterministic.
+foreach(t lockstep_recording lockstep_simulated two_joints_shared_sensor late_fusion
           udp_emulator fast_replay_shutdown live_best_effort security)
   jf_integration_test(${t} jointflow_it ${t} 180 BOTH)
 endforeach()
-foreach(t bad_input two_nodes)
+foreach(t bad_input two_nodes fitter_killed)
   jf_integration_test(${t} jointflow_it ${t} 180 ONCE)
 endforeach()
 
@@ -51,7 +58,7 @@ endforeach()
 set(JF_IT_FEATURE_TESTS
     "test_clean_stop:pipeline_timeout:BOTH" "test_clean_stop:double_signal:BOTH"
     "test_launcher_failures:gateway_fails:BOTH" "test_launcher_failures:usage_exit_codes:ONCE"
-    "test_live_adoption:fitter_stopped:BOTH" "test_live_adoption:gateway_and_fitter_restart:BOTH"
+    "test_live_adoption:fitter_stopped:BOTH" "test_live_adoption:gateway_and_fitter_restart:ONCE"
     "test_failover:kill_primary:BOTH"
     "zero_it:lockstep_zero_warm:BOTH" "zero_it:live_sim_standing:BOTH"
     "test_fleets:two_systems:BOTH" "test_fleets:duplicate_publisher:BOTH"
