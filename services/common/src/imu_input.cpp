@@ -39,8 +39,9 @@ ImuInput::~ImuInput() {
 }
 
 bool ImuInput::open(DdsNode& node) {
-  samples_r_ = node.reader(TopicId::Imu);
-  frames_r_ = node.reader(TopicId::ImuFrame);
+  // live_bounded: live mode keeps a short history (dds.live_imu_depth), see DdsNode::reader.
+  samples_r_ = node.reader(TopicId::Imu, /*live_bounded=*/true);
+  frames_r_ = node.reader(TopicId::ImuFrame, /*live_bounded=*/true);
   if (!samples_r_ || !frames_r_) return false;
   for (auto* r : {samples_r_, frames_r_}) {
     r->get_statuscondition().set_enabled_statuses(dds::StatusMask::data_available());
