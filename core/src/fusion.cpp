@@ -582,13 +582,33 @@ void AngleFusion::apply_pending_commands(std::uint64_t index, double t_now) {
       t_first = d.s.t;
       ++n;
     }
+    ZeroCommandOutcome out{c.id, false, index, t_first, t_now, c.angle_deg, c.last_s, {}};
     if (!ok || n == 0) {
       ++s_.commands_rejected;
+      out.reason = s_.has_params ? "no angle output over the last " + std::to_string(c.last_s) + " s"
+                                 : "no angle yet (the fitter has no parameters)";
+      s_.command_outcomes.push_back(std::move(out));
       continue;
     }
     set_zero(c.angle_deg, sum / static_cast<double>(n), ZeroSource::Command, t_first, t_now);
     ++s_.commands_applied;
+    out.applied = true;
+    s_.command_outcomes.push_back(std::move(out));
   }
+}
+
+std::vector<ZeroCommandOutcome> AngleFusion::take_command_outcomes() {
+  std::vector<ZeroCommandOutcome> out;
+  out.swap(s_.command_outcomes);
+  return out;
+}
+
+void AngleFusion::cancel_pending_commands(const std::string& reason) {
+  for (const ZeroCommand& c : s_.pending_commands) {
+    ++s_.commands_rejected;
+    s_.command_outcomes.push_back({c.id, false, c.apply_index, 0.0, 0.0, c.angle_deg, c.last_s, reason});
+  }
+  s_.pending_commands.clear();
 }
 
 }  // namespace jointflow

@@ -29,6 +29,7 @@ void Pipeline::finish() {
   }
   while (next < pending_.size()) deliver(pending_[next++]);
   pending_.clear();
+  fusion_.cancel_pending_commands("the stream ended before the command's sample");
 }
 
 PipelineRun run_pipeline(const PipelineParams& p, const std::vector<ImuPairSample>& samples) {

@@ -19,6 +19,7 @@
 #include "jointflow/plane_basis.hpp"
 #include "jointflow/sample_window.hpp"
 #include "jointflow/zero_calibration.hpp"
+#include "jointflow/zero_command.hpp"
 
 namespace jointflow {
 
@@ -99,6 +100,11 @@ class AngleFusion {
   // Queues a run-time re-zero; it applies at the output of sample c.apply_index (or the next output
   // if that has passed). Invalid commands are refused with the reason.
   Status request_zero(const ZeroCommand& c);
+  // The outcomes of queued re-zeros decided since the last call (applied at their sample, or
+  // rejected there: no angle to zero yet), in the order they were decided (zero_command.hpp).
+  std::vector<ZeroCommandOutcome> take_command_outcomes();
+  // Rejects every queued re-zero with `reason` (end of stream: their sample will never come).
+  void cancel_pending_commands(const std::string& reason);
   std::uint64_t params_version() const { return s_.version; }
   // The data's rate measured from the first time stamps, as the fitter measures it; the fusion
   // service derives the fitter's boundary grid from it (resolved_for_rate).

@@ -16,6 +16,7 @@
 #include "jointflow/sample_window.hpp"
 #include "jointflow/types.hpp"
 #include "jointflow/zero_calibration.hpp"
+#include "jointflow/zero_command.hpp"
 
 namespace jointflow {
 
@@ -88,6 +89,7 @@ struct FusionState {
   bool standing_valid = true;       // no slip since: the kept span still describes the mounting
   std::vector<ZeroCommand> pending_commands;  // run-time re-zeros not yet applied (apply order)
   std::uint64_t commands_applied = 0, commands_rejected = 0;
+  std::vector<ZeroCommandOutcome> command_outcomes;  // decided, not yet taken (take_command_outcomes)
 
   // --- Output bookkeeping ---
   std::uint64_t last_index = 0;     // index of the last output

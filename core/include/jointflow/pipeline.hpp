@@ -28,6 +28,9 @@ class Pipeline {
   void finish();  // flushes the two-sample look-ahead at the end of the stream
   // A run-time re-zero (AngleFusion::request_zero): applies at the output of c.apply_index.
   Status request_zero(const ZeroCommand& c) { return fusion_.request_zero(c); }
+  // The re-zeros' outcomes decided since the last call; at finish(), those never reached are
+  // rejected (AngleFusion::cancel_pending_commands), as the fusion service does at end of stream.
+  std::vector<ZeroCommandOutcome> take_command_outcomes() { return fusion_.take_command_outcomes(); }
   const AngleFusion& fusion() const { return fusion_; }
   const InputGuard& guard() const { return guard_; }
 

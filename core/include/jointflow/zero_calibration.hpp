@@ -47,6 +47,7 @@ struct ZeroCommand {
   std::uint64_t apply_index = 0;  // sample index at whose output it applies
   double angle_deg = 0.0;         // deg
   double last_s = 1.0;            // s, (0, 60]: span of past outputs averaged
+  std::uint64_t id = 0;           // the sender's tag, echoed in its outcome (zero_command.hpp)
 };
 Status validate(const ZeroCommand& c);
 
