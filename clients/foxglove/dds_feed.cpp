@@ -51,7 +51,9 @@ class DdsFeed::Listener : public dds::DataReaderListener {
       case svc::TopicId::Params:
       case svc::TopicId::Boundary: take_all<msg::JointParameters, recording::JointParameters>(r); break;
       case svc::TopicId::Angle: take_all<msg::JointAngle, recording::JointAngle>(r); break;
-      case svc::TopicId::Progress: break;
+      case svc::TopicId::Progress:
+      case svc::TopicId::Command:
+      case svc::TopicId::CommandResult: break;
     }
   }
   std::atomic<std::uint64_t> received{0};

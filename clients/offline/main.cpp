@@ -15,6 +15,7 @@
 #include "progress.hpp"
 #include "reference_check.hpp"
 #include "run_summary.hpp"
+#include "zero_spec.hpp"
 
 namespace {
 
@@ -54,6 +55,12 @@ int run(int argc, char** argv) {
   io::CsvReadOptions read_opt;
   std::string error;
   if (!build_params(opt, params, read_opt, error)) return fail(kExitUsage, error);
+  std::vector<RezeroSpec> rezeros;  // --rezero-at, in the order given
+  for (const std::string& text : opt.rezero_at) {
+    RezeroSpec r;
+    if (!parse_rezero_spec(text, r, error)) return fail(kExitUsage, error);
+    rezeros.push_back(r);
+  }
   if (!opt.params_in.empty()) {
     Result<WarmStart> w = read_params_file(opt.params_in);
     if (!w) return fail(kExitUsage, "--params-in: " + w.status().message());
@@ -152,7 +159,20 @@ int run(int argc, char** argv) {
   // jumps by more than InputGuardParams::max_time_step_s): the rows that get an output row.
   std::vector<std::size_t> used;
   used.reserve(samples.size());
+  // --rezero-at: by index at once; by time at the first row at or after T, at the index that row
+  // gets (the count of rows the guard has passed so far), as the fusion service places a command
+  // at its next output.
+  std::vector<bool> rezero_sent(rezeros.size(), false);
+  const auto send_rezero = [&](std::size_t k, std::uint64_t index) {
+    rezero_sent[k] = true;
+    if (Status st = pipeline.request_zero({index, rezeros[k].angle_deg, rezeros[k].last_s, k}); !st)
+      std::fprintf(stderr, "jointflow-offline: --rezero-at '%s': %s\n", opt.rezero_at[k].c_str(), st.message().c_str());
+  };
+  for (std::size_t k = 0; k < rezeros.size(); ++k)
+    if (rezeros[k].by_index) send_rezero(k, rezeros[k].index);
   for (std::size_t i = 0; i < samples.size(); ++i) {
+    for (std::size_t k = 0; k < rezeros.size(); ++k)
+      if (!rezero_sent[k] && samples[i].t >= rezeros[k].t) send_rezero(k, pipeline.guard().accepted());
     const std::uint64_t before = pipeline.guard().accepted();
     pipeline.push(samples[i]);
     if (pipeline.guard().accepted() != before) used.push_back(i);
@@ -160,6 +180,19 @@ int run(int argc, char** argv) {
   }
   pipeline.finish();
   progress.done();
+  // What became of each re-zero (the same outcomes the fusion service answers with).
+  std::vector<ZeroCommandOutcome> outcomes = pipeline.take_command_outcomes();
+  for (std::size_t k = 0; k < rezeros.size(); ++k)
+    if (!rezero_sent[k]) outcomes.push_back({k, false, 0, 0, 0, rezeros[k].angle_deg, rezeros[k].last_s, "T is after the last row"});
+  if (!opt.quiet)
+    for (const ZeroCommandOutcome& o : outcomes) {
+      if (o.applied)
+        std::fprintf(stderr, "re-zero %s: applied at sample %llu (t = %.6g s), mean over %.6g..%.6g s = %g deg\n",
+                     opt.rezero_at[o.id].c_str(), static_cast<unsigned long long>(o.apply_index), o.t1, o.t0, o.t1,
+                     o.angle_deg);
+      else
+        std::fprintf(stderr, "re-zero %s: rejected: %s\n", opt.rezero_at[o.id].c_str(), o.reason.c_str());
+    }
   sum.estimate_s = seconds_since(t_est);
 
   rejected.merge(pipeline.guard().rejected());

@@ -56,6 +56,10 @@ int parse_command_line(int argc, char** argv, OfflineOptions& opt) {
   app.add_option("--zero-still-s", opt.zero_still_s,
                  "Seconds both sensors must be still for --zero-standing, (0, 60]")
       ->capture_default_str();
+  app.add_option("--rezero-at", opt.rezero_at,
+                 "T[:DEG[:LAST_S]] or @N[:DEG[:LAST_S]] (repeatable): re-zero as `jointflow-ctl zero` does, at "
+                 "the first sample at or after T s (or at sample index N, as the fusion's command result "
+                 "names it): the mean output of the last LAST_S s (default 1) reads DEG deg (default 0)");
   app.add_option("--params-in", opt.params_in,
                  "Joint parameters file (written by --params-save or the fitter service) that "
                  "seeds the fitter: angles from the first boundary, still guarded by the slip check");

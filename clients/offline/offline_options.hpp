@@ -3,6 +3,7 @@
 // parameter structs. All checks that can be made before reading the input are made here, so a
 // mistyped option fails in milliseconds rather than after a long run.
 #include <string>
+#include <vector>
 
 #include "jointflow/io/interchange_csv.hpp"
 #include "jointflow/pipeline.hpp"
@@ -29,6 +30,7 @@ struct OfflineOptions {
   std::string zero_at;  // empty: no zero reference
   std::string zero_standing;     // empty: off; else DEG, the angle while standing
   double zero_still_s = 1.0;     // s, StandingZero::min_still_s
+  std::vector<std::string> rezero_at;  // run-time re-zeros, T[:DEG[:LAST_S]] or @N[:DEG[:LAST_S]]
   std::string params_in;         // empty: none; joint parameters seeding the fitter (warm start)
   std::string params_save;       // empty: none; the last parameters are written here at the end
   std::string flexion_sign = "auto";

@@ -76,4 +76,52 @@ bool parse_standing_spec(const std::string& deg_text, double min_still_s, Standi
   return true;
 }
 
+bool parse_rezero_spec(const std::string& text, RezeroSpec& out, std::string& error) {
+  const std::string form = " (expected T[:DEG[:LAST_S]] with T in s, or @N[:DEG[:LAST_S]] with N a sample index)";
+  std::string_view s = text;
+  std::string_view parts[3];
+  int n = 0;
+  while (n < 3) {
+    const std::size_t colon = s.find(':');
+    parts[n++] = s.substr(0, colon);
+    if (colon == std::string_view::npos) break;
+    s = s.substr(colon + 1);
+    if (n == 3) {
+      error = "--rezero-at '" + text + "': too many ':'" + form;
+      return false;
+    }
+  }
+  RezeroSpec r;
+  std::string_view at = parts[0];
+  if (!at.empty() && at.front() == '@') {
+    at.remove_prefix(1);
+    r.by_index = true;
+    const auto res = std::from_chars(at.data(), at.data() + at.size(), r.index);
+    if (at.empty() || res.ec != std::errc() || res.ptr != at.data() + at.size()) {
+      error = "--rezero-at '" + text + "': N is not a sample index" + form;
+      return false;
+    }
+  } else if (!parse_number(at, r.t)) {
+    error = "--rezero-at '" + text + "': T is not a finite number" + form;
+    return false;
+  }
+  if (n > 1 && !parse_number(parts[1], r.angle_deg)) {
+    error = "--rezero-at '" + text + "': DEG is not a finite number" + form;
+    return false;
+  }
+  if (n > 2 && !parse_number(parts[2], r.last_s)) {
+    error = "--rezero-at '" + text + "': LAST_S is not a finite number" + form;
+    return false;
+  }
+  ZeroCommand c;
+  c.angle_deg = r.angle_deg;
+  c.last_s = r.last_s;
+  if (const Status v = validate(c); !v) {
+    error = "--rezero-at '" + text + "': " + v.message();
+    return false;
+  }
+  out = r;
+  return true;
+}
+
 }  // namespace jointflow::offline

@@ -48,8 +48,9 @@ struct Sample {
   mcap::Bytes payload;
 };
 
-const svc::TopicId kAll[] = {svc::TopicId::Imu, svc::TopicId::Params, svc::TopicId::Boundary,
-                             svc::TopicId::Angle, svc::TopicId::Progress};
+const svc::TopicId kAll[] = {svc::TopicId::Imu,      svc::TopicId::Params,  svc::TopicId::Boundary,
+                             svc::TopicId::Angle,    svc::TopicId::Progress, svc::TopicId::Command,
+                             svc::TopicId::CommandResult};
 
 bool topic_id(const std::string& name, svc::TopicId& out) {
   for (auto id : kAll)
@@ -112,6 +113,14 @@ std::string key_of(const Sample& s) {
     case svc::TopicId::Progress: {
       recording::Progress p;
       return p.ParseFromArray(s.payload.data(), n) ? p.consumer() + "/" + p.joint_id() : std::string();
+    }
+    case svc::TopicId::Command: {
+      recording::ZeroCommand p;
+      return p.ParseFromArray(s.payload.data(), n) ? p.joint_id() : std::string();
+    }
+    case svc::TopicId::CommandResult: {
+      recording::CommandResult p;
+      return p.ParseFromArray(s.payload.data(), n) ? p.joint_id() : std::string();
     }
   }
   return {};
@@ -200,6 +209,18 @@ class Publisher {
         record::from_proto(p, progress_);
         return write(&progress_);
       }
+      case svc::TopicId::Command: {
+        recording::ZeroCommand p;
+        if (!p.ParseFromArray(s.payload.data(), n)) return false;
+        record::from_proto(p, command_);
+        return write(&command_);
+      }
+      case svc::TopicId::CommandResult: {
+        recording::CommandResult p;
+        if (!p.ParseFromArray(s.payload.data(), n)) return false;
+        record::from_proto(p, result_);
+        return write(&result_);
+      }
     }
     return false;
   }
@@ -208,13 +229,73 @@ class Publisher {
 
  private:
   bool restamp_;
-  svc::dds::DataWriter* writers_[5];
+  svc::dds::DataWriter* writers_[svc::kTopicCount];
+  msg::ZeroCommand command_;
+  msg::CommandResult result_;
   msg::ImuSample imu_;
   msg::JointParameters params_;
   msg::JointAngle angle_;
   msg::Progress progress_;
   double paused_s_ = 0;
 };
+
+// The applied commands of a recording (jointflow/command_result), as commands tagged with the
+// sample index they applied at; removes both command topics from `samples`. A result that does not
+// decode is skipped with a warning (a hostile file must not stop the replay of the rest).
+std::vector<msg::ZeroCommand> tagged_commands(std::vector<Sample>& samples) {
+  std::vector<msg::ZeroCommand> out;
+  std::uint64_t bad = 0;
+  for (const Sample& s : samples) {
+    if (s.topic != svc::TopicId::CommandResult) continue;
+    recording::CommandResult r;
+    if (!r.ParseFromArray(s.payload.data(), int(s.payload.size()))) {
+      ++bad;
+      continue;
+    }
+    if (!r.applied() || r.apply_index() < 0) continue;
+    msg::ZeroCommand c;
+    c.joint_id(r.joint_id());
+    c.command_id(r.command_id());
+    c.apply_index(r.apply_index());
+    c.angle_deg(r.angle_deg());
+    c.last_s(r.last_s());
+    c.sender("jointflow-replay");
+    out.push_back(c);
+  }
+  if (bad) spdlog::warn("jointflow/command_result: {} recorded result(s) do not decode; skipped", bad);
+  samples.erase(std::remove_if(samples.begin(), samples.end(),
+                               [](const Sample& s) {
+                                 return s.topic == svc::TopicId::Command || s.topic == svc::TopicId::CommandResult;
+                               }),
+                samples.end());
+  return out;
+}
+
+// Lockstep: the tagged commands reach the fusion before any IMU sample (the fusion reads its
+// commands before it processes a pair), so each applies at exactly its sample: acknowledged by
+// every matched reader before the replay goes on.
+bool publish_tagged_commands(svc::DdsNode& node, const svc::LoadedConfig& cfg, std::vector<msg::ZeroCommand>& cmds) {
+  svc::dds::DataWriter* w = node.writer(svc::TopicId::Command);
+  if (!w) return false;
+  if (!svc::wait_for_readers(w, 1, cfg.consumers_wait_ms())) {
+    spdlog::error("jointflow/command: no fusion within {} ms for the {} recorded re-zero(s)", cfg.consumers_wait_ms(),
+                  cmds.size());
+    return false;
+  }
+  for (auto& c : cmds) {
+    if (!w->write(&c)) {
+      spdlog::error("jointflow/command: write failed");
+      return false;
+    }
+    spdlog::info("jointflow/command: joint {} re-zero to {} deg at sample {}", c.joint_id(), c.angle_deg(),
+                 c.apply_index());
+  }
+  if (w->wait_for_acknowledgments({10, 0}) != ReturnCode_t::RETCODE_OK) {
+    spdlog::error("jointflow/command: the fusion did not acknowledge the recorded re-zeros within 10 s");
+    return false;
+  }
+  return true;
+}
 
 int replay(const Options& o) {
   auto cfg = svc::load_config(o.common.config);
@@ -242,6 +323,19 @@ int replay(const Options& o) {
   }
   if (samples->empty()) {
     spdlog::error("nothing to replay (check --topic, --start, --duration)");
+    return 1;
+  }
+  // Lockstep: the recorded commands were answered already; what made the output is each applied
+  // one at its sample. Those go out again as commands tagged with that sample, before any IMU
+  // sample (publish_tagged_commands), and neither topic is replayed as recorded.
+  std::vector<msg::ZeroCommand> tagged;
+  if (o.lockstep) {
+    tagged = tagged_commands(samples.value());
+    if (!tagged.empty() && o.start_s > 0)
+      spdlog::warn("--start with recorded re-zero commands: their sample indices count from the recording's start");
+  }
+  if (samples->empty()) {
+    spdlog::error("nothing to replay but re-zero commands (add --topic jointflow/imu)");
     return 1;
   }
   auto node = svc::DdsNode::create(*cfg, o.common.domain, "jointflow-replay");
@@ -283,6 +377,7 @@ int replay(const Options& o) {
       gate->wait(50);
     }
   }
+  if (!tagged.empty() && !publish_tagged_commands(**node, *cfg, tagged)) return 4;
   const double rate = o.fast ? 0.0 : o.rate;
   const std::uint64_t in_flight = cfg->max_in_flight();
   std::uint64_t published = 0, failed = 0;
@@ -343,7 +438,9 @@ int main(int argc, char** argv) {
   app.add_option("--topic", o.topics, "replay only this topic (repeatable); default: every recorded jointflow topic "
                                       "except jointflow/progress");
   app.add_option("--topic-regex", o.topic_regex, "replay only topics whose whole name matches");
-  app.add_flag("--lockstep", o.lockstep, "never more than lockstep.max_in_flight IMU samples ahead of fitter+fusion");
+  app.add_flag("--lockstep", o.lockstep, "never more than lockstep.max_in_flight IMU samples ahead of fitter+fusion; "
+                                         "recorded applied re-zeros (jointflow/command_result) go to the fusion first, "
+                                         "tagged with their sample");
   app.add_option("--wait-readers", o.wait_readers, "wait for this many readers on every replayed topic first");
   app.add_option("--wait-timeout", o.wait_timeout_s, "seconds to wait for readers")->capture_default_str();
   app.add_flag("--restamp", o.restamp, "set publish_ns to the replay's clock (latency) instead of the recorded value");

@@ -12,6 +12,9 @@
 //                          scheduled window), "dropped" (this page's queue overflowed), and a
 //                          heartbeat comment when idle
 //   GET /status            JSON: joints, counts, clients, dropped events
+//   POST /zero             the page's "zero now" button: joint, deg (0), from_last (1 s) as form or
+//                          query parameters, header X-Jointflow-Command: zero (zero_http.hpp);
+//                          sends a re-zero on jointflow/command and answers with the fusion's outcome
 //
 // Decisions:
 // - SSE rather than WebSocket: one direction is all the page needs, EventSource reconnects by
@@ -43,7 +46,9 @@
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/dds.hpp"
 #include "jointflow/svc/process.hpp"
+#include "jointflow/svc/zero_client.hpp"
 #include "live_feed.hpp"
+#include "zero_http.hpp"
 // Last: httplib.h includes <resolv.h>, whose `_res` macro breaks Eigen (pulled in by the headers above).
 #include <httplib.h>
 
@@ -201,6 +206,23 @@ int main(int argc, char** argv) {
   };
   svr.Get("/uplot.iife.min.js", serve_asset(js_path, "application/javascript"));
   svr.Get("/uPlot.min.css", serve_asset(css_path, "text/css"));
+  // "zero now": one command at a time (ZeroClient serialises), answered with the fusion's outcome.
+  svc::ZeroClient zero_client(*node, "jointflow-webview");
+  std::vector<std::string> joint_ids;
+  for (const auto& j : cfg->joints) joint_ids.push_back(j.id);
+  svr.Post("/zero", [&](const httplib::Request& req, httplib::Response& res) {
+    webview::ZeroHttpRequest q{req.get_header_value(webview::kZeroHeader), req.get_header_value("Origin"),
+                               req.get_header_value("Host"), req.has_param("joint"), req.has_param("deg"),
+                               req.has_param("from_last"), req.get_param_value("joint"), req.get_param_value("deg"),
+                               req.get_param_value("from_last")};
+    webview::ZeroHttpCommand c;
+    webview::ZeroHttpReply r;
+    if (webview::check_zero_request(q, joint_ids, c, r))
+      r = webview::zero_http_reply(c, zero_client.send(c.joint, c.deg, c.from_last, 5000));
+    spdlog::info("POST /zero joint={} -> {} {}", c.joint, r.status, r.json);
+    res.status = r.status;
+    res.set_content(r.json, "application/json");
+  });
   svr.Get("/status", [&](const httplib::Request&, httplib::Response& res) {
     res.set_content(feed.status_json(uptime()), "application/json");
   });

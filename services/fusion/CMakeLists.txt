@@ -1,5 +1,5 @@
 if(JOINTFLOW_BUILD_DDS)
-  add_executable(jointflow-fusion main.cpp)
+  add_executable(jointflow-fusion main.cpp command_handler.cpp)
   target_link_libraries(jointflow-fusion PRIVATE jointflow_svc_dds)
   target_compile_options(jointflow-fusion PRIVATE ${JOINTFLOW_WARNINGS})
 endif()

@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 
+#include "command_handler.hpp"
 #include "jointflow/live_adoption.hpp"
 #include "jointflow/svc/angle_csv.hpp"
 #include "jointflow/svc/config.hpp"
@@ -110,8 +111,14 @@ class FusionService {
     for (const auto& j : cfg.joints) joints_.push_back(std::make_unique<FusionJoint>(j, cfg));
     for (const auto& j : cfg.joints) guards_.emplace_back(j.params.input);
     progress_ = std::make_unique<ProgressReporter>(progress_w_, "fusion", cfg.progress_every());
+    std::vector<std::string> ids;
+    for (const auto& j : cfg.joints) ids.push_back(j.id);
+    commands_ = std::make_unique<CommandHandler>(node, ids);  // re-zero commands (command_handler.hpp)
   }
-  bool ok() const { return imu_ && angle_ && (lockstep_ ? boundary_ && progress_w_ : params_ != nullptr); }
+  bool ok() const {
+    return imu_ && angle_ && commands_->ok() && (lockstep_ ? boundary_ && progress_w_ : params_ != nullptr);
+  }
+  void log_commands() const { commands_->log_totals(); }
   std::uint64_t angle_write_failures() const { return angle_write_failures_; }
   void log_rejected() const {
     for (std::size_t k = 0; k < guards_.size(); ++k) {
@@ -132,6 +139,7 @@ class FusionService {
     imu_->wait_for_unread_message({0, 100'000'000});
     input_.take(imu_);
     if (!lockstep_) poll_params();
+    poll_commands();
     bool all = true;
     for (std::size_t k = 0; k < joints_.size() && !shutdown_requested(); ++k) {
       auto& in = input_.joints()[k];
@@ -154,6 +162,7 @@ class FusionService {
         progress_->processed(in.spec.id, p->seq);
         if (shutdown_requested()) break;
       }
+      commands_->answer(k, j.fusion);
       if (!j.finished && in.pairer.finished()) finish_joint(k);
       all = all && j.finished;
     }
@@ -162,6 +171,16 @@ class FusionService {
   }
 
  private:
+  void poll_commands() {
+    std::vector<AngleFusion*> fusions;
+    std::vector<std::uint64_t> next;
+    for (auto& j : joints_) {
+      fusions.push_back(&j->fusion);
+      next.push_back(j->outputs);  // outputs are numbered from 0 without gaps
+    }
+    commands_->poll(fusions, next);
+  }
+
   void after_output(std::size_t k, const AngleOutput& out) {
     auto& j = *joints_[k];
     emit(k, out);
@@ -283,6 +302,8 @@ class FusionService {
       j.fusion.adopt(from_msg(j.boundaries.front()));
       j.boundaries.pop_front();
     }
+    j.fusion.cancel_pending_commands("the stream ended before the command's sample");
+    commands_->answer(k, j.fusion);
     progress_->publish(id, j.started ? j.last_seq + 1 : 0, true);
     spdlog::info("joint {}: end of stream, {} angles published ({} unpaired, {} invalid, {} missing)", id,
                  j.outputs, input_.joints()[k].pairer.dropped(), input_.joints()[k].invalid,
@@ -343,7 +364,8 @@ class FusionService {
   svc::dds::DataWriter* angle_ = nullptr;
   svc::dds::DataWriter* progress_w_ = nullptr;
   std::unique_ptr<ProgressReporter> progress_;
-  std::unique_ptr<PublisherWatch> fitters_;  // a second fitter for one of our joints (not fail-over)
+  std::unique_ptr<PublisherWatch> fitters_;
+  std::unique_ptr<CommandHandler> commands_;  // a second fitter for one of our joints (not fail-over)
   std::vector<std::unique_ptr<FusionJoint>> joints_;
   msg::JointAngle angle_msg_;
   std::uint64_t angle_write_failures_ = 0;
@@ -401,6 +423,7 @@ int main(int argc, char** argv) {
     }
     if (svc.angle_write_failures()) spdlog::warn("{} angles could not be written to DDS", svc.angle_write_failures());
     svc.log_rejected();
+    svc.log_commands();
   }
   spdlog::info("shutting down{}", shutdown_note());
   csv.reset();

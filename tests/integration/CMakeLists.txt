@@ -27,6 +27,7 @@ set(JF_IT_FEATURE_TESTS
     "test_live_adoption:fitter_stopped" "test_live_adoption:gateway_and_fitter_restart"
     "test_failover:kill_primary"
     "zero_it:lockstep_zero_warm" "zero_it:live_sim_standing"
+    "test_rezero:rezero_lockstep" "test_rezero:rezero_webview"
     "test_fleets:two_systems" "test_fleets:duplicate_publisher"
     "test_lossy_links:lossy_lockstep" "test_lossy_links:lossy_best_effort"
     "test_discovery_server:discovery_server" "test_systemd_units:systemd_units")

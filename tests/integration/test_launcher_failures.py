@@ -80,7 +80,7 @@ def t_gateway_fails(run):
 def t_usage_exit_codes(run):
     missing = run.path("no-such-config.pbtxt")
     progs = ["jointflow-gateway", "jointflow-fitter", "jointflow-fusion", "jointflow-monitor",
-             "jointflow-webview", "jointflow-record", "jointflow-replay", "jointflow-imu-emulator"]
+             "jointflow-webview", "jointflow-record", "jointflow-replay", "jointflow-imu-emulator", "jointflow-ctl"]
     bad = []
     for prog in progs:
         exe = os.path.join(BIN, prog)

@@ -144,4 +144,48 @@ void from_proto(const recording::Progress& p, msg::Progress& d) {
   d.finished(p.finished());
 }
 
+void to_proto(const msg::ZeroCommand& d, recording::ZeroCommand& p) {
+  p.set_joint_id(d.joint_id());
+  p.set_command_id(d.command_id());
+  p.set_apply_index(d.apply_index());
+  p.set_angle_deg(d.angle_deg());
+  p.set_last_s(d.last_s());
+  p.set_sender(d.sender());
+}
+
+void from_proto(const recording::ZeroCommand& p, msg::ZeroCommand& d) {
+  d.joint_id(p.joint_id());
+  d.command_id(p.command_id());
+  d.apply_index(p.apply_index());
+  d.angle_deg(p.angle_deg());
+  d.last_s(p.last_s());
+  d.sender(p.sender());
+}
+
+void to_proto(const msg::CommandResult& d, recording::CommandResult& p) {
+  p.set_joint_id(d.joint_id());
+  p.set_command_id(d.command_id());
+  p.set_applied(d.applied());
+  p.set_apply_index(d.apply_index());
+  p.set_time_s(d.time_s());
+  p.set_t0(d.t0());
+  p.set_angle_deg(d.angle_deg());
+  p.set_last_s(d.last_s());
+  p.set_rejected_total(d.rejected_total());
+  p.set_reason(d.reason());
+}
+
+void from_proto(const recording::CommandResult& p, msg::CommandResult& d) {
+  d.joint_id(p.joint_id());
+  d.command_id(p.command_id());
+  d.applied(p.applied());
+  d.apply_index(p.apply_index());
+  d.time_s(p.time_s());
+  d.t0(p.t0());
+  d.angle_deg(p.angle_deg());
+  d.last_s(p.last_s());
+  d.rejected_total(p.rejected_total());
+  d.reason(p.reason());
+}
+
 }  // namespace jointflow::record

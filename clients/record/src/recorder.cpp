@@ -123,6 +123,8 @@ class TopicRecorder : public dds::DataReaderListener {
       case svc::TopicId::Boundary: take_all<msg::JointParameters, recording::JointParameters>(r); break;
       case svc::TopicId::Angle: take_all<msg::JointAngle, recording::JointAngle>(r); break;
       case svc::TopicId::Progress: take_all<msg::Progress, recording::Progress>(r); break;
+      case svc::TopicId::Command: take_all<msg::ZeroCommand, recording::ZeroCommand>(r); break;
+      case svc::TopicId::CommandResult: take_all<msg::CommandResult, recording::CommandResult>(r); break;
     }
   }
 
@@ -178,6 +180,8 @@ class TopicRecorder : public dds::DataReaderListener {
     if (id_ == svc::TopicId::Boundary && !p.end_of_stream()) check(p.joint_id() + "#" + std::to_string(p.session()), p.boundary_index());
   }
   void account(const recording::Progress&) {}
+  void account(const recording::ZeroCommand&) {}    // sporadic, no sequence to check
+  void account(const recording::CommandResult&) {}
 
   void check(const std::string& key, std::uint64_t seq) {
     const auto o = gaps_.observe(key, seq);
@@ -215,8 +219,9 @@ class TopicRecorder : public dds::DataReaderListener {
 
 std::vector<svc::TopicId> select_topics(const RecordOptions& opt, std::string& error) {
   std::vector<svc::TopicId> out;
-  const svc::TopicId all[] = {svc::TopicId::Imu, svc::TopicId::Params, svc::TopicId::Boundary,
-                              svc::TopicId::Angle, svc::TopicId::Progress};
+  const svc::TopicId all[] = {svc::TopicId::Imu,      svc::TopicId::Params,  svc::TopicId::Boundary,
+                              svc::TopicId::Angle,    svc::TopicId::Progress, svc::TopicId::Command,
+                              svc::TopicId::CommandResult};
   std::regex re;
   try {
     if (!opt.topic_regex.empty()) re = std::regex(opt.topic_regex);

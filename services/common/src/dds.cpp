@@ -44,7 +44,11 @@ const TopicInfo kTopics[] = {
     {"jointflow/boundary", "jointflow::msg::JointParameters", "jointflow_boundary_writer", "jointflow_boundary_reader"},
     {"jointflow/angle", "jointflow::msg::JointAngle", "jointflow_angle_writer", "jointflow_angle_reader"},
     {"jointflow/progress", "jointflow::msg::Progress", "jointflow_progress_writer", "jointflow_progress_reader"},
+    {"jointflow/command", "jointflow::msg::ZeroCommand", "jointflow_command_writer", "jointflow_command_reader"},
+    {"jointflow/command_result", "jointflow::msg::CommandResult", "jointflow_command_result_writer",
+     "jointflow_command_result_reader"},
 };
+static_assert(sizeof(kTopics) / sizeof(kTopics[0]) == kTopicCount, "one TopicInfo per TopicId");
 const TopicInfo& info(TopicId t) { return kTopics[static_cast<int>(t)]; }
 
 // Built-in QoS used when no XML profile is configured; deploy/jointflow-qos.xml has the same.
@@ -75,6 +79,16 @@ void builtin_history(TopicId t, dds::HistoryQosPolicy& h, dds::DurabilityQosPoli
       rl.max_instances = 64;
       rl.max_samples_per_instance = 20000;
       rl.max_samples = 20000 * 64;
+      break;
+    case TopicId::Command:        // operator commands: VOLATILE, so a fusion started later never
+    case TopicId::CommandResult:  // applies an old one. Answers: TRANSIENT_LOCAL, so a sender whose
+                                  // reader the fusion matches late still gets its answer (by id)
+      h.kind = dds::KEEP_LAST_HISTORY_QOS;
+      h.depth = 64;
+      d.kind = t == TopicId::Command ? dds::VOLATILE_DURABILITY_QOS : dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      rl.max_instances = 64;
+      rl.max_samples_per_instance = 64;
+      rl.max_samples = 64 * 64;
       break;
   }
 }
@@ -214,7 +228,9 @@ Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int do
   for (auto* t : {static_cast<dds::TopicDataType*>(new msg::ImuSamplePubSubType()),
                   static_cast<dds::TopicDataType*>(new msg::JointParametersPubSubType()),
                   static_cast<dds::TopicDataType*>(new msg::JointAnglePubSubType()),
-                  static_cast<dds::TopicDataType*>(new msg::ProgressPubSubType())}) {
+                  static_cast<dds::TopicDataType*>(new msg::ProgressPubSubType()),
+                  static_cast<dds::TopicDataType*>(new msg::ZeroCommandPubSubType()),
+                  static_cast<dds::TopicDataType*>(new msg::CommandResultPubSubType())}) {
     dds::TypeSupport ts(t);
     ts.register_type(n->participant_);
   }

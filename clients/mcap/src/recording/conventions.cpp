@@ -30,6 +30,10 @@ const std::vector<TopicSpec>& known_topics() {
        true},
       {kTopicProgress, "jointflow::msg::Progress", Progress::descriptor(), "consumer,joint_id",
        "processed_seq=count", false},
+      {kTopicCommand, "jointflow::msg::ZeroCommand", ZeroCommand::descriptor(), "joint_id",
+       "angle_deg=deg; last_s=s; apply_index=sample index (-1 = next output)", true},
+      {kTopicCommandResult, "jointflow::msg::CommandResult", CommandResult::descriptor(), "joint_id",
+       "angle_deg=deg; last_s=s; time_s,t0=s (source time); apply_index=sample index", true},
   };
   return topics;
 }

@@ -17,6 +17,8 @@ inline constexpr const char* kTopicParams = "jointflow/params";
 inline constexpr const char* kTopicBoundary = "jointflow/boundary";
 inline constexpr const char* kTopicAngle = "jointflow/angle";
 inline constexpr const char* kTopicProgress = "jointflow/progress";
+inline constexpr const char* kTopicCommand = "jointflow/command";
+inline constexpr const char* kTopicCommandResult = "jointflow/command_result";
 // The recorder's own channel: sequence gaps, sample-lost events, matches (RecorderEvent).
 inline constexpr const char* kTopicEvents = "jointflow-record/events";
 

@@ -20,7 +20,8 @@ namespace jointflow::svc {
 namespace dds = ::eprosima::fastdds::dds;
 
 // The topics of the system (docs/ARCHITECTURE.md).
-enum class TopicId { Imu, Params, Boundary, Angle, Progress };
+enum class TopicId { Imu, Params, Boundary, Angle, Progress, Command, CommandResult };
+inline constexpr int kTopicCount = 7;
 const char* topic_name(TopicId t);          // "jointflow/imu", ...
 const char* writer_profile(TopicId t);      // "jointflow_imu_writer", ...
 const char* reader_profile(TopicId t);      // "jointflow_imu_reader", ...
@@ -57,7 +58,7 @@ class DdsNode {
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* pub_ = nullptr;
   dds::Subscriber* sub_ = nullptr;
-  dds::Topic* topics_[5] = {};
+  dds::Topic* topics_[kTopicCount] = {};
   std::vector<dds::DataWriter*> writers_;  // emptied before deletion, see ~DdsNode
 };
 
