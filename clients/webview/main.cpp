@@ -219,7 +219,7 @@ int main(int argc, char** argv) {
     webview::ZeroHttpReply r;
     if (webview::check_zero_request(q, joint_ids, c, r))
       r = webview::zero_http_reply(c, zero_client.send(c.joint, c.deg, c.from_last, 5000));
-    spdlog::info("POST /zero joint={} -> {} {}", c.joint, r.status, r.json);
+    spdlog::info("POST /zero joint={} -> {} {}", q.joint.substr(0, 64), r.status, r.json);
     res.status = r.status;
     res.set_content(r.json, "application/json");
   });

@@ -194,12 +194,14 @@ def t_rezero_webview(run):
         status, text = post_zero(port, body, headers)
         print(f"POST /zero {body} {headers}: {status} {text}")
         check(status == want_status and want in text, f"POST /zero {body}: {status} {text}")
-    # After the first fit, with angles flowing (the simulator walks: the zero is taken over the last
-    # second of motion, which is what a button press mid-walk does).
+    # Once angles have flowed for 1.5 s (the default from_last is 1 s; earlier the fusion rejects
+    # it: "no angle output over the last 1 s"). The simulator walks: the zero is taken over the
+    # last second of motion, which is what a button press mid-walk does.
     end = time.time() + 60
     while time.time() < end:
-        rows = read_angles(angles) if os.path.exists(angles) else []
-        if len(rows) > 2 and rows[-2][1] != "nan":
+        rows = read_angles(angles)[1:-1] if os.path.exists(angles) else []
+        finite = [float(r[0]) for r in rows if r[1] != "nan"]
+        if finite and finite[-1] - finite[0] > 1.5:
             break
         time.sleep(0.2)
     status, text = post_zero(port, "joint=knee&deg=0", {**hdr, "Origin": f"http://127.0.0.1:{port}"})
