@@ -19,9 +19,9 @@ from harness import BIN, check, main, read_angles, same_file  # noqa: E402
 PAUSE = (15.0, 7.0)
 COMMAND_AFTER_T = 16.2
 DEG = 5.0
-# Measured (seed 11, 100 Hz, command at ~16.5 s): the outputs from the command's sample to the end
-# of the pause average 5.00 +- 0.03 deg (tests/unit/zero_command_test.cpp measures 5.028 deg at
-# 18 s on the same walk); bound 0.05 deg.
+# Measured (seed 11, 100 Hz): command applied at 16.38 s, the outputs from there to the end of the
+# pause average 4.987 deg (error 0.013); tests/unit/zero_command_test.cpp measures 5.028 deg (0.028) for
+# a command at 18 s on the same walk. The error depends on where the command lands: bound 0.05 deg.
 STILL_MEAN_TOL = 0.05
 
 
