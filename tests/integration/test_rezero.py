@@ -154,8 +154,8 @@ def t_rezero_lockstep(run):
                        "--topic", "jointflow/command_result", run.path("live.mcap"))
     for p in (replay, fitter2, fusion2):
         check(p.wait_exit(180) == 0, f"{p.name} failed:\n{p.text()[-2000:]}")
-    check(f"re-zero to {DEG:g} deg at sample {n}" in replay.text(), f"replay log:\n{replay.text()[-1500:]}")
     check(same_file(run.path("replay-knee.csv"), live), "lockstep replay with the recorded command differs from live")
+    check(f"re-zero to {DEG:g} deg at sample {n}" in replay.text(), f"replay log:\n{replay.text()[-1500:]}")
 
 
 def post_zero(port, body, headers=None):
