@@ -54,7 +54,9 @@ class DdsFeed::Listener : public dds::DataReaderListener {
       case svc::TopicId::Params:
       case svc::TopicId::Boundary: take_all<msg::JointParameters, recording::JointParameters>(r); break;
       case svc::TopicId::Angle: take_all<msg::JointAngle, recording::JointAngle>(r); break;
-      case svc::TopicId::Progress: break;
+      case svc::TopicId::Progress:
+      case svc::TopicId::Command:
+      case svc::TopicId::CommandResult: break;
       case svc::TopicId::ImuFrame: take_frames(r); break;
     }
   }

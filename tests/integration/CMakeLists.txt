@@ -65,6 +65,7 @@ set(JF_IT_FEATURE_TESTS
     "test_live_adoption:fitter_stopped:BOTH" "test_live_adoption:gateway_and_fitter_restart:ONCE"
     "test_failover:kill_primary:BOTH"
     "zero_it:lockstep_zero_warm:BOTH" "zero_it:live_sim_standing:BOTH"
+    "test_rezero:rezero_lockstep:BOTH" "test_rezero:rezero_webview:ONCE"
     "test_fleets:two_systems:BOTH" "test_fleets:duplicate_publisher:BOTH"
     "test_lossy_links:lossy_lockstep:ONCE" "test_lossy_links:lossy_best_effort:ONCE"
     "test_discovery_server:discovery_server:ONCE" "test_systemd_units:systemd_units:BOTH"
