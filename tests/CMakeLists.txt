@@ -25,3 +25,13 @@ if(TARGET config_ranges_test)
     target_link_libraries(config_ranges_test PRIVATE jointflow_svc_base)
   endif()
 endif()
+
+# The gateway's UDP decoder and readiness gate (DDS-free parts of services/gateway).
+if(TARGET gateway_udp_input_test)
+  if(TARGET jointflow_svc_base)
+    target_sources(gateway_udp_input_test PRIVATE ${CMAKE_SOURCE_DIR}/services/gateway/udp_input.cpp
+                                                  ${CMAKE_SOURCE_DIR}/services/gateway/sensor_stream.cpp)
+    target_include_directories(gateway_udp_input_test PRIVATE ${CMAKE_SOURCE_DIR}/services/gateway)
+    target_link_libraries(gateway_udp_input_test PRIVATE jointflow_svc_base)
+  endif()
+endif()

@@ -41,8 +41,18 @@ const char* zero_name(const ZeroMap& z, const std::string& id) {
   return it == z.end() ? "-" : jointflow::zero_source_name(it->second, "unknown");
 }
 
-void print_table(const std::map<std::string, eval::LiveJointStats>& joints, const ZeroMap& zero, std::int64_t now,
-                 bool tty, double elapsed_s) {
+// Sensors named by each joint's newest status sample while it is sensor_lost ("" otherwise).
+using LostMap = std::map<std::string, std::string>;
+// The angle status as shown: "SENSOR_LOST:thigh" in capitals while a sensor sends nothing.
+std::string status_text(int status, const LostMap& lost, const std::string& id) {
+  const auto it = lost.find(id);
+  if (status == static_cast<int>(AngleStatus::SensorLost))
+    return "SENSOR_LOST:" + (it == lost.end() ? std::string("?") : it->second);
+  return angle_status_name(status, "-");
+}
+
+void print_table(const std::map<std::string, eval::LiveJointStats>& joints, const ZeroMap& zero, const LostMap& lost,
+                 std::int64_t now, bool tty, double elapsed_s) {
   std::string out;
   if (tty) out += "\x1b[H\x1b[2J";  // cursor home, clear screen: redraw in place
   char line[512];
@@ -58,8 +68,8 @@ void print_table(const std::map<std::string, eval::LiveJointStats>& joints, cons
     // "UNCALIBRATED" in capitals: the angle is right up to an unknown constant.
     const std::string z = zero_name(zero, id);
     std::snprintf(line, sizeof line, "%-10s %10s %11s %-13s %-13s %8llu %-12s %8s %9s %10s %10s %10s\n", id.c_str(),
-                  num(s.angle_deg, "%.2f").c_str(), num(s.rate_deg_s, "%.1f").c_str(), angle_status_name(s.angle_status, "-"),
-                  z == "uncalibrated" ? "UNCALIBRATED" : z.c_str(),
+                  num(s.angle_deg, "%.2f").c_str(), num(s.rate_deg_s, "%.1f").c_str(),
+                  status_text(s.angle_status, lost, id).c_str(), z == "uncalibrated" ? "UNCALIBRATED" : z.c_str(),
                   static_cast<unsigned long long>(s.has_params ? s.params_version : s.angle_params_version),
                   fit_status_name(s.fit_status, "-"), num(s.age_s, "%.3f").c_str(), num(s.msg_rate_hz, "%.1f").c_str(),
                   num(s.latency_ms, "%.3f").c_str(), num(s.e2e_latency_ms, "%.3f").c_str(),
@@ -70,12 +80,13 @@ void print_table(const std::map<std::string, eval::LiveJointStats>& joints, cons
   std::fflush(stdout);
 }
 
-void log_csv(FILE* f, const std::map<std::string, eval::LiveJointStats>& joints, const ZeroMap& zero, std::int64_t now,
-             double elapsed_s) {
+void log_csv(FILE* f, const std::map<std::string, eval::LiveJointStats>& joints, const ZeroMap& zero,
+             const LostMap& lost, std::int64_t now, double elapsed_s) {
   for (const auto& [id, st] : joints) {
     const auto s = st.snapshot(now);
     std::fprintf(f, "%.3f,%s,%s,%s,%s,%llu,%s,%s,%s,%s,%s,%s,%s,%llu,%llu,%s\n", elapsed_s, id.c_str(),
-                 num(s.angle_deg, "%.6f").c_str(), num(s.rate_deg_s, "%.4f").c_str(), angle_status_name(s.angle_status, "-"),
+                 num(s.angle_deg, "%.6f").c_str(), num(s.rate_deg_s, "%.4f").c_str(),
+                 status_text(s.angle_status, lost, id).c_str(),
                  static_cast<unsigned long long>(s.has_params ? s.params_version : s.angle_params_version),
                  fit_status_name(s.fit_status, "-"), num(s.age_s, "%.4f").c_str(), num(s.params_age_s, "%.4f").c_str(),
                  num(s.msg_rate_hz, "%.2f").c_str(), num(s.latency_ms, "%.4f").c_str(),
@@ -139,6 +150,7 @@ int main(int argc, char** argv) {
   }
   std::map<std::string, eval::LiveJointStats> joints;
   ZeroMap zero;
+  LostMap lost;
   for (const auto& j : cfg->joints) joints.emplace(j.id, eval::LiveJointStats(window_s));
   const bool tty = !no_table && isatty(STDOUT_FILENO);
   const std::int64_t start = monotonic_ns();
@@ -155,6 +167,7 @@ int main(int argc, char** argv) {
       it->second.on_angle(monotonic_ns(), am.time_s(), am.angle(), am.params_version(), am.status(),
                           am.source_publish_ns(), am.publish_ns());
       zero[am.joint_id()] = am.zero_source();
+      lost[am.joint_id()] = am.lost_sensors();
     }
     while (params_r->take_next_sample(&pm, &info) == ReturnCode_t::RETCODE_OK) {
       any = true;
@@ -165,8 +178,8 @@ int main(int argc, char** argv) {
     const std::int64_t now = monotonic_ns();
     const double elapsed = static_cast<double>(now - start) * 1e-9;
     if (now >= next_refresh) {
-      if (!no_table) print_table(joints, zero, now, tty, elapsed);
-      if (csv) log_csv(csv, joints, zero, now, elapsed);
+      if (!no_table) print_table(joints, zero, lost, now, tty, elapsed);
+      if (csv) log_csv(csv, joints, zero, lost, now, elapsed);
       next_refresh = now + static_cast<std::int64_t>(refresh_s * 1e9);
     }
     if (duration_s > 0 && elapsed >= duration_s) break;

@@ -166,9 +166,11 @@ struct ParamsInfo {
 // Encodes the points [first, first + n) of a sequence as {"joint":..,"t":[..],"angle_deg":[..],
 // "params_version":..,"status":"..","total":..,"zero":".."}. `at(i)` returns the i-th AnglePoint.
 // zero: what made the angle's zero (ZeroSource name; "uncalibrated" = right up to a constant).
+// lost: while the status is sensor_lost, the sensors not heard ("thigh"): then ,"lost":"thigh".
 template <class At>
 std::string encode_angles(const std::string& joint, std::size_t n, At at, std::uint64_t params_version,
-                          int angle_status, std::uint64_t total, int zero_source = 0) {
+                          int angle_status, std::uint64_t total, int zero_source = 0,
+                          const std::string& lost = std::string()) {
   std::string out;
   out.reserve(64 + n * 24);
   out += "{\"joint\":";
@@ -191,6 +193,10 @@ std::string encode_angles(const std::string& joint, std::size_t n, At at, std::u
   append_json_uint(out, total);
   out += ",\"zero\":";
   append_json_string(out, zero_source_name(zero_source));
+  if (!lost.empty()) {
+    out += ",\"lost\":";
+    append_json_string(out, lost);
+  }
   out += '}';
   return out;
 }
@@ -329,6 +335,7 @@ struct FeedOptions {
 
 class Feed {
  public:
+  static constexpr int kSensorLostStatus = 5;  // ANGLE_SENSOR_LOST (jointflow::AngleStatus::SensorLost)
   explicit Feed(FeedOptions o) : o_(o) {}
 
   // Declares a joint (from the config) so that it is shown before its first sample.
@@ -337,10 +344,19 @@ class Feed {
     joint(id);
   }
 
+  // status 5 (ANGLE_SENSOR_LOST) is a status sample, not an angle: no point is added, the next
+  // flush tells the pages (an "angles" message without points, with "lost").
   void on_angle(const std::string& id, double t, double angle_rad, std::uint64_t params_version, int status,
-                int zero_source = 0) {
+                int zero_source = 0, const std::string& lost = std::string()) {
     std::lock_guard<std::mutex> lk(m_);
     Joint& j = joint(id);
+    if (status == kSensorLostStatus) {
+      j.status_news = j.angle_status != status || j.lost != lost;
+      j.angle_status = status;
+      j.lost = lost;
+      return;
+    }
+    j.lost.clear();
     if (j.pending.push({t, angle_rad * (180.0 / 3.14159265358979323846)})) ++j.batch_dropped;
     j.last_t = t;
     j.params_version = params_version;
@@ -373,10 +389,11 @@ class Feed {
     std::lock_guard<std::mutex> lk(m_);
     int n = 0;
     for (auto& [id, j] : joints_) {
-      if (j.pending.empty()) continue;
+      if (j.pending.empty() && !j.status_news) continue;
+      j.status_news = false;
       const Ring<AnglePoint>& b = j.pending;
       broadcast(sse_event("angles", encode_angles(id, b.size(), [&](std::size_t i) -> const AnglePoint& { return b[i]; },
-                                                  j.params_version, j.angle_status, j.angles, j.zero_source)));
+                                                  j.params_version, j.angle_status, j.angles, j.zero_source, j.lost)));
       for (std::size_t i = 0; i < b.size(); ++i) j.history.push(b[i]);
       j.pending.clear();
       ++n;
@@ -408,7 +425,7 @@ class Feed {
         const Ring<AnglePoint>& h = j.history;
         q->push(sse_event("history", encode_angles(id, h.size(), [&](std::size_t i) -> const AnglePoint& { return h[i]; },
                                                    j.params_version, j.angle_status, j.angles - j.pending.size(),
-                                                   j.zero_source)));
+                                                   j.zero_source, j.lost)));
       }
       if (j.has_forwarded) q->push(sse_event("params", encode_params(id, j.last_params)));
     }
@@ -468,7 +485,11 @@ class Feed {
       js += ",\"params_version\":";
       append_json_uint(js, j.has_forwarded ? j.last_params.version : j.params_version);
       js += ",\"status\":";
-      append_json_string(js, j.angles ? angle_status_name(j.angle_status) : "none");
+      append_json_string(js, j.angles || !j.lost.empty() ? angle_status_name(j.angle_status) : "none");
+      if (!j.lost.empty()) {
+        js += ",\"lost\":";
+        append_json_string(js, j.lost);
+      }
       js += ",\"zero\":";
       append_json_string(js, j.angles ? zero_source_name(j.zero_source) : "none");
       js += ",\"fit_status\":";
@@ -504,6 +525,8 @@ class Feed {
     std::uint64_t params_version = 0;
     int angle_status = 0;
     int zero_source = 0;  // ZERO_* of the newest angle
+    std::string lost;     // sensors named by the newest status sample while sensor_lost
+    bool status_news = false;  // a status change without points, for the next flush
     std::uint64_t angles = 0, params = 0, params_forwarded = 0, batch_dropped = 0;
     bool has_forwarded = false;
     ParamsInfo last_params;

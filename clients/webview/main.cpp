@@ -280,7 +280,7 @@ int main(int argc, char** argv) {
     while (angle_r->take_next_sample(&am, &info) == ReturnCode_t::RETCODE_OK) {
       any = true;
       if (info.valid_data) feed.on_angle(am.joint_id(), am.time_s(), am.angle(), am.params_version(), am.status(),
-                                         am.zero_source());
+                                         am.zero_source(), am.lost_sensors());
     }
     while (params_r->take_next_sample(&pm, &info) == ReturnCode_t::RETCODE_OK) {
       any = true;

@@ -25,7 +25,7 @@ constexpr double kGravity = 9.81;  // m/s^2
 }  // namespace
 
 const char* angle_status_name(int code, const char* none) {
-  return code >= 0 && code <= static_cast<int>(AngleStatus::Stale) ? to_string(static_cast<AngleStatus>(code)) : none;
+  return code >= 0 && code <= static_cast<int>(AngleStatus::SensorLost) ? to_string(static_cast<AngleStatus>(code)) : none;
 }
 
 const char* to_string(AngleStatus s) {
@@ -35,8 +35,19 @@ const char* to_string(AngleStatus s) {
     case AngleStatus::Held: return "held";
     case AngleStatus::SlipRecovery: return "slip_recovery";
     case AngleStatus::Stale: return "stale";
+    case AngleStatus::SensorLost: return "sensor_lost";
   }
   return "unknown";
+}
+
+std::string status_label(const AngleOutput& a) {
+  if (a.status == AngleStatus::SensorLost) {
+    std::string s = "sensor_lost:" + a.lost_sensors;
+    for (char& c : s)
+      if (c == ',' || c == '"' || c == '\n' || c == '\r') c = '_';
+    return s;
+  }
+  return to_string(a.status);
 }
 
 const std::vector<ParamRange>& fusion_param_ranges() {

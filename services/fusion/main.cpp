@@ -22,6 +22,7 @@
 #include "jointflow/svc/dds.hpp"
 #include "jointflow/svc/imu_input.hpp"
 #include "jointflow/svc/publisher_watch.hpp"
+#include "lost_sensors.hpp"
 #include "jointflow/svc/process.hpp"
 
 using namespace jointflow;
@@ -109,6 +110,10 @@ class FusionService {
     fitters_ = watch_publishers(lockstep_ ? boundary_ : params_, "joint", cfg.pb.dds().system_id());
     for (const auto& j : cfg.joints) joints_.push_back(std::make_unique<FusionJoint>(j, cfg));
     for (const auto& j : cfg.joints) guards_.emplace_back(j.params.input);
+    SensorLivenessParams lp;
+    lp.lost_after_ns = static_cast<std::int64_t>(cfg.sensor_lost_ms()) * 1'000'000;
+    if (!lockstep_)  // lockstep flow control holds sensors back on purpose: never a loss
+      for (const auto& j : cfg.joints) lost_.emplace_back(j, lp);
     progress_ = std::make_unique<ProgressReporter>(progress_w_, "fusion", cfg.progress_every());
   }
   bool ok() const { return imu_ && angle_ && (lockstep_ ? boundary_ && progress_w_ : params_ != nullptr); }
@@ -129,9 +134,11 @@ class FusionService {
 
   // One pass: take IMU samples, process every complete pair. Returns true when all joints ended.
   bool step() {
-    imu_->wait_for_unread_message({0, 100'000'000});
+    // Live: wake at least every 10 ms, so that a lost sensor is seen even when none sends.
+    imu_->wait_for_unread_message({0, lockstep_ ? 100'000'000u : 10'000'000u});
     input_.take(imu_);
     if (!lockstep_) poll_params();
+    report_lost_sensors();
     bool all = true;
     for (std::size_t k = 0; k < joints_.size() && !shutdown_requested(); ++k) {
       auto& in = input_.joints()[k];
@@ -193,11 +200,42 @@ class FusionService {
     angle_msg_.publish_ns(monotonic_ns());
     if (!write_flow_controlled(angle_, &angle_msg_)) ++angle_write_failures_;  // waits in lockstep
     ++j.outputs;
+    if (!lost_.empty()) lost_[k].note_output(out);
     if (csv_) csv_->write(id, out);
     if (print_every_ && out.index % print_every_ == 0)
       spdlog::info("[angle] joint={} t={:.3f} angle={:.2f} deg (gyro {:.2f}, acc {:.2f}) v{} {}", id,
                    out.t, out.angle * 180.0 / M_PI, out.angle_gyro * 180.0 / M_PI,
                    out.angle_acc * 180.0 / M_PI, out.params_version, to_string(out.status));
+  }
+
+  // Live: core::SensorLiveness (via LostSensorWatch) says which sensors stopped; while one is lost
+  // no pair can be made, so status samples say it instead of angles (lost_sensors.hpp).
+  void report_lost_sensors() {
+    const std::int64_t now = monotonic_ns();
+    for (std::size_t k = 0; k < lost_.size(); ++k) {
+      const auto ev = lost_[k].poll(input_, now);
+      if (ev == LostSensorWatch::Event::None || joints_[k]->finished) continue;
+      const auto& id = cfg_.joints[k].id;
+      if (ev == LostSensorWatch::Event::Found) {
+        spdlog::info("joint {}: every sensor heard again (lost for {} ms): angles resume", id,
+                     lost_[k].found_after_ns() / 1'000'000);
+        continue;
+      }
+      if (ev == LostSensorWatch::Event::Lost)
+        spdlog::warn("[sensor-lost] joint={} sensors={}: no sample for {} ms; status sensor_lost until heard again", id,
+                     lost_[k].lost_names(), cfg_.sensor_lost_ms());
+      std::int64_t ts = 0;
+      const AngleOutput o = lost_[k].status_sample(input_, &ts);
+      to_msg(o, angle_msg_);
+      angle_msg_.joint_id(id);
+      angle_msg_.seq(0);
+      angle_msg_.timestamp_ns(ts);
+      angle_msg_.source_publish_ns(0);
+      angle_msg_.input_publish_ns(0);
+      angle_msg_.publish_ns(monotonic_ns());
+      if (!write_flow_controlled(angle_, &angle_msg_)) ++angle_write_failures_;
+      if (csv_) csv_->write(id, o);
+    }
   }
 
   void csv_flush() {
@@ -348,6 +386,7 @@ class FusionService {
   msg::JointAngle angle_msg_;
   std::uint64_t angle_write_failures_ = 0;
   std::vector<InputGuard> guards_;  // per joint, the core's input guard (same limits as the fitter's)
+  std::vector<LostSensorWatch> lost_;  // live only: per joint, which sensors stopped sending
 };
 
 }  // namespace

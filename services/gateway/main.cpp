@@ -19,6 +19,7 @@
 #include "jointflow/svc/process.hpp"
 #include "jointflow/svc/sources.hpp"
 #include "jointflowPubSubTypes.h"
+#include "readiness_gate.hpp"
 #include "udp_input.hpp"
 
 using namespace jointflow;
@@ -231,16 +232,14 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
   return 0;
 }
 
-int run_udp(const LoadedConfig& cfg, const std::string& address, unsigned port, bool exit_at_end,
+// The socket is bound before the DDS participant is created (main), so readings sent while DDS
+// starts wait in the socket and are counted by the readiness rule below, not dropped by the kernel.
+int run_udp(const LoadedConfig& cfg, gateway::UdpInput& in, bool exit_at_end, int wait_readers,
             svc::dds::DataWriter* w) {
-  gateway::UdpInput in(cfg, exit_at_end);
-  const auto err = in.open(address, port);
-  if (!err.empty()) {
-    spdlog::error("{}", err);
-    return 2;
-  }
-  spdlog::info("listening for IMU packets on udp://{}:{}", address, in.port());
   Publisher pub(w);
+  // Readings that arrive before `wait_readers` (at least 1) jointflow/imu readers have matched
+  // would be published to nobody (VOLATILE): they are counted per sensor as lost, not published.
+  gateway::ReadinessGate ready(std::max(1, wait_readers));
   std::vector<gateway::Reading> rd;
   std::vector<std::string> eos;
   std::map<std::string, bool> ended;
@@ -258,7 +257,25 @@ int run_udp(const LoadedConfig& cfg, const std::string& address, unsigned port, 
     rd.clear();
     eos.clear();
     in.poll(100, rd, eos);
-    for (const auto& x : rd) pub.sample(x.sensor_id, x.seq, x.timestamp_ns, x.time_s, x.gyro, x.accel, x.gyro_valid, x.accel_valid);
+    for (const auto& id : in.take_new_unknown_ids())
+      spdlog::warn("udp: datagrams from unknown sensor id '{}' dropped (not in the config's sensor list; "
+                   "named once, counted at exit)", id);
+    if (!rd.empty()) {
+      const auto change = ready.update(matched_readers(w));
+      if (change == gateway::ReadinessGate::Change::BecameReady)
+        spdlog::info("udp: pipeline ready ({} jointflow/imu reader(s) matched); readings lost before:{}",
+                     ready.matched(), ready.describe_lost());
+      else if (change == gateway::ReadinessGate::Change::BecameUnready)
+        spdlog::warn("udp: only {} of {} jointflow/imu readers matched: readings are counted as lost until "
+                     "they are", ready.matched(), ready.required());
+    }
+    for (const auto& x : rd) {
+      if (!ready.ready()) {
+        ready.lose(x.sensor_id);
+        continue;
+      }
+      pub.sample(x.sensor_id, x.seq, x.timestamp_ns, x.time_s, x.gyro, x.accel, x.gyro_valid, x.accel_valid);
+    }
     if (in.stats().eos_ignored > eos_ignored) {
       if (eos_ignored == 0)
         spdlog::warn("udp: end_of_stream datagram ignored: live input ends only on a signal (end of stream is a "
@@ -291,6 +308,13 @@ int run_udp(const LoadedConfig& cfg, const std::string& address, unsigned port, 
   spdlog::info("[udp-stats] datagrams={} readings={} malformed={} published={} oversize={} eos_ignored={}",
                in.stats().datagrams, in.stats().readings, in.stats().malformed, pub.published(),
                in.stats().oversize, in.stats().eos_ignored);
+  std::string unknown;
+  for (const auto& [id, n] : in.unknown_ids()) unknown += fmt::format(" '{}'={}", id, n);
+  if (in.unknown_others()) unknown += fmt::format(" (others)={}", in.unknown_others());
+  spdlog::log(in.stats().unknown_sensor ? spdlog::level::warn : spdlog::level::info,
+              "[udp-unknown-sensors] datagrams={}{}", in.stats().unknown_sensor, unknown);
+  spdlog::log(ready.lost_total() ? spdlog::level::warn : spdlog::level::info,
+              "[udp-lost-before-ready] readings={}{}", ready.lost_total(), ready.describe_lost());
   for (const auto& [id, st] : in.streams()) {
     const auto& c = st.counts();
     spdlog::log(c.rejected() + c.resyncs ? spdlog::level::warn : spdlog::level::info,
@@ -332,7 +356,9 @@ int main(int argc, char** argv) {
   app.add_flag("--udp", udp, "Live UDP/Protobuf input (idl/imu_packet.proto)");
   app.add_option("--udp-port", udp_port, "UDP port (default gateway.udp.port or 8400)")->check(CLI::Range(1u, 65535u));
   app.add_option("--udp-address", udp_address, "UDP bind address (default 127.0.0.1)");
-  app.add_option("--wait-readers", wait_readers, "Live replay: first wait for this many jointflow/imu readers")
+  app.add_option("--wait-readers", wait_readers,
+                 "Live replay: first wait for this many jointflow/imu readers. UDP: readings that arrive "
+                 "before this many (at least 1) are matched are counted as lost per sensor")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--exit-at-end", exit_at_end, "UDP: exit once every sensor sent end_of_stream");
   JF_PARSE_CLI(app, argc, argv);
@@ -364,6 +390,19 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  std::unique_ptr<gateway::UdpInput> udp_in;
+  if (udp) {  // bound first: what boards send while DDS starts is received and counted
+    const std::string addr = !udp_address.empty() ? udp_address
+                             : !g.udp().bind_address().empty() ? g.udp().bind_address() : "127.0.0.1";
+    const unsigned port = udp_port ? udp_port : g.udp().port() ? g.udp().port() : 8400;
+    udp_in = std::make_unique<gateway::UdpInput>(*cfg, exit_at_end);
+    const auto err = udp_in->open(addr, port);
+    if (!err.empty()) {
+      spdlog::error("{}", err);
+      return 2;
+    }
+    spdlog::info("listening for IMU packets on udp://{}:{}", addr, udp_in->port());
+  }
   auto node_r = DdsNode::create(*cfg, co.domain, "jointflow-gateway");
   if (!node_r) {
     spdlog::error("{}", node_r.status().message());
@@ -375,10 +414,7 @@ int main(int argc, char** argv) {
   if (!w) return 3;
   int rc;
   if (udp) {
-    const std::string addr = !udp_address.empty() ? udp_address
-                             : !g.udp().bind_address().empty() ? g.udp().bind_address() : "127.0.0.1";
-    const unsigned port = udp_port ? udp_port : g.udp().port() ? g.udp().port() : 8400;
-    rc = run_udp(*cfg, addr, port, exit_at_end, w);
+    rc = run_udp(*cfg, *udp_in, exit_at_end, wait_readers, w);
   } else {
     rc = run_replay(*cfg, tab, rate >= 0 ? rate : g.rate(), *node, w, wait_readers);
   }

@@ -8,7 +8,9 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <algorithm>
 
 #include "imu_packet.pb.h"
 #include "jointflow/svc/input_limits_config.hpp"
@@ -56,6 +58,43 @@ void UdpInput::poll(int timeout_ms, std::vector<Reading>& out, std::vector<std::
   }
 }
 
+std::string escape_sensor_id(const std::string& raw) {
+  constexpr std::size_t kShown = 64;
+  std::string out;
+  const std::size_t n = std::min(raw.size(), kShown);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(raw[i]);
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      out += static_cast<char>(c);
+    } else {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    }
+  }
+  if (raw.size() > kShown) out += "...(" + std::to_string(raw.size()) + " bytes)";
+  return out;
+}
+
+void UdpInput::note_unknown(const std::string& raw) {
+  std::string name = escape_sensor_id(raw);
+  auto it = unknown_ids_.find(name);
+  if (it != unknown_ids_.end()) {
+    ++it->second;
+  } else if (unknown_ids_.size() < kMaxUnknownIds) {
+    unknown_ids_.emplace(name, 1);
+    new_unknown_.push_back(std::move(name));
+  } else {
+    ++unknown_others_;
+  }
+}
+
+std::vector<std::string> UdpInput::take_new_unknown_ids() {
+  std::vector<std::string> out;
+  out.swap(new_unknown_);
+  return out;
+}
+
 bool UdpInput::decode(const void* data, std::size_t size, std::vector<Reading>& out,
                       std::vector<std::string>& eos) {
   ++stats_.datagrams;
@@ -68,6 +107,8 @@ bool UdpInput::decode(const void* data, std::size_t size, std::vector<Reading>& 
   auto off = offsets_.find(pkt.sensor_id());
   if (off == offsets_.end()) {
     ++stats_.malformed;
+    ++stats_.unknown_sensor;
+    note_unknown(pkt.sensor_id());
     return false;
   }
   if (pkt.reading_size() > kMaxReadingsPerDatagram) {

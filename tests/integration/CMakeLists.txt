@@ -29,7 +29,8 @@ set(JF_IT_FEATURE_TESTS
     "zero_it:lockstep_zero_warm" "zero_it:live_sim_standing"
     "test_fleets:two_systems" "test_fleets:duplicate_publisher"
     "test_lossy_links:lossy_lockstep" "test_lossy_links:lossy_best_effort"
-    "test_discovery_server:discovery_server" "test_systemd_units:systemd_units")
+    "test_discovery_server:discovery_server" "test_systemd_units:systemd_units"
+    "test_sensor_lost:sensor_lost" "test_sensor_lost:udp_ids_ready")
 foreach(entry ${JF_IT_FEATURE_TESTS})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 file)

@@ -111,6 +111,9 @@ std::vector<Case> cases() {
       // LiveConfig
       {"live { stale_after_boundaries: 100001 }", "stale_after_boundaries:",
        "live.stale_after_boundaries must be in [1, 100000] boundaries (got 100001)"},
+      {"live { sensor_lost_ms: 5 }", "sensor_lost_ms:", "live.sensor_lost_ms must be in [10, 10000] ms (got 5)"},
+      {"live { sensor_lost_ms: 10001 }", "sensor_lost_ms:",
+       "live.sensor_lost_ms must be in [10, 10000] ms (got 10001)"},
       {"live { pair_tolerance_ns: -5 }", "pair_tolerance_ns:", "live.pair_tolerance_ns must be in [1, 1000000000] ns (got -5)"},
       {"live { pair_tolerance_ns: 2000000000 }", "pair_tolerance_ns:",
        "live.pair_tolerance_ns must be in [1, 1000000000] ns (got 2000000000)"},
@@ -160,6 +163,8 @@ TEST(ConfigRanges, TheBaseAndTheLimitsThemselvesAreAccepted) {
       "sensor { id: \"" + big(64) + "\" clock_offset_ns: -4000000000000000000 }",
       "gateway { rate: 0.01 udp { port: 65535 bind_address: \"0.0.0.0\" } sim { duration_s: 1000 rate_hz: 10000 } }",
       "live { pair_tolerance_ns: 1000000000 stale_after_boundaries: 100000 }",
+      "live { sensor_lost_ms: 10 }",
+      "live { sensor_lost_ms: 10000 }",
       "lockstep { max_in_flight: 2000 progress_every: 1000 params_wait_ms: 600000 consumers_wait_ms: 600000 }",
       "joint { id: \"k2\" proximal: \"a\" distal: \"b\" zero { t0: 0 t1: 1 angle_deg: -360 } }",
       "mode: LOCKSTEP",

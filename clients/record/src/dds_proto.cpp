@@ -110,6 +110,7 @@ void to_proto(const msg::JointAngle& d, recording::JointAngle& p) {
   p.set_publish_ns(d.publish_ns());
   p.set_input_publish_ns(d.input_publish_ns());
   p.set_zero_source(d.zero_source());
+  if (!d.lost_sensors().empty()) p.set_lost_sensors(d.lost_sensors());
 }
 
 void from_proto(const recording::JointAngle& p, msg::JointAngle& d) {
@@ -128,6 +129,7 @@ void from_proto(const recording::JointAngle& p, msg::JointAngle& d) {
   d.input_publish_ns(p.input_publish_ns());
   // A recording from before zero_source existed reads as uncalibrated; an unknown code too.
   d.zero_source(p.zero_source() <= 3 ? static_cast<uint8_t>(p.zero_source()) : 0);
+  d.lost_sensors(p.lost_sensors());
 }
 
 void to_proto(const msg::Progress& d, recording::Progress& p) {

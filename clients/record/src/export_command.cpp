@@ -143,8 +143,11 @@ int write_angles(const std::string& path, std::vector<recording::JointAngle> row
   std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.index() < b.index(); });
   std::string out = std::string(io::kAngleCsvHeader) + "\n";
   for (const auto& a : rows) {
+    AngleOutput o;  // for the status label only (sensor_lost names its sensors)
+    o.status = AngleStatus(a.status());
+    o.lost_sensors = a.lost_sensors();
     io::append_angle_csv_row(out, a.time_s(), a.angle(), a.angle_gyro(), a.angle_acc(), a.params_version(),
-                             to_string(AngleStatus(a.status())), zero_source_name(static_cast<int>(a.zero_source())));
+                             status_label(o).c_str(), zero_source_name(static_cast<int>(a.zero_source())));
     out += '\n';
   }
   std::ofstream f(path, std::ios::binary | std::ios::trunc);

@@ -9,6 +9,7 @@
 #include <deque>
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "jointflow/complementary_filter.hpp"
@@ -68,6 +69,10 @@ enum class AngleStatus : std::uint8_t {
   Held = 2,          // the last window was held (low excitation); older parameters in use
   SlipRecovery = 3,  // parameters from a post-slip refit in use
   Stale = 4,         // (services) the fitter has not answered for a while; last parameters in use
+  // A status sample, not an angle (angle fields NaN): a sensor of the joint has stopped sending,
+  // so no pair and no angle can be made. AngleOutput.lost_sensors names it; SensorLiveness
+  // (sensor_liveness.hpp) decides. Angles resume with their own status once it is heard again.
+  SensorLost = 5,
 };
 const char* to_string(AngleStatus s);
 // Name of a wire code of AngleStatus (JointAngle.status), or `none` when it is not one.
@@ -83,7 +88,12 @@ struct AngleOutput {
   AngleStatus status = AngleStatus::Initialising;
   bool zero_settled = false;   // the zero reference offset is applied
   ZeroSource zero_source = ZeroSource::Uncalibrated;  // what made the zero in use
+  std::string lost_sensors;    // SensorLost: the sensors not heard, joined by '+' (else empty)
 };
+// The status as written in the angle CSV: to_string(status), and for SensorLost
+// "sensor_lost:<lost_sensors>" (e.g. "sensor_lost:thigh+shank"), so the row names the sensor
+// (a ',', '"' or line break of a sensor id becomes '_': the CSV has no quoting).
+std::string status_label(const AngleOutput& a);
 
 class AngleFusion {
  public:

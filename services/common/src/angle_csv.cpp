@@ -28,7 +28,7 @@ void AngleCsvFiles::write(const std::string& joint, const AngleOutput& a) {
   if (it == files_.end()) return;
   line_.clear();
   io::append_angle_csv_row(line_, a.t, a.angle, a.angle_gyro, a.angle_acc, a.params_version,
-                           to_string(a.status), to_string(a.zero_source));
+                           status_label(a).c_str(), to_string(a.zero_source));
   line_ += '\n';
   std::fwrite(line_.data(), 1, line_.size(), it->second);
 }

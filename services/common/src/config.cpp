@@ -194,6 +194,10 @@ unsigned LoadedConfig::consumers_wait_ms() const {
 unsigned LoadedConfig::progress_every() const {
   return pb.lockstep().progress_every() ? pb.lockstep().progress_every() : 32;
 }
+unsigned LoadedConfig::sensor_lost_ms() const {
+  return pb.live().sensor_lost_ms() ? pb.live().sensor_lost_ms() : 60;
+}
+
 unsigned LoadedConfig::stale_after_boundaries() const {
   return pb.live().stale_after_boundaries() ? pb.live().stale_after_boundaries() : 8;
 }

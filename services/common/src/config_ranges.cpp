@@ -44,7 +44,8 @@ const std::map<std::string, std::vector<ParamRange>>& service_tables() {
        {{"stale_after_boundaries", 1, 100000, "boundaries"},
         {"pair_tolerance_ns", 1, 1e9, "ns"},
         {"fitter_strength", 0, 2147483647, ""},
-        {"fitter_lease_ms", 20, 10000, "ms"}}},
+        {"fitter_lease_ms", 20, 10000, "ms"},
+        {"sensor_lost_ms", 10, 10000, "ms"}}},
       // max_in_flight <= 2000: the IMU topic's KEEP_LAST depth (deploy/jointflow-qos.xml), so no
       // sample in flight can be overwritten; waits up to 10 min.
       {"LockstepConfig",

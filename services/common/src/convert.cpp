@@ -61,6 +61,7 @@ void to_msg(const AngleOutput& a, msg::JointAngle& m) {
   m.params_version(a.params_version);
   m.status(static_cast<uint8_t>(a.status));
   m.zero_source(static_cast<uint8_t>(a.zero_source));
+  m.lost_sensors(a.lost_sensors);
 }
 
 }  // namespace jointflow::svc

@@ -3,6 +3,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
 
+#include "jointflow/svc/process.hpp"
 #include "jointflowPubSubTypes.h"
 
 namespace jointflow::svc {
@@ -16,6 +17,7 @@ int ImuInput::take(dds::DataReader* r) {
   msg::ImuSample m;
   dds::SampleInfo info;
   int n = 0;
+  const std::int64_t now = monotonic_ns();
   while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
     ++n;
@@ -27,6 +29,7 @@ int ImuInput::take(dds::DataReader* r) {
       count_unseen_at_end(m.sensor_id(), m.seq());
     } else {
       ++received_[m.sensor_id()];
+      heard_[m.sensor_id()] = {now, m.timestamp_ns(), m.time_s()};
       const auto o = gaps_.observe(m.sensor_id(), m.seq());
       if (o.kind == SequenceGaps::Kind::Gap && gaps_.missing(m.sensor_id()) == o.missing)
         spdlog::warn("sensor {}: {} IMU sample(s) never received (seq {} to {}); further gaps are counted "

@@ -38,6 +38,7 @@ struct LoadedConfig {
   unsigned consumers_wait_ms() const;
   unsigned progress_every() const;
   unsigned stale_after_boundaries() const;
+  unsigned sensor_lost_ms() const;  // live.sensor_lost_ms, default 60
   long long pair_tolerance_ns() const;
   std::string resolve(const std::string& p) const;  // relative to dir
 };

@@ -21,6 +21,13 @@ struct JointInput {
   std::uint64_t invalid = 0;  // readings without valid gyro+accel, not used
 };
 
+// A sensor's newest sample (not an end marker) as it was taken from the reader.
+struct HeardSample {
+  std::int64_t taken_ns = 0;      // CLOCK_MONOTONIC when take() got it
+  std::int64_t timestamp_ns = 0;  // its gateway timestamp
+  double time_s = 0.0;            // its source time
+};
+
 class ImuInput {
  public:
   explicit ImuInput(const LoadedConfig& cfg);
@@ -35,8 +42,15 @@ class ImuInput {
            at(unseen_at_end_, j.spec.distal);
   }
 
+  // The sensor's newest sample, or nullptr if none was taken yet (SensorLiveness is fed by it).
+  const HeardSample* heard(const std::string& sensor) const {
+    const auto it = heard_.find(sensor);
+    return it == heard_.end() ? nullptr : &it->second;
+  }
+
  private:
   std::vector<JointInput> joints_;
+  std::map<std::string, HeardSample> heard_;
   void count_unseen_at_end(const std::string& sensor, std::uint64_t count);
   static std::uint64_t at(const std::map<std::string, std::uint64_t>& m, const std::string& k) {
     const auto it = m.find(k);
