@@ -157,9 +157,15 @@ class Run:
                 print(f"----- {p.name} log -----\n{p.text()[-4000:]}")
 
 
-def read_angles(path):
+def read_angles(path, status_rows=False):
+    """The angle CSV's rows (header first). A live fusion also writes status rows while a sensor
+    sends nothing (status sensor_lost:<ids>, angles NaN): they are not angles, so they are left
+    out unless status_rows."""
     with open(path) as f:
-        return list(csv.reader(f))
+        rows = list(csv.reader(f))
+    if status_rows:
+        return rows
+    return [r for r in rows if not (len(r) > 5 and r[5].startswith("sensor_lost"))]
 
 
 def offline(run, csv_in, out_name):

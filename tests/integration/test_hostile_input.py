@@ -170,6 +170,8 @@ def t_udp(run):
     time.sleep(0.5)
     check("end of stream" not in fitter.text(), "the fitter ended at the stray end_of_stream")
     check(fitter.stop(30) == 0 and fusion.stop(30) == 0, "fitter/fusion failed to stop cleanly")
+    # read_angles leaves out the status rows (sensor_lost: the sender pauses over the hostile
+    # datagrams and stops at the end, so the fusion rightly hears nothing for > 60 ms).
     out = read_angles(run.path("angles.csv"))[1:]
     # Exactly the clean pairs, in order, once each: every row but bad_row (its thigh reading was
     # dropped, so its shank reading has no partner). The last two wait for look-ahead that never

@@ -187,7 +187,7 @@ def t_sensor_lost(run):
     gateway.stop()
     check(fusion.stop() == 0, "fusion failed")
     check(monitor.stop() == 0 and webview.stop() == 0, "monitor/web view failed")
-    rows = read_angles(angles)[1:]
+    rows = read_angles(angles, status_rows=True)[1:]
     # When the test stops sending at the end, both sensors are lost (rightly): that tail is not
     # part of the measurement.
     last_angle = max(i for i, r in enumerate(rows) if not r[5].startswith("sensor_lost"))
