@@ -113,6 +113,7 @@ void to_proto(const msg::JointAngle& d, recording::JointAngle& p) {
   p.set_input_publish_ns(d.input_publish_ns());
   p.set_zero_source(d.zero_source());
   p.set_angle_sigma(d.angle_sigma());
+  if (!d.lost_sensors().empty()) p.set_lost_sensors(d.lost_sensors());
 }
 
 void from_proto(const recording::JointAngle& p, msg::JointAngle& d) {
@@ -133,6 +134,7 @@ void from_proto(const recording::JointAngle& p, msg::JointAngle& d) {
   d.zero_source(p.zero_source() <= 3 ? static_cast<uint8_t>(p.zero_source()) : 0);
   // A recording from before angle_sigma existed has none: NaN, not a made-up figure.
   d.angle_sigma(p.has_angle_sigma() ? p.angle_sigma() : std::numeric_limits<double>::quiet_NaN());
+  d.lost_sensors(p.lost_sensors());
 }
 
 void to_proto(const msg::Progress& d, recording::Progress& p) {

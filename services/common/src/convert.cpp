@@ -62,6 +62,7 @@ void to_msg(const AngleOutput& a, msg::JointAngle& m) {
   m.status(static_cast<uint8_t>(a.status));
   m.zero_source(static_cast<uint8_t>(a.zero_source));
   m.angle_sigma(a.sigma);
+  m.lost_sensors(a.lost_sensors);
 }
 
 }  // namespace jointflow::svc

@@ -4,6 +4,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
 
+#include "jointflow/svc/process.hpp"
 #include "jointflowPubSubTypes.h"
 
 namespace jointflow::svc {
@@ -123,6 +124,7 @@ void ImuInput::handle(std::size_t sensor, const StampedReading& rd, std::uint16_
     count_unseen_at_end(id, rd.seq);
   } else {
     ++received_[id];
+    heard_[id] = {monotonic_ns(), rd.timestamp_ns, rd.time_s};  // SensorLiveness is fed by it
     const auto o = gaps_.observe(id, rd.seq);
     if (o.kind == SequenceGaps::Kind::Gap && gaps_.missing(id) == o.missing)
       spdlog::warn("sensor {}: {} IMU sample(s) never received (seq {} to {}); further gaps are counted "

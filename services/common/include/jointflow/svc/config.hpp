@@ -38,6 +38,7 @@ struct LoadedConfig {
   unsigned consumers_wait_ms() const;
   unsigned progress_every() const;
   unsigned stale_after_boundaries() const;
+  unsigned sensor_lost_ms() const;  // live.sensor_lost_ms, default 60
   long long pair_tolerance_ns() const;
   // gateway.imu_layout / batch_ticks: frames on jointflow/imu_frame (default) or per-reading ImuSamples.
   bool imu_frames() const { return pb.gateway().imu_layout() == config::GatewayConfig::IMU_LAYOUT_FRAMES; }

@@ -26,6 +26,13 @@ struct JointInput {
   std::uint64_t invalid = 0;  // readings without valid gyro+accel, not used
 };
 
+// A sensor's newest sample (not an end marker) as it was taken from the reader.
+struct HeardSample {
+  std::int64_t taken_ns = 0;      // CLOCK_MONOTONIC when take() got it
+  std::int64_t timestamp_ns = 0;  // its gateway timestamp
+  double time_s = 0.0;            // its source time
+};
+
 class ImuInput {
  public:
   explicit ImuInput(const LoadedConfig& cfg);
@@ -47,6 +54,11 @@ class ImuInput {
     return gaps_.missing(j.spec.proximal) + gaps_.missing(j.spec.distal) + at(unseen_at_end_, j.spec.proximal) +
            at(unseen_at_end_, j.spec.distal);
   }
+  // The sensor's newest sample, or nullptr if none was taken yet (SensorLiveness is fed by it).
+  const HeardSample* heard(const std::string& sensor) const {
+    const auto it = heard_.find(sensor);
+    return it == heard_.end() ? nullptr : &it->second;
+  }
 
  private:
   // One reading of a configured sensor (index into table_), either layout.
@@ -65,6 +77,7 @@ class ImuInput {
   dds::DataReader* frames_r_ = nullptr;
   dds::WaitSet waitset_;
   std::uint64_t rejected_logged_ = 0;
+  std::map<std::string, HeardSample> heard_;
   void count_unseen_at_end(const std::string& sensor, std::uint64_t count);
   static std::uint64_t at(const std::map<std::string, std::uint64_t>& m, const std::string& k) {
     const auto it = m.find(k);
