@@ -336,7 +336,8 @@ def rtps_user_data(payload):
 class LoopbackSniffer(threading.Thread):
     """Captures the UDP datagrams on the loopback interface to the ports of one DDS domain
     (7400 + 250 d ... +250), counts the user data submessages in them (rtps_user_data) and looks
-    for a byte string in them: unencrypted IMU samples carry their sensor id in clear. Needs root
+    for a byte string in them: unencrypted keyed samples carry their key in clear (the joint id of
+    every angle, parameter and progress sample; IMU frames carry sensor indices, not ids). Needs root
     (a raw AF_PACKET socket); raises TestSkipped without it."""
 
     def __init__(self, domain, needle):
@@ -411,6 +412,10 @@ def secured_lockstep(run, tag, security, *gateway_args, before_gateway=None):
     meanwhile; returns (fitter, fusion, sniffer, shm scanner)."""
     gw = f'csv {{ path: "{REC}" t_sensor: "thigh" s_sensor: "shank" }}'
     cfg = run.config("LOCKSTEP", gateway=gw, dds_extra=security, name=f"{tag}.pbtxt")
+    # The needle is the joint id: every JointAngle sample (one per input row) carries it in clear
+    # when unsecured, in both IMU layouts (frames carry no sensor id string). The angles sit in the
+    # fusion's segment, so the scanner's snapshot of older segments is taken before it starts.
+    shm = ShmScanner(b"knee")
     fitter = run.start(f"{tag}-fitter", "jointflow-fitter", "-c", cfg, "--exit-at-end")
     fusion = run.start(f"{tag}-fusion", "jointflow-fusion", "-c", cfg, "--exit-at-end",
                        "--angles-out", run.path("angles-{joint}.csv"))
@@ -418,8 +423,7 @@ def secured_lockstep(run, tag, security, *gateway_args, before_gateway=None):
     fusion.wait_log("ready")
     if before_gateway:
         before_gateway()
-    scan = LoopbackSniffer(run.domain, b"shank")
-    shm = ShmScanner(b"shank")
+    scan = LoopbackSniffer(run.domain, b"knee")
     scan.start()
     shm.start()
     gateway = run.start(f"{tag}-gateway", "jointflow-gateway", "-c", cfg, *gateway_args)
@@ -436,7 +440,7 @@ def t_security(run):
     # DDS Security (PKI-DH, Access-Permissions, AES-GCM-GMAC) with a CA, certificates and signed
     # documents made here. A secured lockstep pipeline equals jointflow-offline bit for bit; a
     # recorder with a granted certificate records its angles; a plain recorder and one from a
-    # foreign CA get nothing; and no sensor id is in clear on the wire (loopback), where an
+    # foreign CA get nothing; and no joint id is in clear on the wire (loopback), where an
     # unsecured run of the same pipeline (the control) has it.
     from security_fixture import make_deployment
     if shutil.which("openssl") is None:
@@ -449,11 +453,11 @@ def t_security(run):
     # there.
     _, _, scan, shm = secured_lockstep(run, "plain", "")
     if TRANSPORT == "udp":
-        check(scan.hits > 1000, f"control: {scan.hits} of {scan.datagrams} datagrams of an unsecured run carry the "
-                                "sensor id in clear (the capture does not see what it should)")
+        check(scan.hits > 300, f"control: {scan.hits} of {scan.datagrams} datagrams of an unsecured run carry the "
+                                "joint id in clear (the capture does not see what it should)")
     else:
         check(shm.hits > 0 and scan.user_data == 0,
-              f"control: sensor id in clear {shm.hits} times in {len(shm.seen)} shm segments of an unsecured run, "
+              f"control: joint id in clear {shm.hits} times in {len(shm.seen)} shm segments of an unsecured run, "
               f"{scan.user_data} data submessages on loopback (expected > 0 and 0)")
     control = (scan.hits, scan.datagrams, shm.hits)
 
@@ -482,13 +486,13 @@ def t_security(run):
     check(counts["plain"] == 0 and counts["foreign"] == 0,
           f"unauthenticated recorders received angles: plain {counts['plain']}, foreign CA {counts['foreign']}")
     check(scan.datagrams > 1000 and scan.hits == 0,
-          f"security on: {scan.hits} of {scan.datagrams} datagrams carry the sensor id in clear")
-    check(shm.hits == 0, f"security on: the sensor id is in clear {shm.hits} times in the shm segments")
+          f"security on: {scan.hits} of {scan.datagrams} datagrams carry the joint id in clear")
+    check(shm.hits == 0, f"security on: the joint id is in clear {shm.hits} times in the shm segments")
     if TRANSPORT == "shm":
         check(shm.seen, "security on, shm transport: no shared-memory segment was seen")
     check_lockstep_joint(run, fitter, fusion, "knee", REC)
     print(f"secured lockstep equals offline; angles recorded: granted {counts['granted']}, plain 0, foreign CA 0; "
-          f"sensor id in clear in 0 of {scan.datagrams} datagrams and 0 times in {len(shm.seen)} shm segments "
+          f"joint id in clear in 0 of {scan.datagrams} datagrams and 0 times in {len(shm.seen)} shm segments "
           f"(unsecured control: {control[0]} of {control[1]} datagrams, {control[2]} times in shm)")
 
 
