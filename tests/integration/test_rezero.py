@@ -118,11 +118,12 @@ def t_rezero_lockstep(run):
     check(rec.stop() == 0, "recorder exit")
 
     rows = read_angles(live)
-    check(rows[0][-1] == "zero", f"header {rows[0]}")
+    check("zero" in rows[0], f"header {rows[0]}")
+    zc = rows[0].index("zero")  # the column by name (sigma_deg follows it)
     data_rows = rows[1:]
     check(float(data_rows[n][0]) == t_applied, f"row {n} has t = {data_rows[n][0]}, the fusion said {t_applied}")
-    zeros_before = {r[-1] for r in data_rows[:n]}
-    zeros_after = {r[-1] for r in data_rows[n:]}
+    zeros_before = {r[zc] for r in data_rows[:n]}
+    zeros_after = {r[zc] for r in data_rows[n:]}
     check(zeros_before == {"uncalibrated"} and zeros_after == {"command"},
           f"zero column: {zeros_before} before sample {n}, {zeros_after} from it")
     still = [float(r[1]) for r in data_rows[n:] if float(r[0]) < PAUSE[0] + PAUSE[1]]
@@ -212,7 +213,7 @@ def t_rezero_webview(run):
     for p in (web, fusion, fitter):
         check(p.stop() == 0, f"{p.name} exit")
     rows = read_angles(angles)
-    check(rows[-1][-1] == "command", f"last angle's zero state: {rows[-1]}")
+    check(rows[-1][rows[0].index("zero")] == "command", f"last angle's zero state: {rows[-1]}")
     check("[commands] received=2 applied=1 rejected=1" in fusion.text(), f"fusion totals:\n{fusion.text()[-1500:]}")
 
 

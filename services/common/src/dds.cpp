@@ -20,6 +20,9 @@
 
 #include <thread>
 
+#include <pthread.h>
+#include <csignal>
+
 #include "jointflowPubSubTypes.h"
 #include "jointflow/svc/process.hpp"
 
@@ -173,6 +176,29 @@ int apply_test_udp_loss(dds::DomainParticipantQos& pq) {
   return static_cast<int>(pct);
 }
 
+// Fast DDS's own threads must never run the stop-signal handler: a handler interrupting a
+// shared-memory wait makes boost::interprocess throw (EINTR, "Interrupted system call") and
+// terminates the process (seen in integration.double_signal.shm). Threads inherit the creating
+// thread's signal mask, so SIGINT and SIGTERM are blocked while DDS entities (and with them their
+// threads) are created, and the caller's mask is restored after: only the program's own threads
+// take the signals. SIGALRM (the shutdown watchdog) stays deliverable everywhere.
+class StopSignalsBlocked {
+ public:
+  StopSignalsBlocked() {
+    sigset_t stop;
+    sigemptyset(&stop);
+    sigaddset(&stop, SIGINT);
+    sigaddset(&stop, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &stop, &old_);
+  }
+  ~StopSignalsBlocked() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+  StopSignalsBlocked(const StopSignalsBlocked&) = delete;
+  StopSignalsBlocked& operator=(const StopSignalsBlocked&) = delete;
+
+ private:
+  sigset_t old_;
+};
+
 // KEEP_LAST `depth` per instance (dds.live_imu_depth), resource limits to match.
 void bound_history(int depth, dds::HistoryQosPolicy& h, dds::ResourceLimitsQosPolicy& rl) {
   h.kind = dds::KEEP_LAST_HISTORY_QOS;
@@ -231,7 +257,10 @@ Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int do
   else if (loss > 0)
     spdlog::warn("TEST ONLY: UDP transport dropping {} % of sent datagrams, no shared memory "
                  "(JOINTFLOW_TEST_UDP_LOSS_PERCENT)", loss);
-  n->participant_ = factory->create_participant(n->domain_, pq);
+  {
+    const StopSignalsBlocked no_signals_in_dds_threads;
+    n->participant_ = factory->create_participant(n->domain_, pq);
+  }
   if (!n->participant_) {
     if (cfg.security.enabled)
       return Status(StatusCode::Unavailable,
@@ -258,8 +287,11 @@ Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int do
   dds::PublisherQos pubq = n->participant_->get_default_publisher_qos();
   dds::SubscriberQos subq = n->participant_->get_default_subscriber_qos();
   apply_system_partition(d.system_id(), pubq, subq);
-  n->pub_ = n->participant_->create_publisher(pubq);
-  n->sub_ = n->participant_->create_subscriber(subq);
+  {
+    const StopSignalsBlocked no_signals_in_dds_threads;
+    n->pub_ = n->participant_->create_publisher(pubq);
+    n->sub_ = n->participant_->create_subscriber(subq);
+  }
   if (!n->pub_ || !n->sub_) return Status(StatusCode::Unavailable, "cannot create publisher/subscriber");
   if (!d.system_id().empty()) spdlog::info("system '{}' (DDS partition)", d.system_id());
   spdlog::debug("DDS participant '{}' on domain {} ({})", name, n->domain_,
@@ -338,7 +370,11 @@ dds::DataWriter* DdsNode::writer(TopicId t, int flow_window_per_instance) {
                   q.resource_limits().max_samples_per_instance);
   }
   apply_fitter_failover(failover_, t, q);
-  auto* w = pub_->create_datawriter(topic(t), q);
+  dds::DataWriter* w = nullptr;
+  {
+    const StopSignalsBlocked no_signals_in_dds_threads;
+    w = pub_->create_datawriter(topic(t), q);
+  }
   if (!w) spdlog::error("cannot create writer on {}", info(t).name);
   else writers_.push_back(w);
   return w;
@@ -360,7 +396,11 @@ dds::DataReader* DdsNode::reader(TopicId t, bool live_bounded) {
     spdlog::debug("{} reader: KEEP_LAST {} per instance (live)", info(t).name, live_imu_depth_);
   }
   apply_fitter_failover(failover_, t, q);
-  auto* r = sub_->create_datareader(topic(t), q);
+  dds::DataReader* r = nullptr;
+  {
+    const StopSignalsBlocked no_signals_in_dds_threads;
+    r = sub_->create_datareader(topic(t), q);
+  }
   if (!r) spdlog::error("cannot create reader on {}", info(t).name);
   return r;
 }
