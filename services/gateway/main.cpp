@@ -205,6 +205,9 @@ class Publisher {
   std::uint64_t published_ = 0, frames_published_ = 0, failed_ = 0, unknown_ = 0;
 };
 
+// After --wait-readers is met in a live replay: time for the readers' side of the match, ms.
+constexpr int kReaderMatchGraceMs = 250;
+
 int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, DdsNode& node,
                svc::dds::DataWriter* w, int wait_readers) {
   Publisher pub(w, cfg);
@@ -214,6 +217,11 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
       spdlog::error("only {} of {} readers matched within {} ms", matched_readers(w), wait_readers, cfg.consumers_wait_ms());
       return 4;
     }
+    // Discovery is not symmetric: a reader this writer has matched can take a few ms more to match
+    // the writer in turn, and a VOLATILE reader starts from the first sample after its own match
+    // (the first frame was lost that way under load: "1 IMU sample(s) before the first ... never
+    // arrived"). The writer cannot see the reader's side, so give it a moment.
+    std::this_thread::sleep_for(std::chrono::milliseconds(kReaderMatchGraceMs));
   }
   std::unique_ptr<ConsumerGate> gate;
   const bool lockstep = cfg.lockstep();
