@@ -23,13 +23,15 @@ def lockstep_captured(run, profile):
     and shm segments read meanwhile; checks the output against jointflow-offline."""
     gw = f'csv {{ path: "{REC}" t_sensor: "thigh" s_sensor: "shank" }}'
     cfg = run.config("LOCKSTEP", gateway=gw, profile=profile, name=f"{profile}.pbtxt")
+    shm = ShmScanner(b"knee")
     fitter = run.start(f"{profile}-fitter", "jointflow-fitter", "-c", cfg, "--exit-at-end")
     fusion = run.start(f"{profile}-fusion", "jointflow-fusion", "-c", cfg, "--exit-at-end",
                        "--angles-out", run.path("angles-{joint}.csv"))
     fitter.wait_log("ready")
     fusion.wait_log("ready")
-    scan = LoopbackSniffer(run.domain, b"shank")
-    shm = ShmScanner(b"shank")
+    # The joint id: every angle carries it (IMU frames carry sensor indices, not ids). The scanner's
+    # snapshot of older segments must predate the fusion's segment, where the angles sit.
+    scan = LoopbackSniffer(run.domain, b"knee")
     scan.start()
     shm.start()
     gateway = run.start(f"{profile}-gateway", "jointflow-gateway", "-c", cfg)
@@ -50,15 +52,19 @@ def lockstep_captured(run, profile):
 def t_shm_data_path(run):
     n = len(open(REC).read().splitlines()) - 1
     udp, udp_shm, _ = lockstep_captured(run, "jointflow_localhost_udp")
-    check(udp.user_data >= 2 * n, f"control (UDP profile): {udp.user_data} data submessages on loopback for "
-                                  f"{2 * n} IMU samples (the capture does not see the data)")
+    # With IMU frames (one sample per tick) and Fast DDS packing several DATA submessages into one
+    # datagram, the count is far below one per reading: 814 for 11716 readings on a fresh-clone run
+    # (per-reading samples gave >= 2 per reading). The floor, a tenth of the ticks, is out of reach
+    # of a capture that does not see the data path (0).
+    check(udp.user_data >= n // 10, f"control (UDP profile): {udp.user_data} data submessages on loopback for "
+                                    f"{n} ticks ({2 * n} IMU readings): the capture does not see the data")
     shm_run, shm, ports = lockstep_captured(run, "jointflow_localhost")
     check(shm_run.datagrams > 0, "no discovery datagram on loopback (the capture sees nothing)")
     check(shm_run.user_data == 0, f"SHM profile: {shm_run.user_data} data submessages went over UDP loopback")
-    check(shm.hits > 0, f"SHM profile: the sensor id is in none of the {len(shm.seen)} shared-memory segments")
+    check(shm.hits > 0, f"SHM profile: the joint id is in none of the {len(shm.seen)} shared-memory segments")
     check(ports, "SHM profile: no shared-memory port segment of this domain in /dev/shm")
     print(f"UDP profile: {udp.user_data} data submessages in {udp.datagrams} loopback datagrams; "
-          f"SHM profile: 0 data submessages in {shm_run.datagrams} loopback datagrams (discovery), sensor id "
+          f"SHM profile: 0 data submessages in {shm_run.datagrams} loopback datagrams (discovery), joint id "
           f"{shm.hits} times in {len(shm.seen)} shm segments, {len(ports)} port segments; both equal offline")
 
 
