@@ -204,6 +204,7 @@ int main(int argc, char** argv) {
   }
   for (std::size_t k = 0; k < fits.size(); ++k) save_last_params(cfg->joints[k], fits[k].fitter);
   spdlog::info("shutting down{}", shutdown_note());
+  input.close();  // before the node deletes the readers its wait set holds
   node.reset();
   return 0;
 }

@@ -34,9 +34,12 @@ ImuInput::ImuInput(const LoadedConfig& cfg)
   decoded_.reserve(msg::IMU_FRAME_MAX_READINGS * 4);
 }
 
-ImuInput::~ImuInput() {
+ImuInput::~ImuInput() { close(); }
+
+void ImuInput::close() {
   for (auto* r : {samples_r_, frames_r_})
     if (r) waitset_.detach_condition(r->get_statuscondition());
+  samples_r_ = frames_r_ = nullptr;
 }
 
 bool ImuInput::open(DdsNode& node) {

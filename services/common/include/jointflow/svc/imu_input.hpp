@@ -39,6 +39,10 @@ class ImuInput {
   ~ImuInput();
   // Creates the readers of both layouts on `node`; false (logged) if one cannot be created.
   bool open(DdsNode& node);
+  // Detaches the readers from the wait set. Must run before the DdsNode deletes the readers (the
+  // destructor does it too, which is too late when the node is reset first: the fitter hung at
+  // shutdown, touching a deleted reader's condition).
+  void close();
   // Waits up to `timeout_ms` for data on either reader, then takes everything both hold; returns
   // how many readings were taken (markers included).
   int wait_and_take(int timeout_ms);
