@@ -307,7 +307,7 @@ int main(int argc, char** argv) {
   std::printf("RESULT sensors=%d transport=%s layout=%s batch_ticks=%u imu=%s loss_pct=%.4f counted=%llu proc_p50=%.0f proc_p99=%.0f "
               "proc_p999=%.0f e2e_p50=%.0f e2e_p99=%.0f e2e_p999=%.0f cpu_us_gateway=%.1f cpu_us_fitter=%.1f "
               "cpu_us_fusion=%.1f cpu_us_all=%.1f realtime=%.3f timed_out=%d\n",
-              2 * joints, transport.c_str(), best_effort ? "best_effort" : "reliable",
+              2 * joints, transport.c_str(), imu_layout.c_str(), batch_ticks, best_effort ? "best_effort" : "reliable",
               expected ? 100.0 * static_cast<double>(lost) / static_cast<double>(expected) : 0.0,
               static_cast<unsigned long long>(counted), pct(q, 0.5), pct(q, 0.99), pct(q, 0.999), pct(l, 0.5),
               pct(l, 0.99), pct(l, 0.999), gw_cpu * per_reading, fitter_cpu * per_reading, fusion_cpu * per_reading,

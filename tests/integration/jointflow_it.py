@@ -376,7 +376,7 @@ class LoopbackSniffer(threading.Thread):
 
 
 class ShmScanner(threading.Thread):
-    """Reads, twice a second, the Fast DDS shared-memory data segments (/dev/shm/fastrtps_*, not the
+    """Reads, ten times a second, the Fast DDS shared-memory data segments (/dev/shm/fastrtps_*, not the
     port rings) that appeared after it was made and looks for a byte string in them: with the shm
     transport the samples sit there in the sender's segment. `segments` = how many were seen."""
 
@@ -384,6 +384,9 @@ class ShmScanner(threading.Thread):
         super().__init__(daemon=True)
         self.needle, self.hits, self.seen = needle, 0, set()
         self.before = set(self.data_segments())
+        # Fast DDS data-sharing pools (fast_datasharing_*): dds.data_sharing is off by default, so
+        # none may appear (Fast DDS 2.9 would otherwise use them for the bounded IMU frames).
+        self.datasharing_before, self.datasharing = set(self.datasharing_segments()), set()
         self.done = threading.Event()
 
     @staticmethod
@@ -391,8 +394,14 @@ class ShmScanner(threading.Thread):
         return [f for f in glob.glob("/dev/shm/fastrtps_*") if not os.path.basename(f).startswith("fastrtps_port")
                 and not f.endswith("_el")]
 
+    @staticmethod
+    def datasharing_segments():
+        return [f for f in glob.glob("/dev/shm/fast_datasharing_*") if not f.endswith("_el")]
+
     def run(self):
-        while not self.done.wait(0.5):
+        # At once, then every 0.1 s: a lockstep run on an idle machine lasts ~0.45 s, and the
+        # segments go with their processes (a first look after 0.5 s saw none on a CI machine).
+        while True:
             for f in set(self.data_segments()) - self.before:
                 self.seen.add(f)
                 try:
@@ -400,6 +409,9 @@ class ShmScanner(threading.Thread):
                         self.hits += fh.read().count(self.needle)
                 except OSError:
                     pass  # removed meanwhile
+            self.datasharing |= set(self.datasharing_segments()) - self.datasharing_before
+            if self.done.wait(0.1):
+                return
 
     def stop(self):
         self.done.set()

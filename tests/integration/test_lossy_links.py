@@ -42,11 +42,10 @@ def t_lossy_lockstep(run):
 
 def t_lossy_best_effort(run):
     lossy(run)
-    # Per-reading layout: with ImuFrames (the default) this test transport dropped none of the
-    # 3000 frames at 10 % (0 missing; not understood yet, see the imu-frames branch report), so the
-    # loss accounting is checked on the layout it was measured with.
-    cfg = run.config("LIVE", gateway="source: SOURCE_SIM rate: 4 sim { duration_s: 30 rate_hz: 100 } "
-                     "imu_layout: IMU_LAYOUT_PER_READING", dds_extra="imu_best_effort: true")
+    # IMU frames (the default layout). They used to lose nothing here: Fast DDS' AUTO data-sharing
+    # carried them outside the lossy UDP transport; dds.data_sharing (off) ended that.
+    cfg = run.config("LIVE", gateway="source: SOURCE_SIM rate: 4 sim { duration_s: 30 rate_hz: 100 }",
+                     dds_extra="imu_best_effort: true")
     fitter = run.start("fitter", "jointflow-fitter", "-c", cfg)
     fusion = run.start("fusion", "jointflow-fusion", "-c", cfg, "--angles-out", run.path("angles.csv"))
     fitter.wait_log("ready")
@@ -71,10 +70,14 @@ def t_lossy_best_effort(run):
           f"fusion: {angles} angles, {unpaired} unpaired, {invalid} invalid, {missing} missing != {published} published")
     check(2 * f_pairs + f_unpaired + f_missing == published,
           f"fitter: {f_pairs} pairs, {f_unpaired} unpaired, {f_missing} missing != {published} published")
-    # The loss is real, not a transport that drops nothing. Measured on the fusion: 2.6 % to 18 % of
-    # the samples in 4 runs (each reader loses its own datagrams; the share varies a lot); the bound
-    # is 0.5 %, well below the lowest.
-    check(missing > published * 0.005, f"only {missing} of {published} samples lost at {LOSS} % datagram loss")
+    # The loss is real, not a transport that drops nothing, and it is all counted. Fast DDS' test
+    # transport drops every tenth datagram it sends rather than a random tenth: in 3 runs with
+    # frames the two readers lost 1198 + 2, 232 + 968 and 0 + 1200 samples, always 1200 of the
+    # 12,000 sent to them, split by the phase of that counter. So the bound is on both readers
+    # together, near the measured 10.0 %.
+    lost = missing + f_missing
+    check(0.08 * 2 * published <= lost <= 0.12 * 2 * published,
+          f"{lost} of 2 x {published} samples lost at {LOSS} % datagram loss (fusion {missing}, fitter {f_missing})")
     print(f"fusion: {published} published = 2 x {angles} angles + {unpaired} unpaired + {invalid} invalid + "
           f"{missing} missing ({100.0 * missing / published:.1f} %); fitter: {f_missing} missing")
 

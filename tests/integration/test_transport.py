@@ -52,17 +52,20 @@ def lockstep_captured(run, profile):
 def t_shm_data_path(run):
     n = len(open(REC).read().splitlines()) - 1
     udp, udp_shm, _ = lockstep_captured(run, "jointflow_localhost_udp")
-    # With IMU frames (one sample per tick) and Fast DDS packing several DATA submessages into one
-    # datagram, the count is far below one per reading: 814 for 11716 readings on a fresh-clone run
-    # (per-reading samples gave >= 2 per reading). The floor, a tenth of the ticks, is out of reach
-    # of a capture that does not see the data path (0).
-    check(udp.user_data >= n // 10, f"control (UDP profile): {udp.user_data} data submessages on loopback for "
-                                    f"{n} ticks ({2 * n} IMU readings): the capture does not see the data")
+    # With IMU frames, one DATA submessage per tick to each of the two readers, plus parameters and
+    # boundaries: 14,974 for 5,858 ticks measured. (Before dds.data_sharing existed, Fast DDS' AUTO
+    # data-sharing carried the frames outside UDP and the capture saw 814.) The floor is one per
+    # tick: a capture that misses the frames cannot reach it.
+    check(udp.user_data >= n, f"control (UDP profile): {udp.user_data} data submessages on loopback for "
+                              f"{n} ticks ({2 * n} IMU readings): the frames are not on UDP")
     shm_run, shm, ports = lockstep_captured(run, "jointflow_localhost")
     check(shm_run.datagrams > 0, "no discovery datagram on loopback (the capture sees nothing)")
     check(shm_run.user_data == 0, f"SHM profile: {shm_run.user_data} data submessages went over UDP loopback")
     check(shm.hits > 0, f"SHM profile: the joint id is in none of the {len(shm.seen)} shared-memory segments")
     check(ports, "SHM profile: no shared-memory port segment of this domain in /dev/shm")
+    for name, scanner in (("UDP", udp_shm), ("SHM", shm)):
+        check(not scanner.datasharing, f"{name} profile: Fast DDS data-sharing pools appeared although "
+                                       f"dds.data_sharing is off: {sorted(scanner.datasharing)}")
     print(f"UDP profile: {udp.user_data} data submessages in {udp.datagrams} loopback datagrams; "
           f"SHM profile: 0 data submessages in {shm_run.datagrams} loopback datagrams (discovery), joint id "
           f"{shm.hits} times in {len(shm.seen)} shm segments, {len(ports)} port segments; both equal offline")

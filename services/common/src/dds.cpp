@@ -199,6 +199,13 @@ class StopSignalsBlocked {
   sigset_t old_;
 };
 
+// dds.data_sharing: off unless asked for. Fast DDS 2.9's default is AUTO, which takes bounded
+// types (the IMU frames) off the transports without saying so; see config.proto, data_sharing.
+void set_data_sharing(bool on, dds::DataSharingQosPolicy& ds) {
+  if (on) ds.automatic();
+  else ds.off();
+}
+
 // KEEP_LAST `depth` per instance (dds.live_imu_depth), resource limits to match.
 void bound_history(int depth, dds::HistoryQosPolicy& h, dds::ResourceLimitsQosPolicy& rl) {
   h.kind = dds::KEEP_LAST_HISTORY_QOS;
@@ -225,6 +232,7 @@ Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int do
   }
   n->domain_ = domain_override >= 0 ? domain_override : cfg.pb.dds().domain_id();
   n->imu_best_effort_ = cfg.pb.dds().imu_best_effort();
+  n->data_sharing_ = cfg.pb.dds().data_sharing();
   if (!cfg.lockstep())
     n->live_imu_depth_ = cfg.pb.dds().live_imu_depth() ? static_cast<int>(cfg.pb.dds().live_imu_depth()) : kLiveImuDepth;
   auto failover = fitter_failover(cfg);
@@ -370,6 +378,7 @@ dds::DataWriter* DdsNode::writer(TopicId t, int flow_window_per_instance) {
                   q.resource_limits().max_samples_per_instance);
   }
   apply_fitter_failover(failover_, t, q);
+  set_data_sharing(data_sharing_, q.data_sharing());
   dds::DataWriter* w = nullptr;
   {
     const StopSignalsBlocked no_signals_in_dds_threads;
@@ -396,6 +405,7 @@ dds::DataReader* DdsNode::reader(TopicId t, bool live_bounded) {
     spdlog::debug("{} reader: KEEP_LAST {} per instance (live)", info(t).name, live_imu_depth_);
   }
   apply_fitter_failover(failover_, t, q);
+  set_data_sharing(data_sharing_, q.data_sharing());
   dds::DataReader* r = nullptr;
   {
     const StopSignalsBlocked no_signals_in_dds_threads;

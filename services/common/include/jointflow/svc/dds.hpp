@@ -59,6 +59,7 @@ class DdsNode {
   dds::Topic* topic(TopicId t);
   bool xml_ = false;
   bool imu_best_effort_ = false;  // config dds.imu_best_effort (live mode)
+  bool data_sharing_ = false;    // config dds.data_sharing: false = DataSharingQosPolicy off everywhere
   int live_imu_depth_ = 0;        // live mode: dds.live_imu_depth or kLiveImuDepth; lockstep: 0 (profile's)
   FitterFailover failover_;       // config live.fitter_failover (see fitter_failover.hpp)
   int domain_ = 0;
