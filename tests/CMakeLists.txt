@@ -3,10 +3,13 @@ include(GoogleTest)
 
 # Every tests/unit/*_test.cpp is its own executable so parts can be written independently.
 file(GLOB JOINTFLOW_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
-# Needs the generated DDS types: built only with DDS (below).
-list(FILTER JOINTFLOW_UNIT_TESTS EXCLUDE REGEX "imu_frame_codec_test")
+# These need the generated DDS types: built only with DDS (below).
+set(JOINTFLOW_DDS_UNIT_TESTS imu_frame_codec_test convert_test)
+list(FILTER JOINTFLOW_UNIT_TESTS EXCLUDE REGEX "(imu_frame_codec_test|convert_test)")
 if(TARGET jointflow_svc_dds)
-  list(APPEND JOINTFLOW_UNIT_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/imu_frame_codec_test.cpp)
+  foreach(name ${JOINTFLOW_DDS_UNIT_TESTS})
+    list(APPEND JOINTFLOW_UNIT_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${name}.cpp)
+  endforeach()
 endif()
 foreach(src ${JOINTFLOW_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -31,9 +34,11 @@ if(TARGET config_ranges_test)
   endif()
 endif()
 
-if(TARGET imu_frame_codec_test)
-  target_link_libraries(imu_frame_codec_test PRIVATE jointflow_svc_dds)
-endif()
+foreach(name ${JOINTFLOW_DDS_UNIT_TESTS})
+  if(TARGET ${name})
+    target_link_libraries(${name} PRIVATE jointflow_svc_dds)
+  endif()
+endforeach()
 # The gateway's UDP decoder and readiness gate (DDS-free parts of services/gateway).
 if(TARGET gateway_udp_input_test)
   if(TARGET jointflow_svc_base)

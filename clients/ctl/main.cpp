@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <string>
 
+#include "jointflow/exit_codes.hpp"
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/dds.hpp"
 #include "jointflow/svc/process.hpp"
@@ -20,7 +21,9 @@ using namespace jointflow;
 
 namespace {
 
-constexpr int kExitApplied = 0, kExitRejected = 1, kExitUsage = 2, kExitDds = 3, kExitTimeout = 4;
+// The shared table (jointflow/exit_codes.hpp) in this program's words.
+constexpr int kExitApplied = exit_code::kOk, kExitRejected = exit_code::kFailure, kExitUsage = exit_code::kUsage,
+              kExitDds = exit_code::kDds, kExitTimeout = exit_code::kStalled;
 
 struct ZeroOptions {
   std::string joint;

@@ -5,16 +5,17 @@
 #include <string>
 #include <vector>
 
+#include "jointflow/exit_codes.hpp"
 #include "jointflow/io/interchange_csv.hpp"
 #include "jointflow/pipeline.hpp"
 
 namespace jointflow::offline {
 
-// Exit codes: 0 success, 1 runtime failure (cannot write output, internal error),
-// 2 usage error or bad input file.
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;
-inline constexpr int kExitUsage = 2;
+// Exit codes, from the table every program shares (jointflow/exit_codes.hpp): 0 success,
+// 1 runtime failure (cannot write output, internal error), 2 usage error or bad input file.
+inline constexpr int kExitOk = exit_code::kOk;
+inline constexpr int kExitFailure = exit_code::kFailure;
+inline constexpr int kExitUsage = exit_code::kUsage;
 
 struct OfflineOptions {
   std::string input;       // interchange CSV; empty when thigh/shank are given

@@ -16,6 +16,7 @@
 #include <optional>
 
 #include "command_handler.hpp"
+#include "jointflow/exit_codes.hpp"
 #include "jointflow/live_adoption.hpp"
 #include "jointflow/svc/angle_csv.hpp"
 #include "jointflow/svc/config.hpp"
@@ -125,6 +126,9 @@ class FusionService {
   }
   void log_commands() const { commands_->log_totals(); }
   std::uint64_t angle_write_failures() const { return angle_write_failures_; }
+  // Lockstep boundaries whose parameters never came within dds params_wait_ms: the run went on
+  // without them and exits exit_code::kStalled (README, "Exit codes").
+  std::uint64_t stalled_boundaries() const { return stalled_boundaries_; }
   void log_rejected() const {
     for (std::size_t k = 0; k < guards_.size(); ++k) {
       const auto& r = guards_[k].rejected();
@@ -302,8 +306,9 @@ class FusionService {
       }
       if (j.boundary_eos || shutdown_requested()) return std::nullopt;
       if (std::chrono::steady_clock::now() > deadline) {
-        spdlog::error("joint {}: no parameters for the boundary at sample {} within {} ms; going on without",
-                      cfg_.joints[k].id, b, cfg_.params_wait_ms());
+        spdlog::error("joint {}: no parameters for the boundary at sample {} within {} ms; going on without "
+                      "them (exit code 4 at the end)", cfg_.joints[k].id, b, cfg_.params_wait_ms());
+        ++stalled_boundaries_;
         return std::nullopt;
       }
       boundary_->wait_for_unread_message({0, 20'000'000});
@@ -406,6 +411,7 @@ class FusionService {
   std::vector<std::unique_ptr<FusionJoint>> joints_;
   msg::JointAngle angle_msg_;
   std::uint64_t angle_write_failures_ = 0;
+  std::uint64_t stalled_boundaries_ = 0;
   std::vector<InputGuard> guards_;  // per joint, the core's input guard (same limits as the fitter's)
   std::vector<LostSensorWatch> lost_;  // live only: per joint, which sensors stopped sending
 };
@@ -424,13 +430,13 @@ int main(int argc, char** argv) {
   app.add_option("--print-every", print_every, "Log one angle every N samples per joint (0 = never)");
   app.add_flag("--exit-at-end", exit_at_end, "Exit once every joint's stream has ended");
   JF_PARSE_CLI(app, argc, argv);
-  if (!setup_logging("fusion", co.log_level)) return 2;
+  if (!setup_logging("fusion", co.log_level)) return exit_code::kUsage;
   install_shutdown_handlers();
 
   auto cfg = load_config(co.config);
   if (!cfg) {
     spdlog::error("{}", cfg.status().message());
-    return 2;
+    return exit_code::kUsage;
   }
   std::unique_ptr<AngleCsvFiles> csv;
   if (!angles_out.empty()) {
@@ -440,19 +446,19 @@ int main(int argc, char** argv) {
     const auto err = csv->open(ids);
     if (!err.empty()) {
       spdlog::error("{}", err);
-      return 2;
+      return exit_code::kUsage;  // the --angles-out path given cannot be written
     }
   }
   auto node_r = DdsNode::create(*cfg, co.domain, "jointflow-fusion");
   if (!node_r) {
     spdlog::error("{}", node_r.status().message());
-    return 3;
+    return exit_code::kDds;
   }
   auto node = std::move(node_r).value();
-  int rc = 0;
+  int rc = exit_code::kOk;
   {
     FusionService svc(*cfg, *node, csv.get(), print_every);
-    if (!svc.ok()) return 3;
+    if (!svc.ok()) return exit_code::kDds;
     svc.announce();
     spdlog::info("ready: {} joint(s), domain {}, {} mode", cfg->joints.size(), node->domain(),
                  cfg->lockstep() ? "lockstep" : "live");
@@ -462,6 +468,10 @@ int main(int argc, char** argv) {
     if (svc.angle_write_failures()) spdlog::warn("{} angles could not be written to DDS", svc.angle_write_failures());
     svc.log_rejected();
     svc.log_commands();
+    if (svc.stalled_boundaries()) {
+      spdlog::error("lockstep stalled: {} boundary(ies) without parameters", svc.stalled_boundaries());
+      rc = exit_code::kStalled;
+    }
   }
   spdlog::info("shutting down{}", shutdown_note());
   csv.reset();

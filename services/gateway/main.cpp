@@ -13,6 +13,7 @@
 #include <map>
 #include <thread>
 
+#include "jointflow/exit_codes.hpp"
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/dds.hpp"
 #include "jointflow/svc/imu_frame_codec.hpp"
@@ -215,7 +216,7 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
   if (wait_readers > 0 && !cfg.lockstep()) {
     if (!wait_for_readers(w, wait_readers, static_cast<int>(cfg.consumers_wait_ms()))) {
       spdlog::error("only {} of {} readers matched within {} ms", matched_readers(w), wait_readers, cfg.consumers_wait_ms());
-      return 4;
+      return exit_code::kStalled;
     }
     // Discovery is not symmetric: a reader this writer has matched can take a few ms more to match
     // the writer in turn, and a VOLATILE reader starts from the first sample after its own match
@@ -227,7 +228,7 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
   const bool lockstep = cfg.lockstep();
   if (lockstep) {
     auto* r = node.reader(TopicId::Progress);
-    if (!r) return 3;
+    if (!r) return exit_code::kDds;
     gate = std::make_unique<ConsumerGate>(r, cfg);
     // Every consumer must be subscribed before the first sample: nothing may be lost.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg.consumers_wait_ms());
@@ -238,7 +239,7 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
       if (std::chrono::steady_clock::now() > deadline) {
         spdlog::error("lockstep: consumers did not appear within {} ms (missing: {}; imu readers matched: {})",
                       cfg.consumers_wait_ms(), gate->missing(), matched_readers(w));
-        return 4;
+        return exit_code::kStalled;
       }
     }
   }
@@ -271,7 +272,7 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
           stall = std::chrono::steady_clock::now();
         } else if (std::chrono::steady_clock::now() - stall > std::chrono::milliseconds(cfg.consumers_wait_ms())) {
           spdlog::error("lockstep: consumers made no progress for {} ms at row {}", cfg.consumers_wait_ms(), r);
-          return 4;
+          return exit_code::kStalled;
         }
       }
     }
@@ -444,32 +445,32 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--exit-at-end", exit_at_end, "UDP: exit once every sensor sent end_of_stream");
   JF_PARSE_CLI(app, argc, argv);
-  if (!setup_logging("gateway", co.log_level)) return 2;
+  if (!setup_logging("gateway", co.log_level)) return exit_code::kUsage;
   install_shutdown_handlers();
 
   auto cfg = load_config(co.config);
   if (!cfg) {
     spdlog::error("{}", cfg.status().message());
-    return 2;
+    return exit_code::kUsage;
   }
   const auto& g = cfg->pb.gateway();
   udp = udp || (!so.sim && so.csv.empty() && g.source() == config::GatewayConfig::SOURCE_UDP);
   if (udp && cfg->lockstep()) {
     spdlog::error("{}: mode LOCKSTEP needs a replay source (csv or sim), not UDP", cfg->path);
-    return 2;
+    return exit_code::kUsage;
   }
   SourceTable tab;
   if (!udp) {
     auto t = load_replay_source(*cfg, so);
     if (!t) {
       spdlog::error("{}", t.status().message());
-      return 2;
+      return exit_code::kUsage;
     }
     tab = std::move(t).value();
     for (const auto& wmsg : tab.warnings) spdlog::warn("{}", wmsg);
     if (tab.t.empty()) {
       spdlog::error("the source has no samples");
-      return 2;
+      return exit_code::kUsage;
     }
   }
   std::unique_ptr<gateway::UdpInput> udp_in;
@@ -481,14 +482,14 @@ int main(int argc, char** argv) {
     const auto err = udp_in->open(addr, port);
     if (!err.empty()) {
       spdlog::error("{}", err);
-      return 2;
+      return exit_code::kUsage;
     }
     spdlog::info("listening for IMU packets on udp://{}:{}", addr, udp_in->port());
   }
   auto node_r = DdsNode::create(*cfg, co.domain, "jointflow-gateway");
   if (!node_r) {
     spdlog::error("{}", node_r.status().message());
-    return 3;
+    return exit_code::kDds;
   }
   auto node = std::move(node_r).value();
   // Lockstep: flow-controlled, so that no reliable reader (a recorder too) ever loses a sample.
@@ -496,7 +497,7 @@ int main(int argc, char** argv) {
   const int instances = cfg->imu_frames() ? 1 : cfg->pb.sensor_size();
   auto* w = node->writer(cfg->imu_frames() ? TopicId::ImuFrame : TopicId::Imu,
                          cfg->lockstep() ? flow_window_per_instance(instances) : 0);
-  if (!w) return 3;
+  if (!w) return exit_code::kDds;
   if (cfg->imu_frames())
     spdlog::info("publishing ImuFrames on {} ({} tick(s) per frame)", topic_name(TopicId::ImuFrame), cfg->batch_ticks());
   else

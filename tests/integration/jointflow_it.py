@@ -16,6 +16,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from harness import (BIN, DATA, TRANSPORT, TestSkipped, check, main, offline, read_angles, same_file,  # noqa: E402
                      versions_change_only_at_boundaries)
+from imu_packets import free_udp_port  # noqa: E402
 
 REC = os.path.join(DATA, "openaxes_circle-100.csv")
 
@@ -203,22 +204,18 @@ def t_late_fusion(run):
     fitter.stop()
 
 
-def free_udp_port():
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
-
-
 def t_udp_emulator(run):
     port = free_udp_port()
     cfg = run.config("LIVE", gateway=f'source: SOURCE_UDP udp {{ bind_address: "127.0.0.1" port: {port} }}')
     fitter = run.start("fitter", "jointflow-fitter", "-c", cfg, "--exit-at-end")
     fusion = run.start("fusion", "jointflow-fusion", "-c", cfg, "--exit-at-end", "--angles-out", run.path("angles.csv"))
-    gateway = run.start("gateway", "jointflow-gateway", "-c", cfg, "--exit-at-end")
+    # A recorder too: what crossed UDP and DDS, exported and run offline, must give the same angles
+    # as the source file run offline (every reading arrived, bit for bit, in order).
+    rec = run.start("recorder", "jointflow-record", "-c", cfg, "-o", run.path("udp.mcap"))
+    gateway = run.start("gateway", "jointflow-gateway", "-c", cfg, "--exit-at-end", "--wait-readers", "3")
     for p in (fitter, fusion):
         p.wait_log("ready")
+    rec.wait_log("recording")
     gateway.wait_log("listening for IMU packets")
     time.sleep(1.0)  # DDS matching between the services (no sample is lost before: UDP waits in the socket)
     emu = run.start("emulator", "jointflow-imu-emulator", "-c", cfg, "--csv", REC, "--rate", "20",
@@ -236,7 +233,16 @@ def t_udp_emulator(run):
     n = len(open(REC).read().splitlines()) - 1
     check(len(rows) == n, f"{len(rows)} angles for {n} samples")
     check(sum(r[1] != "nan" for r in rows) > n // 2, "no angles from the UDP input")
-    print(f"{sent_readings} readings, {sent_bad} malformed dropped, {len(rows)} angles")
+    time.sleep(0.5)  # the recorder's last chunk
+    check(rec.stop(20) == 0, f"recorder failed:\n{rec.text()[-2000:]}")
+    exported = run.path("udp-knee.csv")
+    r = subprocess.run([os.path.join(BIN, "jointflow-record"), "export", run.path("udp.mcap"), "--csv", exported,
+                        "--joint", "knee"], capture_output=True, text=True, timeout=120)
+    check(r.returncode == 0, f"record export failed: {r.stderr}")
+    check(same_file(offline(run, exported, "offline-udp.csv"), offline(run, REC, "offline-src.csv")),
+          "jointflow-offline on what crossed UDP differs from jointflow-offline on the source CSV")
+    print(f"{sent_readings} readings, {sent_bad} malformed dropped, {len(rows)} angles; offline on the recorded "
+          f"UDP stream equals offline on the source")
 
 
 def t_live_best_effort(run):

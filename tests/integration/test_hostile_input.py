@@ -7,60 +7,16 @@ stray end_of_stream in the middle. Normal data must still give exactly one angle
 finite, fitting must go on past the stray end_of_stream, and the gateway must report each count.
     test_hostile_input.py udp
 Env: JF_BIN_DIR, JF_SOURCE_DIR."""
-import math
 import os
 import socket
-import struct
 import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from harness import DATA, check, main, read_angles  # noqa: E402
+from imu_packets import free_udp_port, packet, reading  # noqa: E402
 
 REC = os.path.join(DATA, "openaxes_circle-100.csv")
-
-
-# ---- a minimal Protobuf encoder for idl/imu_packet.proto ----------------------------------
-def varint(v):
-    v &= (1 << 64) - 1  # int64 negatives as 10-byte two's complement
-    out = bytearray()
-    while True:
-        b = v & 0x7F
-        v >>= 7
-        if v:
-            out.append(b | 0x80)
-        else:
-            out.append(b)
-            return bytes(out)
-
-
-def f_varint(field, v):
-    return varint(field << 3) + varint(v) if v else b""
-
-
-def f_double(field, v):
-    return varint((field << 3) | 1) + struct.pack("<d", v) if v != 0.0 or math.isnan(v) else b""
-
-
-def f_bytes(field, b):
-    return varint((field << 3) | 2) + varint(len(b)) + b
-
-
-def reading(seq, ts, g, a, time_s=0.0):
-    body = f_varint(1, seq) + f_varint(2, ts)
-    for i, v in enumerate(list(g) + list(a)):
-        body += f_double(3 + i, v)
-    body += f_double(11, time_s)
-    return body
-
-
-def packet(sensor, readings, eos=False):
-    b = f_varint(1, 1) + f_bytes(2, sensor.encode())
-    for r in readings:
-        b += f_bytes(3, r)
-    if eos:
-        b += f_varint(4, 1)
-    return b
 
 
 def load_rows(path):
@@ -76,14 +32,6 @@ def load_rows(path):
             rows.append((x("t"), [x("gyr_t_x"), x("gyr_t_y"), x("gyr_t_z")], [x("acc_t_x"), x("acc_t_y"), x("acc_t_z")],
                          [x("gyr_s_x"), x("gyr_s_y"), x("gyr_s_z")], [x("acc_s_x"), x("acc_s_y"), x("acc_s_z")]))
     return rows
-
-
-def free_udp_port():
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
 
 
 def t_udp(run):

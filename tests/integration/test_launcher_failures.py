@@ -3,10 +3,13 @@
 process stops and deploy/run-pipeline.sh exits with the gateway's exit code (it used to wait for
 the fusion forever); every executable exits 2 for a usage/config error such as `-c` naming a
 missing file (CLI11's own code was 105).
-    test_launcher_failures.py gateway_fails | usage_exit_codes
+A lockstep run whose fitter stops answering ends with exit code 4 in the gateway and the fusion
+(README, "Exit codes"; the fusion used to log "going on without" and exit 0).
+    test_launcher_failures.py gateway_fails | usage_exit_codes | lockstep_stall
 Env: JF_BIN_DIR, JF_SOURCE_DIR."""
 import csv
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -109,8 +112,35 @@ def t_usage_exit_codes(run):
     check(not bad, "usage errors must exit 2 (and --help 0): " + ", ".join(bad))
 
 
+def t_lockstep_stall(run):
+    # Short waits: the fusion waits 300 ms for a boundary's parameters, the gateway 1.5 s for
+    # progress. Paced at real time, so the fitter can be stopped in the middle of the run.
+    cfg = run.config("LOCKSTEP", gateway=f'rate: 1 csv {{ path: "{REC}" t_sensor: "thigh" s_sensor: "shank" }}',
+                     extra="lockstep { params_wait_ms: 300 consumers_wait_ms: 1500 }\n")
+    fitter = run.start("fitter", "jointflow-fitter", "-c", cfg, "--exit-at-end")
+    fusion = run.start("fusion", "jointflow-fusion", "-c", cfg, "--exit-at-end")
+    fitter.wait_log("ready")
+    fusion.wait_log("ready")
+    gateway = run.start("gateway", "jointflow-gateway", "-c", cfg)
+    fitter.wait_log(r"\[params\] joint=knee version=1 ", 60)
+    fitter.p.send_signal(signal.SIGSTOP)  # a hung fitter: matched, then silent
+    try:
+        g_rc = gateway.wait_exit(60)
+        fusion.wait_log(r"going on without them", 30)
+        f_rc = fusion.stop(30)  # no end of stream comes: the gateway gave up
+    finally:
+        fitter.p.send_signal(signal.SIGCONT)
+    check(fitter.stop(30) == 0, "fitter did not stop cleanly")
+    check(g_rc == 4, f"gateway exited {g_rc}, expected 4 (lockstep stalled):\n{gateway.text()[-1500:]}")
+    check(f_rc == 4, f"fusion exited {f_rc}, expected 4 (lockstep stalled):\n{fusion.text()[-1500:]}")
+    m = re.search(r"lockstep stalled: (\d+) boundary", fusion.text())
+    check(m and int(m.group(1)) >= 1, "the fusion did not say how many boundaries it went without")
+    print(f"gateway exit {g_rc}, fusion exit {f_rc} after {m.group(1)} boundaries without parameters")
+
+
 TESTS = {
     "gateway_fails": (t_gateway_fails, 122),
+    "lockstep_stall": (t_lockstep_stall, 222),
     "usage_exit_codes": (t_usage_exit_codes, 123),
 }
 

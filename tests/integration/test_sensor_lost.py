@@ -10,59 +10,24 @@ import math
 import os
 import re
 import socket
-import struct
 import sys
 import threading
 import time
 import urllib.request
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import imu_packets  # noqa: E402
 from harness import check, main, read_angles  # noqa: E402
+from imu_packets import free_udp_port, packet  # noqa: E402
 
 RATE_HZ = 100
 PER_DATAGRAM = 2
 LOST_BOUND_MS = 100  # the issue's target; what is measured is printed (and bounded below)
 
 
-# ---- protobuf wire encoding of ImuPacket / ImuReading (only what the gateway reads) ----
-def _varint(v):
-    v &= (1 << 64) - 1
-    out = bytearray()
-    while True:
-        b = v & 0x7F
-        v >>= 7
-        if v:
-            out.append(b | 0x80)
-        else:
-            out.append(b)
-            return bytes(out)
-
-
-def _key(field, wire):
-    return _varint(field << 3 | wire)
-
-
-def _double(field, x):
-    return _key(field, 1) + struct.pack("<d", x)
-
-
-def _bytes(field, b):
-    return _key(field, 2) + _varint(len(b)) + b
-
-
 def reading(seq, t, gyro, acc):
-    body = _key(1, 0) + _varint(seq) + _key(2, 0) + _varint(int(round(t * 1e9)))
-    for i, v in enumerate(list(gyro) + list(acc)):
-        body += _double(3 + i, v)
-    return body + _double(11, t)
-
-
-def packet(sensor_id, readings):
-    sid = sensor_id if isinstance(sensor_id, bytes) else sensor_id.encode()
-    out = _key(1, 0) + _varint(1) + _bytes(2, sid)
-    for r in readings:
-        out += _bytes(3, r)
-    return out
+    """A reading at time t (s): timestamp_ns and time_s both from t."""
+    return imu_packets.reading(seq, int(round(t * 1e9)), gyro, acc, time_s=t)
 
 
 def motion(t):
@@ -111,14 +76,6 @@ class Board:
         return first, last
 
     t0 = 1.0
-
-
-def free_udp_port():
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
 
 
 def log_monotonic(proc, pattern, timeout=10.0):

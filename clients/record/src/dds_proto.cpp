@@ -68,6 +68,7 @@ void to_proto(const msg::JointParameters& d, recording::JointParameters& p) {
   p.set_slip_sample(d.slip_sample());
   p.set_boundary_timestamp_ns(d.boundary_timestamp_ns());
   p.set_note(d.note());
+  p.set_axis_info(d.axis_info());
 }
 
 void from_proto(const recording::JointParameters& p, msg::JointParameters& d) {
@@ -95,6 +96,7 @@ void from_proto(const recording::JointParameters& p, msg::JointParameters& d) {
   d.slip_sample(p.slip_sample());
   d.boundary_timestamp_ns(p.boundary_timestamp_ns());
   d.note(p.note());
+  d.axis_info(p.axis_info());
 }
 
 void to_proto(const msg::JointAngle& d, recording::JointAngle& p) {

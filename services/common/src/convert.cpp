@@ -25,6 +25,7 @@ void to_msg(const ParamsUpdate& u, msg::JointParameters& m) {
   m.cost_j(u.cost_j);
   m.cost_o(u.cost_o);
   m.slip_sample(u.slip_sample);
+  m.axis_info(u.axis_info);
   m.note(u.note);
 }
 
@@ -48,6 +49,7 @@ ParamsUpdate from_msg(const msg::JointParameters& m) {
   u.cost_j = m.cost_j();
   u.cost_o = m.cost_o();
   u.slip_sample = m.slip_sample();
+  u.axis_info = m.axis_info();
   u.note = m.note();
   return u;
 }

@@ -18,11 +18,11 @@ const std::vector<TopicSpec>& known_topics() {
        true},
       {kTopicParams, "jointflow::msg::JointParameters", JointParameters::descriptor(), "joint_id",
        "j_t,j_s=unit vector; o_t,o_s=m; t_begin,t_end=s; cost_j=rad/s; cost_o=m/s^2; "
-       "boundary_timestamp_ns=ns (gateway clock)",
+       "axis_info=(rad/s)^2; boundary_timestamp_ns=ns (gateway clock)",
        true},
       {kTopicBoundary, "jointflow::msg::JointParameters", JointParameters::descriptor(), "joint_id",
        "j_t,j_s=unit vector; o_t,o_s=m; t_begin,t_end=s; cost_j=rad/s; cost_o=m/s^2; "
-       "boundary_timestamp_ns=ns (gateway clock)",
+       "axis_info=(rad/s)^2; boundary_timestamp_ns=ns (gateway clock)",
        true},
       {kTopicAngle, "jointflow::msg::JointAngle", JointAngle::descriptor(), "joint_id",
        "angle,angle_gyro,angle_acc=rad; timestamp_ns=ns (gateway clock); time_s=s; "
