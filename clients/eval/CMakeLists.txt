@@ -12,7 +12,7 @@ endif()
 
 add_executable(jointflow-eval
   main.cpp compare_command.cpp sweep_command.cpp plot_command.cpp
-  csv_table.cpp json_writer.cpp eval_inputs.cpp sweep_table.cpp figures.cpp)
+  csv_table.cpp json_writer.cpp eval_inputs.cpp sweep_table.cpp figures.cpp png_render.cpp)
 target_include_directories(jointflow-eval PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(jointflow-eval PRIVATE jointflow_core jointflow_svg_plot)
 target_compile_options(jointflow-eval PRIVATE ${JOINTFLOW_WARNINGS})

@@ -1,9 +1,12 @@
 // Evaluation figures (see figures.hpp).
 #include "figures.hpp"
 
+#include "png_render.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <set>
 
@@ -102,6 +105,17 @@ void add_events(const TimelineInput& in, plot::Axes& a, bool with_labels) {
 
 }  // namespace
 
+double to_reference_frame(double estimate_deg, int sign, double offset_deg) {
+  return sign < 0 ? -(estimate_deg - offset_deg) : estimate_deg - offset_deg;
+}
+
+std::string estimate_label(int sign, double offset_deg) {
+  // est' = sign * (est - offset) = sign * est - sign * offset: the shift applied after the flip.
+  const double shift = sign < 0 ? offset_deg : -offset_deg;
+  return std::string(sign < 0 ? "estimate, sign flipped and shifted by " : "estimate, shifted by ") +
+         fmt("%+.2f deg to the reference's zero", shift == 0 ? 0.0 : shift);
+}
+
 std::string timeline_svg(const TimelineInput& in, double width_px, double height_px) {
   const eval::EvalReport& rep = *in.report;
   plot::SvgDocument doc(width_px, height_px, in.title);
@@ -112,11 +126,12 @@ std::string timeline_svg(const TimelineInput& in, double width_px, double height
   top.x_label = "time (s)";
   top.y_label = "joint angle (deg)";
   top.x_range = in.x_range;
-  plot::Line est{"estimate", in.angle_deg.t, in.angle_deg.v, kEstColor, 1.6, ""};
-  // The reference in the estimate's frame: sign * ref + offset (the offset the RMSE removes).
-  plot::Line ref{"reference (" + std::string(rep.fit.sign < 0 ? "-ref" : "ref") + fmt(" %+.2f deg)", rep.fit.offset_deg),
-                 in.ref_deg.t, in.ref_deg.v, kRefColor, 1.4, "6,3"};
-  for (double& v : ref.y) v = rep.fit.sign * v + rep.fit.offset_deg;
+  // The estimate in the reference's frame: sign * (est - offset), the offset the RMSE removes.
+  // Not the other way round: the reference is the one with a physical zero, and moving it onto an
+  // uncalibrated estimate drew a knee at 150-220 deg (issue 11).
+  plot::Line est{estimate_label(rep.fit.sign, rep.fit.offset_deg), in.angle_deg.t, in.angle_deg.v, kEstColor, 1.6, ""};
+  for (double& v : est.y) v = to_reference_frame(v, rep.fit.sign, rep.fit.offset_deg);
+  plot::Line ref{"reference", in.ref_deg.t, in.ref_deg.v, kRefColor, 1.4, "6,3"};
   top.lines = {ref, est};
   add_boundaries(in, top);
   add_events(in, top, true);
@@ -127,7 +142,10 @@ std::string timeline_svg(const TimelineInput& in, double width_px, double height
   bottom.y_label = "error (deg)";
   bottom.x_range = in.x_range ? in.x_range : std::optional<plot::Range>(plot::Range{
       in.angle_deg.t.empty() ? 0.0 : in.angle_deg.t.front(), in.angle_deg.t.empty() ? 1.0 : in.angle_deg.t.back()});
-  bottom.lines.push_back({"error = estimate - reference", rep.pair.t, rep.error_deg, kErrColor, 1.0, ""});
+  // The error as drawn above: shifted estimate - reference = sign * (est - offset - sign * ref).
+  plot::Line err{"error = shifted estimate - reference", rep.pair.t, rep.error_deg, kErrColor, 1.0, ""};
+  for (double& v : err.y) v *= rep.fit.sign;
+  bottom.lines.push_back(err);
   bottom.lines.push_back({fmt("moving RMS error (%.3g s)", in.moving_window_s), rep.pair.t, rep.moving_rms_deg, kRmsColor, 1.8, ""});
   if (!rep.recoveries.empty()) {
     plot::HMarker th;
@@ -205,6 +223,15 @@ std::string sweep_heatmaps_svg(const std::vector<SweepCell>& cells, const std::v
 
 Status write_figure(const std::string& path, const std::string& title, const std::string& svg,
                     const std::string& caption) {
+  if (is_png_path(path)) {
+    // The size is the figure's own (the <svg> element's width and height, px).
+    auto dim = [&](const char* name) {
+      const std::string key = std::string(" ") + name + "=\"";
+      const auto k = svg.find(key);
+      return k == std::string::npos ? 0.0 : std::strtod(svg.c_str() + k + key.size(), nullptr);
+    };
+    return render_png(svg, dim("width"), dim("height"), path);
+  }
   const bool html = path.size() > 5 && (path.rfind(".html") == path.size() - 5 || path.rfind(".htm") == path.size() - 4);
   const std::string content = html ? plot::html_page(title, {svg}, caption) : svg;
   if (!plot::write_text_file(path, content)) return Status::io(path + ": cannot write");

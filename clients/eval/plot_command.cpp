@@ -1,4 +1,4 @@
-// `jointflow-eval plot timeline|slip|heatmap ...`: the evaluation figures as SVG or HTML.
+// `jointflow-eval plot timeline|slip|heatmap ...`: the evaluation figures as SVG, HTML or PNG.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "eval_inputs.hpp"
 #include "figures.hpp"
+#include "png_render.hpp"
 #include "sweep_table.hpp"
 
 namespace jointflow::evaltool {
@@ -13,7 +14,7 @@ namespace {
 
 // Options common to the two time-series figures.
 struct SeriesArgs {
-  std::string angles, ref, params, out, title, events;
+  std::string angles, ref, params, out, png, title, events;
   ColumnNames cols;
   eval::EvalOptions opt;
 };
@@ -31,10 +32,33 @@ void add_series_options(CLI::App* sub, SeriesArgs& a) {
   sub->add_option("--recovery-threshold", a.opt.recovery_threshold_deg, "deg")->capture_default_str();
   sub->add_option("--rms-window", a.opt.moving_window_s, "s")->capture_default_str();
   sub->add_option("--title", a.title, "figure title");
-  sub->add_option("-o,--output", a.out, "output file, .svg or .html")->required();
+  sub->add_option("-o,--output", a.out, "output file, .svg, .html or .png (PNG: rendered by headless Chromium)");
+  sub->add_option("--png", a.png, "also write the figure as a PNG (rendered by headless Chromium)");
+}
+
+// Writes the figure to -o and/or --png; at least one of them is required (exit 2 otherwise).
+int write_outputs(const std::string& out, const std::string& png, const std::string& title, const std::string& svg,
+                  const std::string& caption) {
+  for (const std::string* path : {&out, &png}) {
+    if (path->empty()) continue;
+    if (path == &png && !is_png_path(png)) {
+      std::cerr << "jointflow-eval plot: --png " << png << ": the file name must end in .png\n";
+      return 2;
+    }
+    const Status s = write_figure(*path, title, svg, caption);
+    if (!s) {
+      std::cerr << "jointflow-eval plot: " << s.message() << "\n";
+      return 1;
+    }
+  }
+  return 0;
 }
 
 int draw_series(SeriesArgs& a, bool slip, double event_s, double before_s, double after_s) {
+  if (a.out.empty() && a.png.empty()) {
+    std::cerr << "jointflow-eval plot: no output: pass -o FILE (.svg, .html or .png) and/or --png FILE\n";
+    return 2;
+  }
   if (!a.events.empty() && !parse_number_list(a.events, a.opt.events_s)) {
     std::cerr << "jointflow-eval plot: --events: not a list of seconds\n";
     return 2;
@@ -96,12 +120,7 @@ int draw_series(SeriesArgs& a, bool slip, double event_s, double before_s, doubl
                   rep->n_used, rep->t_first_s, rep->fit.sign, rep->fit.offset_deg, rep->max_error.abs_deg);
     caption = std::string(buf) + " Estimate: " + a.angles + "; reference: " + ref_path + ".";
   }
-  const Status s = write_figure(a.out, in.title, timeline_svg(in), caption);
-  if (!s) {
-    std::cerr << "jointflow-eval plot: " << s.message() << "\n";
-    return 1;
-  }
-  return 0;
+  return write_outputs(a.out, a.png, in.title, timeline_svg(in), caption);
 }
 
 }  // namespace
@@ -124,7 +143,7 @@ int run_plot(int argc, char** argv) {
   slip->add_option("--before", before_s, "seconds shown before the event")->capture_default_str();
   slip->add_option("--after", after_s, "seconds shown after the event")->capture_default_str();
 
-  std::string sweep_csv_path, hm_out, hm_title;
+  std::string sweep_csv_path, hm_out, hm_png, hm_title;
   std::vector<std::string> metrics{"cost_j", "cost_o", "r", "rmse"};
   auto* heat = app.add_subcommand("heatmap", "heatmaps of a sweep CSV (paper Figs. 5-7)");
   heat->add_option("SWEEP", sweep_csv_path, "CSV written by 'jointflow-eval sweep --csv'")->required();
@@ -133,25 +152,28 @@ int run_plot(int argc, char** argv) {
       ->check(CLI::IsMember({"cost_j", "cost_o", "r", "rmse"}))
       ->capture_default_str();
   heat->add_option("--title", hm_title, "figure title");
-  heat->add_option("-o,--output", hm_out, "output file, .svg or .html")->required();
+  heat->add_option("-o,--output", hm_out, "output file, .svg, .html or .png (PNG: rendered by headless Chromium)");
+  heat->add_option("--png", hm_png, "also write the figure as a PNG (rendered by headless Chromium)");
 
   JF_EVAL_PARSE(app, argc, argv);
 
   if (*timeline) return draw_series(tl, false, 0, 0, 0);
   if (*slip) return draw_series(sl, true, event_s, before_s, after_s);
+  if (hm_out.empty() && hm_png.empty()) {
+    std::cerr << "jointflow-eval plot: no output: pass -o FILE (.svg, .html or .png) and/or --png FILE\n";
+    return 2;
+  }
   auto cells = load_sweep_csv(sweep_csv_path);
   if (!cells) {
     std::cerr << "jointflow-eval plot: " << cells.status().message() << "\n";
     return 1;
   }
-  const std::string title = hm_title.empty() ? "Sweep of s_w x order: " + sweep_csv_path : hm_title;
-  const Status s = write_figure(hm_out, title, sweep_heatmaps_svg(*cells, metrics, title),
-                                "Rows: window size s_w (samples); columns: EKF order. Red outline: best cell.");
-  if (!s) {
-    std::cerr << "jointflow-eval plot: " << s.message() << "\n";
-    return 1;
-  }
-  return 0;
+  // The file name, not the path: a figure is shown to people who do not have the author's disk.
+  const std::string title =
+      hm_title.empty() ? "Sweep of s_w x order: " + sweep_csv_path.substr(sweep_csv_path.find_last_of('/') + 1)
+                       : hm_title;
+  return write_outputs(hm_out, hm_png, title, sweep_heatmaps_svg(*cells, metrics, title),
+                       "Rows: window size s_w (samples); columns: EKF order. Red outline: best cell.");
 }
 
 }  // namespace jointflow::evaltool

@@ -171,31 +171,62 @@ void SvgDocument::text(double x, double y, const std::string& s, double size_px,
            "</text>\n";
 }
 
-void SvgDocument::legend(const std::vector<LegendEntry>& entries, const Rect& plot) {
+LegendLayout layout_legend(const std::vector<LegendEntry>& entries, double x, double y, double max_w) {
+  LegendLayout L;
+  L.box = {x, y, 0, 0};
+  if (entries.empty()) return L;
+  double cx = x + kLegendPad, row_w = 0, widest = 0;
+  int row = 0;
+  for (const auto& e : entries) {
+    const double w = kLegendSample + 6 + kLegendCharPx * static_cast<double>(e.label.size());
+    // Wrap when this entry would run past the right end (but never leave a row empty).
+    if (cx > x + kLegendPad && cx + w + kLegendPad > x + max_w) {
+      widest = std::max(widest, row_w);
+      ++row;
+      cx = x + kLegendPad;
+    }
+    L.entry_x.push_back(cx);
+    L.entry_row.push_back(row);
+    cx += w + kLegendGap;
+    row_w = cx - kLegendGap + kLegendPad - x;
+  }
+  widest = std::max(widest, row_w);
+  L.rows = row + 1;
+  L.box.w = std::min(max_w, widest);
+  L.box.h = kLegendPad * 2 + kLegendRow * static_cast<double>(L.rows);
+  return L;
+}
+
+void SvgDocument::legend(const std::vector<LegendEntry>& entries, const LegendLayout& L) {
   if (entries.empty()) return;
-  const double row = 16, pad = 6, sample = 24;
-  std::size_t longest = 0;
-  for (const auto& e : entries) longest = std::max(longest, e.label.size());
-  const double w = pad * 3 + sample + 6.5 * static_cast<double>(longest);
-  const double h = pad * 2 + row * static_cast<double>(entries.size());
-  const double x0 = plot.x + plot.w - w - 6, y0 = plot.y + 6;
-  body_ += "<g class=\"legend\"><rect x=\"" + px(x0) + "\" y=\"" + px(y0) + "\" width=\"" + px(w) +
-           "\" height=\"" + px(h) + "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#888\"/>\n";
+  body_ += "<g class=\"legend\"><rect x=\"" + px(L.box.x) + "\" y=\"" + px(L.box.y) + "\" width=\"" +
+           px(L.box.w) + "\" height=\"" + px(L.box.h) + "\" fill=\"white\" stroke=\"#bbb\"/>\n";
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const auto& e = entries[i];
-    const double y = y0 + pad + row * (static_cast<double>(i) + 0.5);
-    body_ += "<line x1=\"" + px(x0 + pad) + "\" y1=\"" + px(y) + "\" x2=\"" + px(x0 + pad + sample) +
-             "\" y2=\"" + px(y) + "\" stroke=\"" + e.color + "\" stroke-width=\"" + px(std::max(e.width, 1.5)) +
-             "\"" + dash_attr(e.dash) + "/>\n";
-    text(x0 + pad * 2 + sample, y + 4, e.label, 11);
+    const double x = L.entry_x[i];
+    const double y = L.box.y + kLegendPad + kLegendRow * (static_cast<double>(L.entry_row[i]) + 0.5);
+    body_ += "<line x1=\"" + px(x) + "\" y1=\"" + px(y) + "\" x2=\"" + px(x + kLegendSample) + "\" y2=\"" +
+             px(y) + "\" stroke=\"" + e.color + "\" stroke-width=\"" + px(std::max(e.width, 1.5)) + "\"" +
+             dash_attr(e.dash) + "/>\n";
+    text(x + kLegendSample + 6, y + 4, e.label, 11);
   }
   body_ += "</g>\n";
 }
 
 void SvgDocument::draw_axes(const Axes& a, const Rect& area) {
-  // Margins for tick labels (left, bottom), axis labels and the title.
-  const Rect plot{area.x + 72, area.y + (a.title.empty() ? 12 : 30), area.w - 72 - 18,
-                  area.h - (a.title.empty() ? 12 : 30) - 48};
+  // Margins for tick labels (left, bottom), axis labels and the title. The legend goes between
+  // the title and the plot, outside the plot rectangle, so it can never cover data (issue 11:
+  // a legend in the top-right corner hid the estimate at 37-40 s and the RMS error at 42-47 s).
+  std::vector<LegendEntry> entries;
+  if (a.legend) {
+    for (const auto& l : a.lines)
+      if (!l.label.empty()) entries.push_back({l.label, l.color, l.dash, l.width});
+    entries.insert(entries.end(), a.extra_legend.begin(), a.extra_legend.end());
+  }
+  const double left = 72, right = 18, top = a.title.empty() ? 8 : 28;
+  const LegendLayout lay = layout_legend(entries, area.x + left, area.y + top, area.w - left - right);
+  const double legend_h = entries.empty() ? 4 : lay.box.h + 6;
+  const Rect plot{area.x + left, area.y + top + legend_h, area.w - left - right, area.h - top - legend_h - 48};
   // Data extent.
   Range xr{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
   for (const auto& l : a.lines)
@@ -278,7 +309,6 @@ void SvgDocument::draw_axes(const Axes& a, const Rect& area) {
   }
   for (const auto& hmk : a.hmarkers) {
     if (hmk.label.empty() || !(hmk.y >= yr.lo && hmk.y <= yr.hi)) continue;
-    // Left end: the legend sits in the top-right corner and would cover a right-aligned label.
     text(plot.x + 4, m.y(hmk.y) - 3, hmk.label, 10, "start");
   }
   // Frame, axis labels, title.
@@ -289,13 +319,7 @@ void SvgDocument::draw_axes(const Axes& a, const Rect& area) {
   body_ += "<text x=\"" + px(ylx) + "\" y=\"" + px(yly) + "\" font-size=\"13\" text-anchor=\"middle\" " +
            "transform=\"rotate(-90 " + px(ylx) + " " + px(yly) + ")\">" + xml_escape(a.y_label) + "</text>\n";
   if (!a.title.empty()) text(plot.x + plot.w / 2, area.y + 19, a.title, 15, "middle", "bold");
-  if (a.legend) {
-    std::vector<LegendEntry> entries;
-    for (const auto& l : a.lines)
-      if (!l.label.empty()) entries.push_back({l.label, l.color, l.dash, l.width});
-    entries.insert(entries.end(), a.extra_legend.begin(), a.extra_legend.end());
-    legend(entries, plot);
-  }
+  legend(entries, lay);
   body_ += "</g>\n";
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// A small SVG writer for the evaluation plots: line charts with axes, ticks, legend and vertical
-// markers, and annotated heatmaps with a colour bar. Output is plain standalone SVG text (or HTML
+// A small SVG writer for the evaluation plots: line charts with axes, ticks, a legend above the
+// plot area (never on the data) and vertical markers, and annotated heatmaps with a colour bar. Output is plain standalone SVG text (or HTML
 // with the SVG inline), so the plots open in any browser without scripts or Python.
 //
 // Coordinates: every public input is in data units (x usually s, y usually deg); pixel layout is
@@ -63,6 +63,22 @@ struct LegendEntry {
   double width = 1.5;
 };
 
+// Where a legend's entries go: a box of rows of entries, each a line sample and its label.
+// Entries flow left to right and wrap at the width given.
+inline constexpr double kLegendRow = 16;      // px per row
+inline constexpr double kLegendPad = 6;       // px inside the box
+inline constexpr double kLegendSample = 24;   // px, the line sample of an entry
+inline constexpr double kLegendGap = 18;      // px between two entries of a row
+inline constexpr double kLegendCharPx = 6.5;  // px per character of the 11 px label text (estimate)
+struct LegendLayout {
+  Rect box;                      // px, the legend's frame
+  std::vector<double> entry_x;   // px, left end of each entry's line sample
+  std::vector<int> entry_row;    // row of each entry, 0 = top
+  int rows = 0;
+};
+// Lays out `entries` in a box whose top-left corner is (x, y) and at most max_w px wide.
+LegendLayout layout_legend(const std::vector<LegendEntry>& entries, double x, double y, double max_w);
+
 struct Axes {
   std::string title;
   std::string x_label;   // include the unit, e.g. "time (s)"
@@ -103,7 +119,7 @@ class SvgDocument {
   std::string str() const;  // the complete <svg> element
 
  private:
-  void legend(const std::vector<LegendEntry>& entries, const Rect& plot);
+  void legend(const std::vector<LegendEntry>& entries, const LegendLayout& layout);
   double w_, h_;
   std::string title_;
   std::string body_;

@@ -119,7 +119,7 @@ int run_sweep(int argc, char** argv) {
   app.add_option("--exclude-first", opt.exclude_first_s, "seconds excluded from the start")->capture_default_str();
   app.add_flag("--allow-sign-flip", opt.allow_sign_flip, "also try the opposite reference sign; keep the better");
   app.add_option("--csv", csv_out, "also write the cells as CSV to this file");
-  app.add_option("--plot", plot_out, "also write the heatmaps to this .svg or .html file");
+  app.add_option("--plot", plot_out, "also write the heatmaps to this .svg, .html or .png file (PNG: headless Chromium)");
   app.add_option("--title", title_opt,
                  "title of the --plot figure (default: \"Sweep of s_w x order: \" and INPUT's file name)");
   app.add_flag("--json", json, "print JSON instead of text");
