@@ -14,7 +14,11 @@ if(JOINTFLOW_BUILD_DDS AND TARGET jointflow_dds_types)
   target_compile_options(jointflow_record_dds PRIVATE ${JOINTFLOW_WARNINGS})
 endif()
 
-add_executable(jointflow-record src/main.cpp src/info_command.cpp src/export_command.cpp)
+# export --params writes jointflow-offline's params CSV with offline's own writer (one layout, one
+# implementation): its csv_output.cpp is compiled in here too.
+add_executable(jointflow-record src/main.cpp src/info_command.cpp src/export_command.cpp
+                                ${PROJECT_SOURCE_DIR}/clients/offline/csv_output.cpp)
+target_include_directories(jointflow-record PRIVATE ${PROJECT_SOURCE_DIR}/clients/offline)
 target_link_libraries(jointflow-record PRIVATE jointflow_recording jointflow_svc_base)
 target_compile_options(jointflow-record PRIVATE ${JOINTFLOW_WARNINGS})
 if(TARGET jointflow_record_dds AND TARGET jointflow_svc_dds)

@@ -38,3 +38,13 @@ if(TARGET jointflow-record AND TARGET jointflow-replay AND TARGET jointflow-gate
   set_tests_properties(mcap_lockstep_replay_equals_offline_per_reading PROPERTIES TIMEOUT 600 LABELS "mcap;dds"
                        RUN_SERIAL TRUE)
 endif()
+
+# export --params of a lockstep recording equals jointflow-offline --params-out and feeds
+# jointflow-eval plot --params (issue 11, 5; DDS domain 218).
+if(TARGET jointflow-record AND TARGET jointflow-gateway AND TARGET jointflow-fitter AND TARGET jointflow-fusion
+   AND TARGET jointflow-offline AND TARGET jointflow-eval)
+  add_test(NAME mcap_export_params_plot
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export_params_plot.sh ${CMAKE_BINARY_DIR}/bin
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/export_params 218)
+  set_tests_properties(mcap_export_params_plot PROPERTIES TIMEOUT 300 LABELS "mcap;dds" RUN_SERIAL TRUE)
+endif()

@@ -13,6 +13,7 @@ struct ExportOptions {
   std::string input;
   std::string csv_out;     // interchange CSV (one joint's sensor pair)
   std::string angles_out;  // angle CSV in jointflow-offline's format; "{joint}" = one per joint
+  std::string params_out;  // parameters CSV in jointflow-offline's --params-out format; "{joint}" too
   std::string joint;       // joint id from the embedded config
   std::string proximal, distal;  // sensor ids, overriding the joint's
   std::int64_t pair_tolerance_ns = -1;  // -1 = the embedded config's (default 2 ms)

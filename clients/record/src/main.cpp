@@ -2,7 +2,7 @@
 //   jointflow-record [record] --config FILE [-o OUT.mcap] [--topic T]... [--split-size MB] ...
 //   jointflow-record info FILE
 //   jointflow-record recover IN OUT
-//   jointflow-record export FILE [--csv OUT] [--angles OUT] [--joint ID | --proximal S --distal S]
+//   jointflow-record export FILE [--csv OUT] [--angles OUT] [--params OUT] [--joint ID | --proximal S --distal S]
 #include <CLI/CLI.hpp>
 
 #include <cstring>
@@ -66,11 +66,14 @@ int main(int argc, char** argv) {
   recover->add_option("output", rout, "new complete MCAP file")->required();
 
   record::ExportOptions eo;
-  auto* exp = app.add_subcommand("export", "export to the interchange CSV and/or angle CSVs");
+  auto* exp = app.add_subcommand("export", "export to the interchange CSV, angle CSVs and/or parameters CSVs");
   exp->add_option("file", eo.input, "MCAP file")->required();
   exp->add_option("--csv", eo.csv_out, "interchange CSV of one joint's sensor pair (jointflow-offline input)");
   exp->add_option("--angles", eo.angles_out,
                   "angle CSV in jointflow-offline's format; '{joint}' in the name writes one per joint");
+  exp->add_option("--params", eo.params_out,
+                  "parameters CSV in jointflow-offline's --params-out format (scheduled windows and slip refits; "
+                  "axis_info is not recorded: nan); '{joint}' in the name writes one per joint");
   exp->add_option("--joint", eo.joint, "joint id (sensors from the config embedded in the recording)");
   exp->add_option("--proximal", eo.proximal, "proximal (T) sensor id, overriding the joint's");
   exp->add_option("--distal", eo.distal, "distal (S) sensor id, overriding the joint's");
