@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -157,6 +158,10 @@ struct ParamsInfo {
   double t_begin = NAN, t_end = NAN;  // s, time span of the fitted samples
   double cost_j = NAN;                // rad/s
   std::string note;
+  // Set by Feed: the marker's text on the page, unique among the joint's kept markers: "v3" for
+  // the first marker of version 3, "v3 #2", "v3 #3" for later ones that kept it (held windows,
+  // status changes); empty = not set (then no "label" in the JSON).
+  std::string label;
   // Set by Feed: where the page draws the marker, the source time of the newest angle of this
   // joint when the update arrived (the fusion adopts an update at its next boundary output, a few
   // samples later, so this is the point from which the new parameters apply, within a few samples).
@@ -233,7 +238,26 @@ inline std::string encode_params(const std::string& joint, const ParamsInfo& p) 
   append_json_number(out, p.cost_j, 5);
   out += ",\"note\":";
   append_json_string(out, p.note);
+  if (!p.label.empty()) {
+    out += ",\"label\":";
+    append_json_string(out, p.label);
+  }
   out += '}';
+  return out;
+}
+
+// The markers a page that connects late draws: {"joint":..,"markers":[<encode_params>,...]},
+// oldest first.
+inline std::string encode_markers(const std::string& joint, std::size_t n,
+                                  const std::function<const ParamsInfo&(std::size_t)>& at) {
+  std::string out = "{\"joint\":";
+  append_json_string(out, joint);
+  out += ",\"markers\":[";
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i) out += ',';
+    out += encode_params(joint, at(i));
+  }
+  out += "]}";
   return out;
 }
 
@@ -329,6 +353,7 @@ struct FeedOptions {
   std::size_t max_batch_points = 4096;   // per joint between two flushes (oldest dropped beyond)
   std::size_t queue_max_frames = 1024;   // per client
   std::size_t queue_max_bytes = 4u << 20;  // per client
+  std::size_t marker_history = 256;      // per joint: forwarded parameter updates kept for late pages
   double window_s = 20;                  // the chart's rolling span, told to the page
   int batch_ms = 50;                     // told to the page (for its status line)
 };
@@ -379,8 +404,30 @@ class Feed {
     j.has_forwarded = j.has_forwarded || forward;
     if (!forward) return false;
     ++j.params_forwarded;
+    j.label_count = j.label_count > 0 && p.version == j.label_version ? j.label_count + 1 : 1;
+    j.label_version = p.version;
+    p.label = unique_label(j.markers, p.version, j.label_count);
+    j.last_params.label = p.label;
+    j.markers.push(p);
     broadcast(sse_event("params", encode_params(id, p)));
     return true;
+  }
+
+  // The n-th marker in a row of one version reads "v<version>" (n = 1) or "v<version> #n": a held
+  // window keeps the version, and two markers must not read the same on the page. Should that
+  // label be taken by a kept marker all the same (a restarted fitter counts versions from 1
+  // again), the next free #k is used.
+  static std::string unique_label(const Ring<ParamsInfo>& kept, std::uint64_t version, std::uint64_t n) {
+    const std::string base = "v" + std::to_string(version);
+    auto taken = [&](const std::string& l) {
+      for (std::size_t i = 0; i < kept.size(); ++i)
+        if (kept[i].label == l) return true;
+      return false;
+    };
+    for (std::uint64_t k = n;; ++k) {
+      std::string l = k <= 1 ? base : base + " #" + std::to_string(k);
+      if (!taken(l)) return l;
+    }
   }
 
   // Sends one "angles" message per joint holding the points received since the last flush and
@@ -402,8 +449,9 @@ class Feed {
   }
 
   // A new page: its queue starts with "hello" (joints, window), then per joint a "history"
-  // message (the recent angles) and the last forwarded parameter update, all taken under the lock
-  // so that the next flush continues exactly where the history ends.
+  // message (the recent angles) and a "markers" message (the kept parameter updates, the last
+  // forwarded one included: a late page draws the same markers as one open from the start), all
+  // taken under the lock so that the next flush continues exactly where the history ends.
   std::shared_ptr<ClientQueue> connect() {
     std::lock_guard<std::mutex> lk(m_);
     auto q = std::make_shared<ClientQueue>(o_.queue_max_frames, o_.queue_max_bytes);
@@ -427,7 +475,10 @@ class Feed {
                                                    j.params_version, j.angle_status, j.angles - j.pending.size(),
                                                    j.zero_source, j.lost)));
       }
-      if (j.has_forwarded) q->push(sse_event("params", encode_params(id, j.last_params)));
+      if (!j.markers.empty()) {
+        const Ring<ParamsInfo>& m = j.markers;
+        q->push(sse_event("markers", encode_markers(id, m.size(), [&](std::size_t i) -> const ParamsInfo& { return m[i]; })));
+      }
     }
     clients_.push_back(q);
     ++clients_total_;
@@ -518,9 +569,12 @@ class Feed {
 
  private:
   struct Joint {
-    Joint(std::size_t history_points, std::size_t batch_points) : history(history_points), pending(batch_points) {}
+    Joint(std::size_t history_points, std::size_t batch_points, std::size_t marker_points)
+        : history(history_points), pending(batch_points), markers(marker_points) {}
     Ring<AnglePoint> history;
     Ring<AnglePoint> pending;  // received since the last flush
+    Ring<ParamsInfo> markers;  // forwarded parameter updates (with labels), for late pages
+    std::uint64_t label_version = 0, label_count = 0;  // markers in a row of this version so far
     double last_t = NAN;
     std::uint64_t params_version = 0;
     int angle_status = 0;
@@ -534,7 +588,7 @@ class Feed {
 
   Joint& joint(const std::string& id) {
     auto it = joints_.find(id);
-    if (it == joints_.end()) it = joints_.emplace(id, Joint(o_.history_points, o_.max_batch_points)).first;
+    if (it == joints_.end()) it = joints_.emplace(id, Joint(o_.history_points, o_.max_batch_points, o_.marker_history)).first;
     return it->second;
   }
 

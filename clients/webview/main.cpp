@@ -6,7 +6,8 @@
 //                          (scripts/install-web-deps.sh; --assets); 404 with a hint when missing,
 //                          and the page then says the chart library is missing
 //   GET /events            Server-Sent Events: "hello" (joints, window), "history" (recent angles
-//                          of each joint, once), "angles" (every --batch-ms one message per joint
+//                          of each joint, once), "markers" (the parameter updates kept for the
+//                          markers, with their unique labels "v3", "v3 #2", once), "angles" (every --batch-ms one message per joint
 //                          with arrays t and angle_deg, the params version and the angle status),
 //                          "params" (parameter updates worth a marker: new version, new fit status,
 //                          scheduled window), "dropped" (this page's queue overflowed), and a
@@ -101,7 +102,7 @@ int main(int argc, char** argv) {
   std::string bind = "127.0.0.1", assets = JOINTFLOW_WEBVIEW_ASSETS, page_path = JOINTFLOW_WEBVIEW_PAGE, port_file;
   int port = 8088, batch_ms = 50, max_clients = 8;
   double window_s = 20, heartbeat_s = 5;
-  std::size_t history = 3000, queue_frames = 1024, queue_kib = 4096;
+  std::size_t history = 3000, marker_history = 256, queue_frames = 1024, queue_kib = 4096;
   app.add_option("--bind", bind, "address to listen on (loopback unless you mean it: no authentication)")
       ->capture_default_str();
   app.add_option("--port", port, "TCP port (0 = pick a free one; printed on stdout)")
@@ -120,6 +121,10 @@ int main(int argc, char** argv) {
   app.add_option("--history", history, "angles per joint kept for pages that connect later")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
+  app.add_option("--marker-history", marker_history,
+                 "parameter markers per joint kept for pages that connect later")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
   app.add_option("--queue-frames", queue_frames, "per page: queued messages before the oldest are dropped")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
@@ -170,6 +175,7 @@ int main(int argc, char** argv) {
 
   webview::FeedOptions fo;
   fo.history_points = history;
+  fo.marker_history = marker_history;
   fo.queue_max_frames = queue_frames;
   fo.queue_max_bytes = queue_kib * 1024;
   fo.window_s = window_s;

@@ -6,7 +6,8 @@
 // Why not --dump-dom: it dumps at the load event, before the live stream has delivered anything,
 // and --virtual-time-budget never expires while the Server-Sent-Events request stays open.
 // Usage: node cdp_observe.cjs CHROMIUM URL OBSERVE_MS OUT_PREFIX PROFILE_DIR [STATUS_URL]
-// Writes OUT_PREFIX.dom.html, OUT_PREFIX.png, OUT_PREFIX.stats.json; logs jfStats every second.
+// Writes OUT_PREFIX.dom.html, OUT_PREFIX.text.txt (document.body.innerText: the text a user sees),
+// OUT_PREFIX.png, OUT_PREFIX.stats.json; logs jfStats every second.
 // With STATUS_URL (the server's /status, loopback only), it is read every second while the page is
 // open, and OUT_PREFIX.status.json gets {"max_clients": .., "last": <last answer>}.
 "use strict";
@@ -95,6 +96,9 @@ const guard = setTimeout(() => fail("no answer from chromium within " + (observe
   if (statusUrl) fs.writeFileSync(out + ".status.json", JSON.stringify(serverStatus) + "\n");
   const dom = await send("Runtime.evaluate", { expression: "document.documentElement.outerHTML", returnByValue: true }, sessionId);
   fs.writeFileSync(out + ".dom.html", "<!DOCTYPE html>\n" + dom.result.value + "\n");
+  // What a user sees as text (innerText leaves out hidden elements).
+  const text = await send("Runtime.evaluate", { expression: "document.body.innerText", returnByValue: true }, sessionId);
+  fs.writeFileSync(out + ".text.txt", text.result.value + "\n");
   fs.writeFileSync(out + ".stats.json", (stats || "null") + "\n");
   const shot = await send("Page.captureScreenshot", { format: "png" }, sessionId);
   fs.writeFileSync(out + ".png", Buffer.from(shot.data, "base64"));

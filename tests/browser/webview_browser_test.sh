@@ -8,7 +8,10 @@
 #      rendered DOM (#jf-stats, the counters the page keeps in window.jfStats): connected, at least
 #      100 live updates, a uPlot canvas, draws > 0 and at least 100 finite points drawn; the
 #      screenshot is not blank (jf_png_check, same thresholds as the eval plots test); the server's
-#      /status, read while the page is open, shows at least one client and at least 100 angles.
+#      /status, read while the page is open, shows at least one client and at least 100 angles;
+#      the developer counter line (#jf-stats) is not in the text a user sees;
+#   3. a page opened late (?debug=1) gets the parameter markers from before it connected (at least
+#      2), draws no two markers with the same label, and shows the counter line.
 # Every process started is stopped with SIGINT (clean DDS shutdown) and no Fast DDS shared-memory
 # segment of domain 52 may be left behind.
 #
@@ -96,17 +99,19 @@ fi
 URL="http://127.0.0.1:$PORT/"
 echo "web view on $URL"
 
-observe() {  # NAME MS: opens the page for MS ms; leaves NAME.dom.html, NAME.png, NAME.status.json
-  node "$SRC/tests/browser/cdp_observe.cjs" "$CHROMIUM" "$URL" "$2" "$WORK/$1" "$WORK/profile-$1" \
+observe() {  # NAME MS [QUERY]: opens the page (URL + QUERY) for MS ms; leaves NAME.dom.html,
+             # NAME.text.txt, NAME.png, NAME.status.json
+  node "$SRC/tests/browser/cdp_observe.cjs" "$CHROMIUM" "$URL${3:-}" "$2" "$WORK/$1" "$WORK/profile-$1" \
     "${URL}status" >"$WORK/$1.observe.log" 2>&1
   local rc=$?
   rm -rf "$WORK/profile-$1"
   tail -n 1 "$WORK/$1.observe.log"
   return $rc
 }
-# The page's counters as rendered in the DOM: "connected=1 updates=812 ..." in #jf-stats.
+# The page's counters as rendered in the DOM: "connected=1 updates=812 ..." in #jf-stats (hidden
+# from users unless ?debug=1, but always in the DOM).
 stat_of() {  # DOM KEY
-  grep -o 'id="jf-stats">[^<]*' "$1" | sed 's/^id="jf-stats">/ /' | sed -n "s/.* $2=\([^ ]*\).*/\1/p"
+  grep -o 'id="jf-stats"[^>]*>[^<]*' "$1" | sed 's/^id="jf-stats"[^>]*>/ /' | sed -n "s/.* $2=\([^ ]*\).*/\1/p"
 }
 status_of() {  # STATUS_JSON EXPR (JavaScript on s)
   node -e 'const s = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8")); console.log(eval(process.argv[2]))' "$1" "$2"
@@ -152,8 +157,28 @@ if observe live 12000; then
   else
     fail "server: /status could not be read (see $WORK/live.observe.log)"
   fi
+  # The developer counter line is not shown to users (issue 11, 5): not in the visible text.
+  grep -q 'chartlib=' "$WORK/live.text.txt" && fail "live: the developer counter line is visible to users"
+  grep -q 'updates received' "$WORK/live.text.txt" || fail "live: the status line is not visible (text check broken?)"
 else
   fail "live: chromium run failed (see $WORK/live.observe.log)"
+fi
+
+# 3. A page that connects late (the gateway has run ~13 s: markers at 5 s and 10 s) gets the
+#    parameter markers from before it connected, not only the angle history; no two drawn
+#    markers read the same. With ?debug=1 the counter line is shown.
+if observe late 4000 "?debug=1"; then
+  D=$WORK/late.dom.html
+  hm=$(num "$(stat_of "$D" history_markers)") mk=$(num "$(stat_of "$D" markers)") dl=$(num "$(stat_of "$D" dup_labels)")
+  h=$(num "$(stat_of "$D" history)")
+  echo "late: history=$h history_markers=$hm markers=$mk dup_labels=$dl"
+  [ "$h" -ge 500 ] || fail "late: only $h angles of history"
+  [ "$hm" -ge 2 ] || fail "late: only $hm markers from before the page connected (>= 2 expected)"
+  [ "$mk" -ge 2 ] || fail "late: only $mk markers drawn (>= 2 expected)"
+  [ "$dl" -eq 0 ] || fail "late: $dl drawn markers share a label"
+  grep -q 'chartlib=ok' "$WORK/late.text.txt" || fail "late: ?debug=1 does not show the counter line"
+else
+  fail "late: chromium run failed (see $WORK/late.observe.log)"
 fi
 
 stop_all

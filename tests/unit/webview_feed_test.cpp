@@ -257,11 +257,15 @@ TEST(WebviewFeed, ParamsForwardedOnNewVersionStatusOrWindowOnly) {
   EXPECT_NE(ps[3].find("\"status\":\"held\""), std::string::npos) << ps[3];
   const std::string st = f.status_json(2.5);
   EXPECT_NE(st.find("\"params\":6,\"params_forwarded\":4"), std::string::npos) << st;
-  // A page connecting now gets the last forwarded update right away.
+  // A page connecting now gets every forwarded update (the markers; webview_markers_test.cpp),
+  // the last one last.
   auto late = f.connect();
-  const auto lp = payloads(drain(*late), "params");
+  const std::string backlog = drain(*late);
+  EXPECT_TRUE(payloads(backlog, "params").empty());
+  const auto lp = payloads(backlog, "markers");
   ASSERT_EQ(lp.size(), 1u);
-  EXPECT_NE(lp[0].find("\"status\":\"held\""), std::string::npos);
+  EXPECT_NE(lp[0].rfind("\"status\":\"held\""), std::string::npos);
+  EXPECT_GT(lp[0].rfind("\"status\":\"held\""), lp[0].rfind("\"status\":\"slip_refit\""));
 }
 
 TEST(WebviewFeed, SlowClientDropsWithoutAffectingOthers) {
