@@ -83,8 +83,8 @@ else
   fail "chromium could not screenshot a blank page (see $WORK/blank.png.log)"
 fi
 
-TIMELINE_TEXTS=("time (s)" "joint angle (deg)" "error (deg)" "Joint angle vs reference" ">estimate<"
-                "reference (ref" "window boundary (fitted)" "window boundary (held)" "slip refit"
+TIMELINE_TEXTS=("time (s)" "joint angle (deg)" "error (deg)" "Joint angle vs reference"
+                ">estimate, shifted by -5." "deg to the reference's zero<" ">reference<" "window boundary (fitted)" "window boundary (held)" "slip refit"
                 "moving RMS error" ">20</text>" ">-40</text>" "event 20.00 s")
 SLIP_TEXTS=("Slip at t = 20.00 s: recovered after" "time (s)" "joint angle (deg)" "error (deg)"
             "recovered +" "recovery threshold 5 deg" ">22</text>")
@@ -102,9 +102,36 @@ for ext in svg html; do
   check_plot "$WORK/heatmap.$ext" "heatmap_$ext" "${HEAT_TEXTS[@]}"
 done
 
+# PNG output (issue 11, 5): -o FILE.png and --png FILE, rendered by the same Chromium; the PNG
+# has the figure's size (timeline and slip 1150 x 740 px, two rows of heatmaps 1150 x 760 px)
+# and is not blank.
+check_png() {  # FILE NAME WIDTH HEIGHT
+  if [ ! -s "$1" ]; then
+    fail "$2: $1 was not written"
+  elif ! "$PNG_CHECK" "$1" --width "$3" --height "$4" --min-ink 0.05 --min-colors 16; then
+    fail "$2: $1 is not a $3 x $4 non-blank PNG"
+  fi
+}
+"$EVAL" plot timeline angles.csv --ref ref.csv --params params.csv --events 20 --exclude-first 3 \
+  -o timeline.png || fail "plot timeline -o .png exited $?"
+check_png "$WORK/timeline.png" timeline_png 1150 740
+"$EVAL" plot slip angles.csv --ref ref.csv --params params.csv --event 20 --exclude-first 3 \
+  -o slip_also.svg --png slip.png || fail "plot slip --png exited $?"
+check_png "$WORK/slip.png" slip_png 1150 740
+[ -s slip_also.svg ] || fail "plot slip -o .svg --png: the .svg was not written"
+"$EVAL" plot heatmap sweep.csv --png heatmap.png || fail "plot heatmap --png exited $?"
+check_png "$WORK/heatmap.png" heatmap_png 1150 760
+# Without Chromium: a clear error naming what to install, exit 1, no file.
+JOINTFLOW_CHROMIUM=/nonexistent/chromium "$EVAL" plot heatmap sweep.csv -o nochromium.png 2>nochromium.err
+rc=$?
+[ "$rc" -eq 1 ] || fail "plot without chromium exited $rc, expected 1"
+grep -q "PNG output needs Chromium" nochromium.err && grep -q "apt-get install chromium" nochromium.err ||
+  fail "plot without chromium: unclear error: $(cat nochromium.err)"
+[ ! -e nochromium.png ] || fail "plot without chromium left a file behind"
+
 if [ "$failures" -ne 0 ]; then
   echo "eval plots browser test: $failures failure(s); artefacts in $WORK"
   exit 1
 fi
-echo "eval plots browser test: all 6 plots rendered with labels; artefacts in $WORK"
+echo "eval plots browser test: all 6 plots rendered with labels, 3 PNGs written; artefacts in $WORK"
 exit 0
