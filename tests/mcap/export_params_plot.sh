@@ -3,8 +3,7 @@
 # jointflow-offline's --params-out layout, usable by `jointflow-eval plot --params`.
 # The bundled OpenAXES CSV runs through gateway -> fitter -> fusion in lockstep while
 # jointflow-record records every topic. Then
-#   1. export --params equals jointflow-offline --params-out on the same CSV, byte for byte in
-#      every column but axis_info (the DDS message does not carry it: the export writes nan);
+#   1. export --params equals jointflow-offline --params-out on the same CSV, byte for byte;
 #      lockstep output equals offline bit for bit, so this is "the values the fitter published";
 #   2. the export read every message the recording holds on jointflow/boundary (counted
 #      independently by `jointflow-record info`), with no boundary missing;
@@ -66,21 +65,15 @@ expect_no_gaps info.txt
 cat export.log
 "$bin/jointflow-offline" "$input" -o offline_angles.csv --params-out offline_params.csv -q
 
-# 1. Same layout and values as offline, axis_info aside.
-col=$(head -1 offline_params.csv | tr ',' '\n' | grep -nx axis_info | cut -d: -f1)
-[ -n "$col" ] || fail "offline_params.csv has no axis_info column"
-cut -d, -f"$col" --complement exported.csv > exported_no_axis.csv
-cut -d, -f"$col" --complement offline_params.csv > offline_no_axis.csv
-cmp exported_no_axis.csv offline_no_axis.csv || {
-  diff exported_no_axis.csv offline_no_axis.csv | head -10
+# 1. Same layout and values as offline, byte for byte (axis_info included: JointParameters
+#    carries it).
+cmp exported.csv offline_params.csv || {
+  diff exported.csv offline_params.csv | head -10
   fail "export --params differs from jointflow-offline --params-out"
 }
-head -1 exported.csv | cmp - <(head -1 offline_params.csv) || fail "header differs from offline's"
 rows=$(($(wc -l < exported.csv) - 1))
 [ "$rows" -ge 3 ] || fail "only $rows parameter rows exported"
-bad_axis=$(tail -n +2 exported.csv | cut -d, -f"$col" | grep -cvx nan || true)
-[ "$bad_axis" -eq 0 ] || fail "$bad_axis rows with an axis_info that was not recorded"
-echo "export --params == offline --params-out ($rows rows; axis_info nan)"
+echo "export --params == offline --params-out ($rows rows)"
 
 # 2. The recording's own count: every message of jointflow/boundary (lockstep: every boundary,
 #    none lost; preferred over the KEEP_LAST 1 jointflow/params) was read by the export.

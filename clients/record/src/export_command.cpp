@@ -233,8 +233,8 @@ Result<ParamsUpdate> to_update(const recording::JointParameters& m) {
   u.t_end = m.t_end();
   u.cost_j = m.cost_j();
   u.cost_o = m.cost_o();
-  // Not carried by the DDS message: written as nan (the column stays, so the layout is offline's).
-  u.axis_info = std::numeric_limits<double>::quiet_NaN();
+  // Recorded since JointParameters carries it; older recordings lack it: nan there.
+  u.axis_info = m.has_axis_info() ? m.axis_info() : std::numeric_limits<double>::quiet_NaN();
   u.slip_sample = m.slip_sample();
   u.note = m.note();
   return u;

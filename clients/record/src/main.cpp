@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
                   "angle CSV in jointflow-offline's format; '{joint}' in the name writes one per joint");
   exp->add_option("--params", eo.params_out,
                   "parameters CSV in jointflow-offline's --params-out format (scheduled windows and slip refits; "
-                  "axis_info is not recorded: nan); '{joint}' in the name writes one per joint");
+                  "axis_info nan in recordings older than its field); '{joint}' in the name writes one per joint");
   exp->add_option("--joint", eo.joint, "joint id (sensors from the config embedded in the recording)");
   exp->add_option("--proximal", eo.proximal, "proximal (T) sensor id, overriding the joint's");
   exp->add_option("--distal", eo.distal, "distal (S) sensor id, overriding the joint's");
