@@ -17,7 +17,7 @@ add_library(jointflow_foxglove_ws STATIC ws_messages.cpp client_queue.cpp bridge
 target_include_directories(jointflow_foxglove_ws PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(jointflow_foxglove_ws SYSTEM PRIVATE ${WEBSOCKETPP_INCLUDE_DIR} ${ASIO_INCLUDE_DIR})
 target_compile_definitions(jointflow_foxglove_ws PRIVATE ASIO_STANDALONE _WEBSOCKETPP_CPP11_STL_)
-target_link_libraries(jointflow_foxglove_ws PUBLIC protobuf::libprotobuf spdlog::spdlog Threads::Threads)
+target_link_libraries(jointflow_foxglove_ws PUBLIC jointflow_core protobuf::libprotobuf spdlog::spdlog Threads::Threads)  # core: Status
 target_compile_options(jointflow_foxglove_ws PRIVATE ${JOINTFLOW_WARNINGS})
 
 add_executable(jointflow-foxglove main.cpp dds_feed.cpp)

@@ -156,7 +156,7 @@ BridgeServer::BridgeServer(ServerOptions opt, std::vector<Channel> channels, std
 
 BridgeServer::~BridgeServer() { stop(); }
 
-bool BridgeServer::start(std::string& error) {
+Status BridgeServer::start() {
   Impl& s = *impl_;
   try {
     s.ws.init_asio();
@@ -169,29 +169,24 @@ bool BridgeServer::start(std::string& error) {
     websocketpp::lib::error_code ec;
     const auto addr = asio::ip::make_address(s.opt.bind, ec);
     if (ec) {
-      error = "--bind '" + s.opt.bind + "': not an IP address (" + ec.message() + ")";
-      return false;
+      return Status::io("--bind '" + s.opt.bind + "': not an IP address (" + ec.message() + ")");
     }
     s.ws.listen(asio::ip::tcp::endpoint(addr, static_cast<unsigned short>(s.opt.port)), ec);
     if (ec) {
-      error = "cannot listen on " + s.opt.bind + ":" + std::to_string(s.opt.port) + ": " + ec.message();
-      return false;
+      return Status::io("cannot listen on " + s.opt.bind + ":" + std::to_string(s.opt.port) + ": " + ec.message());
     }
     const auto local = s.ws.get_local_endpoint(ec);
     if (ec) {
-      error = "cannot read the listening port: " + ec.message();
-      return false;
+      return Status::io("cannot read the listening port: " + ec.message());
     }
     port_ = local.port();
     s.ws.start_accept(ec);
     if (ec) {
-      error = "cannot accept connections: " + ec.message();
-      return false;
+      return Status::io("cannot accept connections: " + ec.message());
     }
     s.ws.set_timer(kDrainPeriod.count(), [&s](const websocketpp::lib::error_code&) { s.drain(); });
   } catch (const std::exception& e) {
-    error = std::string("WebSocket server: ") + e.what();
-    return false;
+    return Status::io(std::string("WebSocket server: ") + e.what());
   }
   s.thread = std::thread([&s] {
     try {
@@ -200,7 +195,7 @@ bool BridgeServer::start(std::string& error) {
       spdlog::error("WebSocket server stopped: {}", e.what());
     }
   });
-  return true;
+  return Status::ok();
 }
 
 void BridgeServer::stop() {

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "jointflow/status.hpp"
 #include "ws_messages.hpp"
 
 namespace jointflow::foxglove {
@@ -27,8 +28,8 @@ class BridgeServer {
  public:
   BridgeServer(ServerOptions opt, std::vector<Channel> channels, std::string name);
   ~BridgeServer();
-  // Binds and starts the server thread; false with a message when the port cannot be had.
-  bool start(std::string& error);
+  // Binds and starts the server thread; an I/O Status when the address or port cannot be had.
+  Status start();
   void stop();
   int port() const { return port_; }
 

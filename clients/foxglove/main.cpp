@@ -9,6 +9,7 @@
 
 #include "bridge_server.hpp"
 #include "dds_feed.hpp"
+#include "jointflow/exit_codes.hpp"
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/dds.hpp"
 #include "jointflow/svc/process.hpp"
@@ -47,10 +48,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   foxglove::BridgeServer server(so, foxglove::bridged_channels(), "jointflow-foxglove");
-  std::string error;
-  if (!server.start(error)) {
-    spdlog::error("{}", error);
-    return 2;
+  if (const Status s = server.start(); !s) {
+    spdlog::error("{}", s.message());
+    return exit_code::kUsage;  // --bind / --port cannot be had
   }
   auto node = svc::DdsNode::create(*cfg, co.domain, "jointflow-foxglove");
   if (!node) {

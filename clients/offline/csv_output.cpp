@@ -20,22 +20,21 @@ CsvOutput::~CsvOutput() {
   }
 }
 
-bool CsvOutput::open(const std::string& path, std::string& error) {
+Status CsvOutput::open(const std::string& path) {
   path_ = path;
   if (path.empty() || path == "-") {
     to_stdout_ = true;
     f_ = stdout;
     path_ = "(stdout)";
-    return true;
+    return Status::ok();
   }
   partial_ = path + ".partial";
   f_ = std::fopen(partial_.c_str(), "wb");
   if (f_ == nullptr) {
-    error = path + ": cannot create: " + std::strerror(errno);
-    return false;
+    return Status::io(path + ": cannot create: " + std::strerror(errno));
   }
   buf_.reserve(kFlushBytes + 4096);
-  return true;
+  return Status::ok();
 }
 
 void CsvOutput::row_done() {
@@ -50,28 +49,26 @@ bool CsvOutput::flush() {
   return !failed_;
 }
 
-bool CsvOutput::commit(std::string& error) {
+Status CsvOutput::commit() {
   flush();
   if (to_stdout_) {
     if (std::fflush(stdout) != 0 || failed_) {
-      error = "write error on stdout";
-      return false;
+      return Status::io("write error on stdout");
     }
-    return true;
+    return Status::ok();
   }
   const bool close_failed = std::fclose(f_) != 0;
   f_ = nullptr;
   if (failed_ || close_failed) {
     std::remove(partial_.c_str());
-    error = path_ + ": write error (disk full?)";
-    return false;
+    return Status::io(path_ + ": write error (disk full?)");
   }
   if (std::rename(partial_.c_str(), path_.c_str()) != 0) {
-    error = path_ + ": cannot rename " + partial_ + " into place: " + std::strerror(errno);
+    const Status s = Status::io(path_ + ": cannot rename " + partial_ + " into place: " + std::strerror(errno));
     std::remove(partial_.c_str());
-    return false;
+    return s;
   }
-  return true;
+  return Status::ok();
 }
 
 const char* const kParamsCsvHeader =

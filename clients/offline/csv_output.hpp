@@ -8,6 +8,7 @@
 
 #include "jointflow/fusion.hpp"
 #include "jointflow/params_update.hpp"
+#include "jointflow/status.hpp"
 
 namespace jointflow::offline {
 
@@ -18,11 +19,11 @@ class CsvOutput {
   CsvOutput& operator=(const CsvOutput&) = delete;
   ~CsvOutput();  // removes the partial file unless commit() succeeded
 
-  // Empty path or "-": stdout. Returns false with a message if the file cannot be created.
-  bool open(const std::string& path, std::string& error);
+  // Empty path or "-": stdout. An I/O Status if the file cannot be created.
+  Status open(const std::string& path);
   std::string& buffer() { return buf_; }  // append rows here, then call row_done()
   void row_done();                        // ends the row; flushes when the buffer is large
-  bool commit(std::string& error);        // flush, close, rename into place
+  Status commit();                        // flush, close, rename into place
   const std::string& path() const { return path_; }
 
  private:

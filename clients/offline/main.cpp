@@ -56,13 +56,12 @@ int run(int argc, char** argv) {
 
   PipelineParams params;
   io::CsvReadOptions read_opt;
-  std::string error;
-  if (!build_params(opt, params, read_opt, error)) return fail(kExitUsage, error);
+  if (const Status s = build_params(opt, params, read_opt); !s) return fail(kExitUsage, s.message());
   std::vector<RezeroSpec> rezeros;  // --rezero-at, in the order given
   for (const std::string& text : opt.rezero_at) {
-    RezeroSpec r;
-    if (!parse_rezero_spec(text, r, error)) return fail(kExitUsage, error);
-    rezeros.push_back(r);
+    const auto r = parse_rezero_spec(text);
+    if (!r) return fail(kExitUsage, r.status().message());
+    rezeros.push_back(*r);
   }
   if (!opt.params_in.empty()) {
     Result<WarmStart> w = read_params_file(opt.params_in);
@@ -121,10 +120,12 @@ int run(int argc, char** argv) {
   }
 
   CsvOutput out;
-  if (!out.open(opt.output, error)) return fail(kExitFailure, error);
+  if (const Status s = out.open(opt.output); !s) return fail(kExitFailure, s.message());
   CsvOutput params_out;
   const bool want_params = !opt.params_out.empty();
-  if (want_params && !params_out.open(opt.params_out, error)) return fail(kExitFailure, error);
+  if (want_params) {
+    if (const Status s = params_out.open(opt.params_out); !s) return fail(kExitFailure, s.message());
+  }
   const bool mot = opt.format == "mot";
   std::vector<MotRow> mot_rows;  // --format mot: written at the end (the header counts the rows)
   std::size_t mot_nan_rows = 0;
@@ -236,8 +237,10 @@ int run(int argc, char** argv) {
                    "out, %zu written\n",
                    mot_nan_rows, mot_rows.size());
   }
-  if (!out.commit(error)) return fail(kExitFailure, error);
-  if (want_params && !params_out.commit(error)) return fail(kExitFailure, error);
+  if (const Status s = out.commit(); !s) return fail(kExitFailure, s.message());
+  if (want_params) {
+    if (const Status s = params_out.commit(); !s) return fail(kExitFailure, s.message());
+  }
   if (!opt.params_save.empty()) {
     if (!last_params.enabled) return fail(kExitFailure, "--params-save: no parameters were fitted; nothing to save");
     if (Status s = write_params_file(opt.params_save, last_params); !s) return fail(kExitFailure, s.message());

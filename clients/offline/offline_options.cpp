@@ -135,48 +135,38 @@ int parse_command_line(int argc, char** argv, OfflineOptions& opt) {
   return -1;
 }
 
-bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvReadOptions& read,
-                  std::string& error) {
+Status build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvReadOptions& read) {
   if (!io::parse_gyro_unit(opt.gyro_unit, read.gyro_unit)) {
-    error = "--gyro-unit must be rad/s or deg/s (got '" + opt.gyro_unit + "')";
-    return false;
+    return Status::invalid("--gyro-unit must be rad/s or deg/s (got '" + opt.gyro_unit + "')");
   }
   if (!io::parse_acc_unit(opt.acc_unit, read.acc_unit)) {
-    error = "--acc-unit must be m/s2 or g (got '" + opt.acc_unit + "')";
-    return false;
+    return Status::invalid("--acc-unit must be m/s2 or g (got '" + opt.acc_unit + "')");
   }
   const bool pair = !opt.thigh.empty() || !opt.shank.empty();
   if (pair && (opt.thigh.empty() || opt.shank.empty())) {
-    error = "--thigh and --shank go together (one file per sensor)";
-    return false;
+    return Status::invalid("--thigh and --shank go together (one file per sensor)");
   }
   if (pair == !opt.input.empty()) {
-    error = pair ? "give either INPUT or --thigh/--shank, not both"
-                 : "INPUT is required (an interchange CSV, - for stdin), or --thigh and --shank";
-    return false;
+    return Status::invalid(pair ? "give either INPUT or --thigh/--shank, not both"
+                 : "INPUT is required (an interchange CSV, - for stdin), or --thigh and --shank");
   }
   if (opt.format == "mot" && !valid_mot_column(opt.mot_column)) {
-    error = "--mot-column must be letters, digits and _ (an OpenSim coordinate name; got '" +
-            opt.mot_column + "')";
-    return false;
+    return Status::invalid("--mot-column must be letters, digits and _ (an OpenSim coordinate name; got '" +
+            opt.mot_column + "')");
   }
   if (!io::parse_time_unit(opt.time_unit, read.time_unit)) {
-    error = "--time-unit must be s, ms, us or ns (got '" + opt.time_unit + "')";
-    return false;
+    return Status::invalid("--time-unit must be s, ms, us or ns (got '" + opt.time_unit + "')");
   }
   if (!io::parse_delimiter(opt.delimiter, read.delimiter)) {
-    error = "--delimiter must be auto, ',', ';' or tab (got '" + opt.delimiter + "')";
-    return false;
+    return Status::invalid("--delimiter must be auto, ',', ';' or tab (got '" + opt.delimiter + "')");
   }
   if (!io::parse_decimal(opt.decimal, read.decimal_comma)) {
-    error = "--decimal must be auto, '.' or ',' (got '" + opt.decimal + "')";
-    return false;
+    return Status::invalid("--decimal must be auto, '.' or ',' (got '" + opt.decimal + "')");
   }
   if (!opt.columns.empty()) {
     auto map = io::parse_column_map(opt.columns);
     if (!map) {
-      error = "--columns: " + map.status().message();
-      return false;
+      return Status::invalid("--columns: " + map.status().message());
     }
     read.columns = *map;
   }
@@ -185,9 +175,8 @@ bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvRe
   read.limits_t.max_gyro_rad_s = opt.max_gyro_rad_s;
   read.limits_t.max_acc_m_s2 = opt.max_acc_m_s2;
   if (std::string e = check_input_limits(read.limits_t); !e.empty()) {
-    error = "--max-gyro / --max-acc: " + e + " (got " + std::to_string(opt.max_gyro_rad_s) + ", " +
-            std::to_string(opt.max_acc_m_s2) + ")";
-    return false;
+    return Status::invalid("--max-gyro / --max-acc: " + e + " (got " + std::to_string(opt.max_gyro_rad_s) + ", " +
+            std::to_string(opt.max_acc_m_s2) + ")");
   }
   read.limits_s = read.limits_t;
   // The core's guard uses the same limits: the reader already dropped what they refuse, so on
@@ -195,25 +184,20 @@ bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvRe
   pipeline.input.t = read.limits_t;
   pipeline.input.s = read.limits_s;
   if (opt.window != 0 && opt.window < 10) {
-    error = "--window must be >= 10 samples, or 0 for --window-s (got " + std::to_string(opt.window) +
-            "; the paper uses 500, below 100 the fit is poor)";
-    return false;
+    return Status::invalid("--window must be >= 10 samples, or 0 for --window-s (got " + std::to_string(opt.window) +
+            "; the paper uses 500, below 100 the fit is poor)");
   }
   if (opt.window == 0 && !(opt.window_s >= 0.1 && opt.window_s <= 120.0)) {
-    error = "--window-s must be in [0.1, 120] s (got " + std::to_string(opt.window_s) + ")";
-    return false;
+    return Status::invalid("--window-s must be in [0.1, 120] s (got " + std::to_string(opt.window_s) + ")");
   }
   if (opt.order < 1) {
-    error = "--order must be >= 1 (got " + std::to_string(opt.order) + ")";
-    return false;
+    return Status::invalid("--order must be >= 1 (got " + std::to_string(opt.order) + ")");
   }
   if (opt.hop < 0) {
-    error = "--hop must be >= 0 (got " + std::to_string(opt.hop) + "; 0 means one window)";
-    return false;
+    return Status::invalid("--hop must be >= 0 (got " + std::to_string(opt.hop) + "; 0 means one window)");
   }
   if (opt.max_warnings < 0) {
-    error = "--max-warnings must be >= 0 (got " + std::to_string(opt.max_warnings) + ")";
-    return false;
+    return Status::invalid("--max-warnings must be >= 0 (got " + std::to_string(opt.max_warnings) + ")");
   }
   FitterParams& f = pipeline.fitter;
   f.window = opt.window;
@@ -227,20 +211,19 @@ bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvRe
   else if (opt.flexion_sign == "-1")
     f.flexion_sign = -1;
   else {
-    error = "--flexion-sign must be auto, +1 or -1 (got '" + opt.flexion_sign + "')";
-    return false;
+    return Status::invalid("--flexion-sign must be auto, +1 or -1 (got '" + opt.flexion_sign + "')");
   }
   if (!opt.zero_at.empty()) {
-    ZeroReference z;
-    if (!parse_zero_spec(opt.zero_at, z, error)) return false;
-    f.zero = z;
-    pipeline.fusion.zero = z;
+    const auto z = parse_zero_spec(opt.zero_at);
+    if (!z) return z.status();
+    f.zero = *z;
+    pipeline.fusion.zero = *z;
   }
   if (!opt.zero_standing.empty()) {
-    StandingZero z;
-    if (!parse_standing_spec(opt.zero_standing, opt.zero_still_s, z, error)) return false;
-    f.standing = z;
-    pipeline.fusion.standing = z;
+    const auto z = parse_standing_spec(opt.zero_standing, opt.zero_still_s);
+    if (!z) return z.status();
+    f.standing = *z;
+    pipeline.fusion.standing = *z;
   }
   // The fusion keeps a history for slip re-anchoring and the zero reference that must cover a
   // window; only grown when needed so default runs match the services' default configuration.
@@ -255,27 +238,22 @@ bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvRe
   // explanation; first, so that an out-of-range --window is named as such and not as the history
   // it sizes.
   if (Status s = validate(f); !s) {
-    error = "invalid parameters: " + s.message();
-    return false;
+    return Status::invalid("invalid parameters: " + s.message());
   }
   if (Status s = validate(pipeline.fusion); !s) {
-    error = "invalid parameters: --acc-smoothing: " + s.message();
-    return false;
+    return Status::invalid("invalid parameters: --acc-smoothing: " + s.message());
   }
   if (!opt.output.empty() && opt.output != "-" && opt.output == opt.input) {
-    error = "-o/--output is the input file; refusing to overwrite the recording";
-    return false;
+    return Status::invalid("-o/--output is the input file; refusing to overwrite the recording");
   }
   if (!opt.params_out.empty() && (opt.params_out == opt.input || opt.params_out == opt.output)) {
-    error = "--params-out must differ from INPUT and --output";
-    return false;
+    return Status::invalid("--params-out must differ from INPUT and --output");
   }
   if (!opt.params_save.empty() &&
       (opt.params_save == opt.input || opt.params_save == opt.output || opt.params_save == opt.params_out)) {
-    error = "--params-save must differ from INPUT, --output and --params-out";
-    return false;
+    return Status::invalid("--params-save must differ from INPUT, --output and --params-out");
   }
-  return true;
+  return Status::ok();
 }
 
 }  // namespace jointflow::offline

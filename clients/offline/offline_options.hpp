@@ -59,9 +59,8 @@ struct OfflineOptions {
 // --help / --version, kExitUsage after a parse error, whose message is already on stderr).
 int parse_command_line(int argc, char** argv, OfflineOptions& opt);
 
-// Validates option values and fills the estimator and reader parameters. On failure returns
-// false with a message naming the option.
-bool build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvReadOptions& read,
-                  std::string& error);
+// Validates option values and fills the estimator and reader parameters. On failure the
+// Status names the option.
+Status build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::CsvReadOptions& read);
 
 }  // namespace jointflow::offline

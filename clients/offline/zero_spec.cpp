@@ -19,7 +19,7 @@ bool parse_number(std::string_view s, double& v) {
 
 }  // namespace
 
-bool parse_zero_spec(const std::string& text, ZeroReference& out, std::string& error) {
+Result<ZeroReference> parse_zero_spec(const std::string& text) {
   const std::string form = " (expected T0:T1 or T0:T1=DEG, times in s, e.g. 0.5:2.5=10)";
   std::string_view s = text;
   std::string_view deg_part;
@@ -27,56 +27,46 @@ bool parse_zero_spec(const std::string& text, ZeroReference& out, std::string& e
     deg_part = s.substr(eq + 1);
     s = s.substr(0, eq);
     if (deg_part.empty()) {
-      error = "--zero-at '" + text + "': missing DEG after '='" + form;
-      return false;
+      return Status::invalid("--zero-at '" + text + "': missing DEG after '='" + form);
     }
   }
   const std::size_t colon = s.find(':');
   if (colon == std::string_view::npos) {
-    error = "--zero-at '" + text + "': missing ':' between T0 and T1" + form;
-    return false;
+    return Status::invalid("--zero-at '" + text + "': missing ':' between T0 and T1" + form);
   }
   ZeroReference z;
   z.enabled = true;
   if (!parse_number(s.substr(0, colon), z.t0)) {
-    error = "--zero-at '" + text + "': T0 is not a finite number" + form;
-    return false;
+    return Status::invalid("--zero-at '" + text + "': T0 is not a finite number" + form);
   }
   if (!parse_number(s.substr(colon + 1), z.t1)) {
-    error = "--zero-at '" + text + "': T1 is not a finite number" + form;
-    return false;
+    return Status::invalid("--zero-at '" + text + "': T1 is not a finite number" + form);
   }
   if (!deg_part.empty() && !parse_number(deg_part, z.angle_deg)) {
-    error = "--zero-at '" + text + "': DEG is not a finite number" + form;
-    return false;
+    return Status::invalid("--zero-at '" + text + "': DEG is not a finite number" + form);
   }
   if (!(z.t0 < z.t1)) {
-    error = "--zero-at '" + text + "': T0 must be less than T1";
-    return false;
+    return Status::invalid("--zero-at '" + text + "': T0 must be less than T1");
   }
-  out = z;
-  return true;
+  return z;
 }
 
-bool parse_standing_spec(const std::string& deg_text, double min_still_s, StandingZero& out, std::string& error) {
+Result<StandingZero> parse_standing_spec(const std::string& deg_text, double min_still_s) {
   StandingZero z;
   z.enabled = true;
   if (!parse_number(deg_text, z.angle_deg)) {
-    error = "--zero-standing '" + deg_text + "': DEG is not a finite number (expected --zero-standing or --zero-standing=DEG)";
-    return false;
+    return Status::invalid("--zero-standing '" + deg_text + "': DEG is not a finite number (expected --zero-standing or --zero-standing=DEG)");
   }
   z.min_still_s = min_still_s;
   if (const Status s = validate(z); !s) {
-    error = (std::isfinite(min_still_s) && min_still_s > 0.0 && min_still_s <= 60.0 ? "--zero-standing: "
+    return Status::invalid((std::isfinite(min_still_s) && min_still_s > 0.0 && min_still_s <= 60.0 ? "--zero-standing: "
                                                                                        : "--zero-still-s: ") +
-            s.message();
-    return false;
+            s.message());
   }
-  out = z;
-  return true;
+  return z;
 }
 
-bool parse_rezero_spec(const std::string& text, RezeroSpec& out, std::string& error) {
+Result<RezeroSpec> parse_rezero_spec(const std::string& text) {
   const std::string form = " (expected T[:DEG[:LAST_S]] with T in s, or @N[:DEG[:LAST_S]] with N a sample index)";
   std::string_view s = text;
   std::string_view parts[3];
@@ -87,8 +77,7 @@ bool parse_rezero_spec(const std::string& text, RezeroSpec& out, std::string& er
     if (colon == std::string_view::npos) break;
     s = s.substr(colon + 1);
     if (n == 3) {
-      error = "--rezero-at '" + text + "': too many ':'" + form;
-      return false;
+      return Status::invalid("--rezero-at '" + text + "': too many ':'" + form);
     }
   }
   RezeroSpec r;
@@ -98,30 +87,24 @@ bool parse_rezero_spec(const std::string& text, RezeroSpec& out, std::string& er
     r.by_index = true;
     const auto res = std::from_chars(at.data(), at.data() + at.size(), r.index);
     if (at.empty() || res.ec != std::errc() || res.ptr != at.data() + at.size()) {
-      error = "--rezero-at '" + text + "': N is not a sample index" + form;
-      return false;
+      return Status::invalid("--rezero-at '" + text + "': N is not a sample index" + form);
     }
   } else if (!parse_number(at, r.t)) {
-    error = "--rezero-at '" + text + "': T is not a finite number" + form;
-    return false;
+    return Status::invalid("--rezero-at '" + text + "': T is not a finite number" + form);
   }
   if (n > 1 && !parse_number(parts[1], r.angle_deg)) {
-    error = "--rezero-at '" + text + "': DEG is not a finite number" + form;
-    return false;
+    return Status::invalid("--rezero-at '" + text + "': DEG is not a finite number" + form);
   }
   if (n > 2 && !parse_number(parts[2], r.last_s)) {
-    error = "--rezero-at '" + text + "': LAST_S is not a finite number" + form;
-    return false;
+    return Status::invalid("--rezero-at '" + text + "': LAST_S is not a finite number" + form);
   }
   ZeroCommand c;
   c.angle_deg = r.angle_deg;
   c.last_s = r.last_s;
   if (const Status v = validate(c); !v) {
-    error = "--rezero-at '" + text + "': " + v.message();
-    return false;
+    return Status::invalid("--rezero-at '" + text + "': " + v.message());
   }
-  out = r;
-  return true;
+  return r;
 }
 
 }  // namespace jointflow::offline

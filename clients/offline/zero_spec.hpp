@@ -6,14 +6,15 @@
 #include <string>
 
 #include "jointflow/fitter.hpp"
+#include "jointflow/status.hpp"
 
 namespace jointflow::offline {
 
-// Parses the option value; on failure returns false and explains why in `error`.
-bool parse_zero_spec(const std::string& text, ZeroReference& out, std::string& error);
+// Parses the option value; on failure the Status says why, in the option's terms.
+Result<ZeroReference> parse_zero_spec(const std::string& text);
 
 // --zero-standing[=DEG] with --zero-still-s S: automatic standing calibration at DEG degrees.
-bool parse_standing_spec(const std::string& deg_text, double min_still_s, StandingZero& out, std::string& error);
+Result<StandingZero> parse_standing_spec(const std::string& deg_text, double min_still_s);
 
 // --rezero-at T[:DEG[:LAST_S]] or @N[:DEG[:LAST_S]]: a run-time re-zero as jointflow-ctl sends it
 // (zero_command.hpp), at the first sample whose time is >= T s, or at sample index N (the index
@@ -25,6 +26,6 @@ struct RezeroSpec {
   double angle_deg = 0.0;   // deg
   double last_s = 1.0;      // s, span of past outputs averaged
 };
-bool parse_rezero_spec(const std::string& text, RezeroSpec& out, std::string& error);
+Result<RezeroSpec> parse_rezero_spec(const std::string& text);
 
 }  // namespace jointflow::offline

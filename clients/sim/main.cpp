@@ -104,40 +104,43 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  std::string err;
   for (const auto& s : slip_args) {
-    sim::SlipEvent e;
-    if (!sim_cli::parse_slip(s, &e, &err)) return usage_error(err);
-    p.slips.push_back(e);
+    const auto e = sim_cli::parse_slip(s);
+    if (!e) return usage_error(e.status().message());
+    p.slips.push_back(*e);
   }
   for (const auto& s : pause_args) {
-    sim::PauseEvent e;
-    if (!sim_cli::parse_pause(s, &e, &err)) return usage_error(err);
-    p.pauses.push_back(e);
+    const auto e = sim_cli::parse_pause(s);
+    if (!e) return usage_error(e.status().message());
+    p.pauses.push_back(*e);
   }
   std::sort(p.pauses.begin(), p.pauses.end(),
             [](const sim::PauseEvent& a, const sim::PauseEvent& b) { return a.t_s < b.t_s; });
   for (const auto& s : swing_args) {
-    sim::KneeSwingEvent e;
-    if (!sim_cli::parse_knee_swing(s, &e, &err)) return usage_error(err);
-    p.knee_swings.push_back(e);
+    const auto e = sim_cli::parse_knee_swing(s);
+    if (!e) return usage_error(e.status().message());
+    p.knee_swings.push_back(*e);
   }
   const std::pair<const std::string*, Vec3*> vectors[] = {
       {&gbt, &p.gyr_bias_t}, {&gbs, &p.gyr_bias_s}, {&abt, &p.acc_bias_t}, {&abs_, &p.acc_bias_s}};
   for (const auto& [text, target] : vectors) {
-    if (!text->empty() && !sim_cli::parse_vec3(*text, target, &err)) return usage_error("bias " + err);
+    if (text->empty()) continue;
+    const auto v = sim_cli::parse_vec3(*text);
+    if (!v) return usage_error("bias " + v.status().message());
+    *target = *v;
   }
   if (!mount_t_arg.empty() || !mount_s_arg.empty()) {
     if (random_mount) return usage_error("--random-mount conflicts with --mount-t/--mount-s");
     p.random_mount = false;
-    Vec3 v = Vec3::Zero();
     if (!mount_t_arg.empty()) {
-      if (!sim_cli::parse_vec3(mount_t_arg, &v, &err)) return usage_error("--mount-t " + err);
-      p.mount_rotvec_t = v * kDeg2Rad;
+      const auto v = sim_cli::parse_vec3(mount_t_arg);
+      if (!v) return usage_error("--mount-t " + v.status().message());
+      p.mount_rotvec_t = *v * kDeg2Rad;
     }
     if (!mount_s_arg.empty()) {
-      if (!sim_cli::parse_vec3(mount_s_arg, &v, &err)) return usage_error("--mount-s " + err);
-      p.mount_rotvec_s = v * kDeg2Rad;
+      const auto v = sim_cli::parse_vec3(mount_s_arg);
+      if (!v) return usage_error("--mount-s " + v.status().message());
+      p.mount_rotvec_s = *v * kDeg2Rad;
     }
   }
   for (const auto& e : p.slips) {

@@ -32,11 +32,10 @@ bool parse_number(const std::string& s, double* out) {
 
 }  // namespace
 
-bool parse_slip(const std::string& text, sim::SlipEvent* out, std::string* error) {
+Result<sim::SlipEvent> parse_slip(const std::string& text) {
   const auto parts = split(text, ':');
   auto fail = [&](const std::string& why) {
-    *error = "--slip '" + text + "': " + why + " (expected SENSOR:TIME_S:ANGLE_DEG[:DURATION_S])";
-    return false;
+    return Status::invalid("--slip '" + text + "': " + why + " (expected SENSOR:TIME_S:ANGLE_DEG[:DURATION_S])");
   };
   if (parts.size() != 3 && parts.size() != 4) return fail("wrong number of fields");
   sim::SlipEvent e;
@@ -51,49 +50,38 @@ bool parse_slip(const std::string& text, sim::SlipEvent* out, std::string* error
   if (!parse_number(parts[2], &e.angle_deg)) return fail("angle must be a number");
   if (parts.size() == 4 && (!parse_number(parts[3], &e.duration_s) || e.duration_s <= 0.0))
     return fail("duration must be a number > 0");
-  *out = e;
-  return true;
+  return e;
 }
 
-bool parse_pause(const std::string& text, sim::PauseEvent* out, std::string* error) {
+Result<sim::PauseEvent> parse_pause(const std::string& text) {
   const auto parts = split(text, ':');
   sim::PauseEvent e;
   if (parts.size() != 2 || !parse_number(parts[0], &e.t_s) || !parse_number(parts[1], &e.duration_s) ||
-      e.duration_s < 0.0) {
-    *error = "--pause '" + text + "': expected TIME_S:DURATION_S with DURATION_S >= 0";
-    return false;
-  }
-  *out = e;
-  return true;
+      e.duration_s < 0.0)
+    return Status::invalid("--pause '" + text + "': expected TIME_S:DURATION_S with DURATION_S >= 0");
+  return e;
 }
 
-bool parse_knee_swing(const std::string& text, sim::KneeSwingEvent* out, std::string* error) {
+Result<sim::KneeSwingEvent> parse_knee_swing(const std::string& text) {
   const auto parts = split(text, ':');
   sim::KneeSwingEvent e;
   bool ok = (parts.size() >= 2 && parts.size() <= 4) && parse_number(parts[0], &e.t_s) &&
             parse_number(parts[1], &e.duration_s) && e.duration_s > 0.0;
   if (ok && parts.size() >= 3) ok = parse_number(parts[2], &e.amplitude_deg);
   if (ok && parts.size() == 4) ok = parse_number(parts[3], &e.freq_hz) && e.freq_hz > 0.0;
-  if (!ok) {
-    *error = "--knee-swing '" + text +
-             "': expected TIME_S:DURATION_S[:AMPLITUDE_DEG[:FREQ_HZ]] with DURATION_S, FREQ_HZ > 0";
-    return false;
-  }
-  *out = e;
-  return true;
+  if (!ok)
+    return Status::invalid("--knee-swing '" + text +
+                           "': expected TIME_S:DURATION_S[:AMPLITUDE_DEG[:FREQ_HZ]] with DURATION_S, FREQ_HZ > 0");
+  return e;
 }
 
-bool parse_vec3(const std::string& text, Vec3* out, std::string* error) {
+Result<Vec3> parse_vec3(const std::string& text) {
   const auto parts = split(text, ',');
   Vec3 v;
   bool ok = parts.size() == 3;
   for (std::size_t i = 0; ok && i < 3; ++i) ok = parse_number(parts[i], &v[static_cast<int>(i)]);
-  if (!ok) {
-    *error = "'" + text + "': expected three comma-separated numbers X,Y,Z";
-    return false;
-  }
-  *out = v;
-  return true;
+  if (!ok) return Status::invalid("'" + text + "': expected three comma-separated numbers X,Y,Z");
+  return v;
 }
 
 }  // namespace jointflow::sim_cli

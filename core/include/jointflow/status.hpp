@@ -1,5 +1,8 @@
 #pragma once
-// Status / Result: errors cross I/O boundaries as values, never as exceptions.
+// Status / Result: errors cross I/O boundaries as values, never as exceptions, and the one way
+// of reporting an error in this project (docs/ARCHITECTURE.md, "Errors"): a function that can
+// fail returns Status (nothing else to return) or Result<T>; both are [[nodiscard]], so an error
+// cannot be dropped silently. Messages name the file, line and field, or the option.
 #include <string>
 #include <utility>
 #include <variant>
@@ -8,7 +11,7 @@ namespace jointflow {
 
 enum class StatusCode { Ok, InvalidArgument, NotFound, IoError, ParseError, DataError, Unavailable };
 
-class Status {
+class [[nodiscard]] Status {
  public:
   Status() = default;
   Status(StatusCode code, std::string message) : code_(code), message_(std::move(message)) {}
@@ -30,7 +33,7 @@ class Status {
 
 // A value or the Status that explains why there is none.
 template <typename T>
-class Result {
+class [[nodiscard]] Result {
  public:
   Result(T value) : v_(std::move(value)) {}            // NOLINT(google-explicit-constructor)
   Result(Status status) : v_(std::move(status)) {}     // NOLINT(google-explicit-constructor)
