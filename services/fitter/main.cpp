@@ -2,7 +2,9 @@
 // and publishes one JointParameters per boundary: on jointflow/params (newest per joint,
 // TRANSIENT_LOCAL, for live fusion and late joiners) and, in lockstep, on jointflow/boundary
 // (KEEP_ALL, every boundary, then an end_of_stream marker).
+#include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
 
 #include <deque>
@@ -13,6 +15,7 @@
 #include "jointflow/svc/dds.hpp"
 #include "jointflow/svc/imu_input.hpp"
 #include "jointflow/svc/process.hpp"
+#include "takeover_republish.hpp"
 
 using namespace jointflow;
 using namespace jointflow::svc;
@@ -100,7 +103,14 @@ int main(int argc, char** argv) {
   auto* params = node->writer(TopicId::Params);
   auto* boundary = lockstep ? node->writer(TopicId::Boundary) : nullptr;
   auto* progress_w = lockstep ? node->writer(TopicId::Progress) : nullptr;
-  if (!imu || !params || (lockstep && (!boundary || !progress_w))) return 3;
+  // Fail-over: this fitter's own reader of jointflow/params tells who owns each joint and when
+  // another fitter's writer stops asserting its liveliness (takeover_republish.hpp).
+  const bool failover = cfg->pb.live().fitter_failover();
+  auto* params_r = failover ? node->reader(TopicId::Params) : nullptr;
+  if (!imu || !params || (lockstep && (!boundary || !progress_w)) || (failover && !params_r)) return 3;
+  auto failover_cfg = fitter_failover(*cfg);  // checked by DdsNode::create already
+  if (!failover_cfg) return 2;
+  ParamsLiveliness liveliness(*failover_cfg, params);  // asserts the writer's liveliness (fail-over)
 
   // A new session id per start lets the fusion tell a restarted fitter from an old one.
   const std::uint64_t session = std::random_device{}() | (std::uint64_t(std::random_device{}()) << 32);
@@ -124,6 +134,8 @@ int main(int argc, char** argv) {
     spdlog::warn("--strength has no effect without live {{ fitter_failover: true }}");
 
   msg::JointParameters m;
+  std::vector<msg::JointParameters> latest(fits.size());  // what a takeover writes again
+  TakeoverRepublish takeover(fits.size());
   auto publish = [&](std::size_t k, const ParamsUpdate& u) {
     const auto& spec = cfg->joints[k];
     to_msg(u, m);
@@ -134,6 +146,8 @@ int main(int argc, char** argv) {
     m.boundary_timestamp_ns(fits[k].timestamp_of(u.boundary_sample));
     params->write(&m);
     if (boundary) boundary->write(&m);
+    latest[k] = m;
+    takeover.published(k);
     ++fits[k].updates;
     const bool new_version = u.version != fits[k].last_version;
     fits[k].last_version = u.version;
@@ -153,8 +167,41 @@ int main(int argc, char** argv) {
                    u.version, u.window_index, to_string(u.status), u.cost_j);
   };
 
+  const eprosima::fastrtps::rtps::GuidPrefix_t self = node->participant()->guid().guidPrefix;
+  auto watch_owners = [&] {
+    msg::JointParameters r;
+    svc::dds::SampleInfo info;
+    while (params_r->take_next_sample(&r, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      for (std::size_t k = 0; k < fits.size(); ++k)
+        if (cfg->joints[k].id == r.joint_id()) takeover.owner_seen(k, r.session() == session);
+    }
+    svc::dds::LivelinessChangedStatus st;
+    params_r->get_liveliness_changed_status(st);
+    const auto& h = st.last_publication_handle.value;  // the writer's GUID: prefix, then entity id
+    bool own = true;
+    for (std::size_t i = 0; i < self.size; ++i) own = own && h[i] == self.value[i];
+    if (st.not_alive_count_change > 0 && own)
+      spdlog::warn("[takeover] this fitter's own parameters writer missed its liveliness lease ({} ms): "
+                   "an overloaded host; the standby takes the joints until the next assertion",
+                   cfg->pb.live().fitter_lease_ms() ? cfg->pb.live().fitter_lease_ms() : kDefaultFitterLeaseMs);
+    else if (st.not_alive_count_change > 0) {
+      takeover.writers_lost(st.not_alive_count_change, monotonic_ns());
+      spdlog::warn("[takeover] another fitter's parameters writer lost its liveliness ({} alive, {} not alive): "
+                   "writing this fitter's latest parameters again", st.alive_count, st.not_alive_count);
+    } else if (st.alive_count_change > 0 && st.not_alive_count == 0 && takeover.takeovers() > 0) {
+      spdlog::info("[takeover] every fitter's parameters writer is alive ({} alive)", st.alive_count);
+    }
+    for (const std::size_t k : takeover.due(monotonic_ns())) {
+      params->write(&latest[k]);
+      spdlog::info("[takeover] joint={} version={} boundary={} written again", cfg->joints[k].id,
+                   latest[k].version(), latest[k].boundary_index());
+    }
+  };
+
   while (!shutdown_requested()) {
     input.wait_and_take(100);
+    if (params_r) watch_owners();
     bool all_done = true;
     for (std::size_t k = 0; k < fits.size(); ++k) {
       auto& in = input.joints()[k];
@@ -205,6 +252,7 @@ int main(int argc, char** argv) {
   for (std::size_t k = 0; k < fits.size(); ++k) save_last_params(cfg->joints[k], fits[k].fitter);
   spdlog::info("shutting down{}", shutdown_note());
   input.close();  // before the node deletes the readers its wait set holds
+  liveliness.stop();  // before the node deletes the writer it asserts
   node.reset();
   return 0;
 }

@@ -4,6 +4,7 @@
 //   marked Stale when the fitter has gone quiet or was restarted and has no parameters yet;
 // - lockstep: at each boundary wait (bounded) for that boundary's update on jointflow/boundary,
 //   exactly as core::Pipeline wires fitter and fusion, so the output equals jointflow-offline.
+#include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
@@ -107,6 +108,7 @@ class FusionService {
       progress_w_ = node.writer(TopicId::Progress);
     } else {
       params_ = node.reader(TopicId::Params);
+      failover_ = cfg.pb.live().fitter_failover();
     }
     fitters_ = watch_publishers(lockstep_ ? boundary_ : params_, "joint", cfg.pb.dds().system_id());
     for (const auto& j : cfg.joints) joints_.push_back(std::make_unique<FusionJoint>(j, cfg));
@@ -348,7 +350,30 @@ class FusionService {
   }
 
   // ---- live ----
+  // Fail-over: the reader's liveliness status. Fast DDS has already handed the joints of a writer
+  // that lost its liveliness to the next strongest fitter; this only says so (when, at which
+  // sample), so that an operator (and integration.kill_primary) sees the detection.
+  void watch_fitter_liveliness() {
+    svc::dds::LivelinessChangedStatus st;
+    if (params_->get_liveliness_changed_status(st) != ReturnCode_t::RETCODE_OK) return;
+    if (st.not_alive_count_change <= 0 && st.alive_count_change <= 0) return;
+    std::string at;
+    for (std::size_t k = 0; k < joints_.size(); ++k)
+      at += fmt::format("{}{}={}", k ? " " : "", cfg_.joints[k].id, joints_[k]->outputs);
+    std::string prefix;
+    for (int i = 0; i < 12; ++i) prefix += fmt::format("{}{:02x}", i ? "." : "", st.last_publication_handle.value[i]);
+    if (st.not_alive_count_change > 0)
+      spdlog::warn("[fitter-lost] a fitter's parameters writer (GUID prefix {}) lost its liveliness ({} alive, {} not "
+                   "alive) at sample {}: its joints go to the next strongest fitter", prefix, st.alive_count,
+                   st.not_alive_count, at);
+    else if (lost_seen_)
+      spdlog::info("[fitter-alive] a fitter's parameters writer (GUID prefix {}) asserts its liveliness ({} alive, {} "
+                   "not alive) at sample {}", prefix, st.alive_count, st.not_alive_count, at);
+    lost_seen_ = lost_seen_ || st.not_alive_count_change > 0;
+  }
+
   void poll_params() {
+    if (failover_) watch_fitter_liveliness();
     msg::JointParameters m;
     svc::dds::SampleInfo info;
     while (params_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
@@ -398,6 +423,8 @@ class FusionService {
   bool imu_ = false;  // both IMU readers created
   svc::dds::DataReader* boundary_ = nullptr;
   svc::dds::DataReader* params_ = nullptr;
+  bool failover_ = false;   // live.fitter_failover: params_ is EXCLUSIVE with a liveliness lease
+  bool lost_seen_ = false;  // a fitter's writer lost its liveliness once (then regains are logged)
   svc::dds::DataWriter* angle_ = nullptr;
   svc::dds::DataWriter* progress_w_ = nullptr;
   std::unique_ptr<ProgressReporter> progress_;

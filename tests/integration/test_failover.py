@@ -1,12 +1,17 @@
 #!/usr/bin/env python3
 """Fitter fail-over (issue 9, section 4): two fitters for the same joint with live.fitter_failover
-(DDS exclusive ownership on jointflow/params, strengths 10 and 5). Only the stronger one's
-parameters reach the fusion; after `kill -9` of it the fusion adopts the other's within its
-liveliness lease plus one boundary, versions never go back and the angles are never stale.
+(DDS exclusive ownership on jointflow/params, strengths 10 and 5, AUTOMATIC writer liveliness of
+live.fitter_lease_ms). Only the stronger one's parameters reach the fusion; after `kill -9` of it
+the fusion's reader notices the lost liveliness within the lease, the standby writes its latest
+parameters again at that moment (services/fitter/takeover_republish.hpp), and the fusion adopts
+them at its first boundary after the detection. Versions never go back, the angles are never
+stale for more than one boundary.
     test_failover.py kill_primary
 Env: JF_BIN_DIR, JF_SOURCE_DIR."""
 import datetime
+import math
 import os
+import random
 import re
 import sys
 import time
@@ -16,7 +21,15 @@ from harness import check, main, read_angles, versions_change_only_at_boundaries
 
 RATE_HZ = 100
 CHECK_EVERY = 25          # core default: one boundary = 25 samples = 250 ms at 100 Hz
-LEASE_MS = 200           # live.fitter_lease_ms default
+LEASE_MS = 50             # live.fitter_lease_ms default (kDefaultFitterLeaseMs)
+CONFIRM_MS = 25           # TakeoverRepublishParams::confirm_ns: the standby's second write
+# Bounds, near the 6 runs quoted in deploy/README.md ("Fitter fail-over"; 2-core machine, load
+# 4-11): the fusion saw the loss 43-49 ms after the kill (the lease, less up to one assertion
+# period of lease/4, plus the fusion's poll of at most 10 ms), then adopted at the first
+# boundary after it, 70-240 ms of stream later. Margins: 30 ms on the detection (timers on a
+# loaded host), 20 ms on the rest.
+DETECT_MAX_MS = LEASE_MS + 30
+DELAY_MAX_MS = DETECT_MAX_MS + 250 + 20   # + at most one boundary to the first one after it
 
 
 def log_time(line, day):
@@ -39,7 +52,9 @@ def t_kill_primary(run):
     gateway = run.start("gateway", "jointflow-gateway", "-c", cfg, "--wait-readers", "3")
     primary.wait_log(r"\[params\] joint=knee version=2", 60)
     secondary.wait_log(r"\[params\] joint=knee version=2", 60)
-    time.sleep(2.0)
+    # The kill falls anywhere in a boundary (the delay to the next boundary is part of the result).
+    phase_s = random.uniform(0.0, CHECK_EVERY / RATE_HZ)
+    time.sleep(2.0 + phase_s)
     # The fusion logs each change of the session it receives. Before the kill the primary must
     # own the joint (the secondary may come first while the primary is still being matched).
     received = re.findall(r"\[received\] joint=knee session=([0-9a-f]{16})", fusion.text())
@@ -47,21 +62,26 @@ def t_kill_primary(run):
                                                f"the last must be the primary's {sess_p} (exclusive ownership)")
     switches_before = len(received) - 1
     run.killed = True
+    t_kill = time.time()  # before the kill: the delays below are upper bounds
     primary.kill()
-    t_kill = time.time()
     day = datetime.datetime.now().replace(hour=0, minute=0, second=0, microsecond=0)
-    rx = re.compile(r".*adopting parameters of a new fitter session \(version (\d+)\) at sample (\d+)")
-    m = None
-    end = time.time() + 10
-    while m is None and time.time() < end:
-        for line in fusion.text().splitlines():
-            mm = rx.match(line)
-            if mm and log_time(line, day) > t_kill:
-                m = mm
-                break
-        time.sleep(0.05)
-    check(m is not None, "the fusion did not adopt the secondary's parameters within 10 s of the kill")
-    delay_ms = (log_time(m.group(0), day) - t_kill) * 1000.0
+
+    def first_after_kill(pattern, what, timeout=10.0):
+        rx = re.compile(pattern)
+        end = time.time() + timeout
+        while time.time() < end:
+            for line in fusion.text().splitlines():
+                mm = rx.match(line)
+                if mm and log_time(line, day) >= t_kill - 0.001:
+                    return mm, log_time(line, day)
+            time.sleep(0.05)
+        check(False, f"the fusion did not log {what} within {timeout:.0f} s of the kill")
+
+    lost, t_lost = first_after_kill(r".*\[fitter-lost\] .* at sample knee=(\d+):", "the primary's lost liveliness")
+    m, t_adopt = first_after_kill(r".*adopting parameters of a new fitter session \(version (\d+)\) at sample (\d+)",
+                                  "the adoption of the secondary's parameters")
+    detect_ms = (t_lost - t_kill) * 1000.0
+    delay_ms = (t_adopt - t_kill) * 1000.0
     check(gateway.wait_exit(90) == 0, "gateway failed")
     check(fusion.wait_exit(30) == 0, "fusion failed")
     check(secondary.stop() == 0, "secondary fitter did not stop cleanly")
@@ -80,12 +100,32 @@ def t_kill_primary(run):
         longest = max(longest, cur)
     check(longest <= CHECK_EVERY, f"stale for {longest} samples in a row (more than one boundary)")
     boundary_ms = 1000.0 * CHECK_EVERY / RATE_HZ
-    print(f"secondary's parameters adopted {delay_ms:.0f} ms after kill -9 of the primary "
-          f"(lease {LEASE_MS} ms, boundary {boundary_ms:.0f} ms), version {m.group(1)} at sample "
-          f"{m.group(2)}; longest stale run {longest} samples; {switches_before} owner switch(es) before the kill")
-    # The owner changes when the lease runs out; the secondary's next boundary is then adopted at
-    # the fusion's next boundary: lease + 1 boundary (+ 100 ms for scheduling on a loaded machine).
-    check(delay_ms <= LEASE_MS + boundary_ms + 100, f"adopted {delay_ms:.0f} ms after the kill")
+    # The first boundary after the detection: the output index b >= n (outputs 0..n-1 were out
+    # when the loss was logged) with (b + 1) % CHECK_EVERY == 0; the adoption names sample b + 1.
+    n, adopted_at = int(lost.group(1)), int(m.group(2))
+    first = math.ceil((n + 1) / CHECK_EVERY) * CHECK_EVERY
+    to_first_ms = (first - n) * 1000.0 / RATE_HZ  # stream time from the detection to that boundary
+    rewrites = re.findall(r"\[takeover\] joint=knee version=\d+ boundary=(\d+) written again", secondary.text())
+    # Which of the standby's samples the fusion took first (one it wrote again, or its next boundary).
+    got = re.findall(rf"\[received\] joint=knee session={sess_s} version=\d+ boundary=(\d+)", fusion.text())
+    took = got[-1] if got else "none"
+    standby_lines = [ln for ln in secondary.text().splitlines() if "another fitter's parameters writer lost" in ln]
+    standby_ms = (log_time(standby_lines[0], day) - t_kill) * 1000.0 if standby_lines else float("nan")
+    print(f"kill -9 of the primary (2 s + {phase_s * 1000:.0f} ms after its version 2): lost liveliness seen by the fusion "
+          f"after {detect_ms:.0f} ms (sample {n}), by the standby after {standby_ms:.0f} ms; "
+          f"secondary's parameters adopted after {delay_ms:.0f} ms (version {m.group(1)} at sample {adopted_at}; "
+          f"first boundary after the detection: {first}, {to_first_ms:.0f} ms on); lease {LEASE_MS} ms, boundary "
+          f"{boundary_ms:.0f} ms; the standby wrote its latest parameters again (boundaries {rewrites}), the fusion "
+          f"took its boundary {took} first; longest stale run "
+          f"{longest} samples; {switches_before} owner switch(es) before the kill")
+    check(len(rewrites) >= 1, "the standby did not write its latest parameters again at the takeover")
+    check(detect_ms <= DETECT_MAX_MS, f"the fusion saw the primary's lost liveliness {detect_ms:.0f} ms after the "
+                                      f"kill (bound {DETECT_MAX_MS} ms)")
+    # At the first boundary after the detection, unless that boundary came before the standby's
+    # second write could (the standby may notice the loss a little after the fusion does).
+    check(adopted_at == first or (adopted_at == first + CHECK_EVERY and to_first_ms <= CONFIRM_MS + 10),
+          f"adopted at sample {adopted_at}; the first boundary after the detection (sample {n}) is {first}")
+    check(delay_ms <= DELAY_MAX_MS, f"adopted {delay_ms:.0f} ms after the kill (bound {DELAY_MAX_MS} ms)")
 
 
 TESTS = {
