@@ -23,10 +23,10 @@ RATE_HZ = 100
 CHECK_EVERY = 25          # core default: one boundary = 25 samples = 250 ms at 100 Hz
 LEASE_MS = 50             # live.fitter_lease_ms default (kDefaultFitterLeaseMs)
 CONFIRM_MS = 25           # TakeoverRepublishParams::confirm_ns: the standby's second write
-# Bounds, near the 6 runs quoted in deploy/README.md ("Fitter fail-over"; 2-core machine, load
-# 4-11): the fusion saw the loss 43-49 ms after the kill (the lease, less up to one assertion
+# Bounds, near the 8 runs quoted in deploy/README.md ("Fitter fail-over"; 2-core machine, load
+# 4-11): the fusion saw the loss 42-49 ms after the kill (the lease, less up to one assertion
 # period of lease/4, plus the fusion's poll of at most 10 ms), then adopted at the first
-# boundary after it, 70-240 ms of stream later. Margins: 30 ms on the detection (timers on a
+# boundary after it (20-240 ms of stream later; once, 10 ms before a boundary, at the next). Margins: 30 ms on the detection (timers on a
 # loaded host), 20 ms on the rest.
 DETECT_MAX_MS = LEASE_MS + 30
 DELAY_MAX_MS = DETECT_MAX_MS + 250 + 20   # + at most one boundary to the first one after it
