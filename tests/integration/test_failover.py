@@ -23,11 +23,12 @@ RATE_HZ = 100
 CHECK_EVERY = 25          # core default: one boundary = 25 samples = 250 ms at 100 Hz
 LEASE_MS = 50             # live.fitter_lease_ms default (kDefaultFitterLeaseMs)
 CONFIRM_MS = 25           # TakeoverRepublishParams::confirm_ns: the standby's second write
-# Bounds, near the 8 runs quoted in deploy/README.md ("Fitter fail-over"; 2-core machine, load
-# 4-11): the fusion saw the loss 42-49 ms after the kill (the lease, less up to one assertion
+# Bounds, near the 10 runs quoted in deploy/README.md ("Fitter fail-over"; 2-core machine, load
+# 1-11): the fusion logged the loss 42-58 ms after the kill (the lease, less up to one assertion
 # period of lease/4, plus the fusion's poll of at most 10 ms), then adopted at the first
-# boundary after it (20-240 ms of stream later; once, 10 ms before a boundary, at the next). Margins: 30 ms on the detection (timers on a
-# loaded host), 20 ms on the rest.
+# boundary after it (20-240 ms of stream later; once, 10 ms before a boundary, at the next),
+# 51-299 ms after the kill. Margins: 22 ms over the slowest detection seen (timers on a loaded
+# host); the delay bound is that plus one boundary plus 20 ms (51 ms over the slowest seen).
 DETECT_MAX_MS = LEASE_MS + 30
 DELAY_MAX_MS = DETECT_MAX_MS + 250 + 20   # + at most one boundary to the first one after it
 
@@ -61,6 +62,9 @@ def t_kill_primary(run):
     check(received and received[-1] == sess_p, f"before the kill the fusion received sessions {received}; "
                                                f"the last must be the primary's {sess_p} (exclusive ownership)")
     switches_before = len(received) - 1
+    # Losses of a live fitter's liveliness (an overloaded host) before the kill: reported, not
+    # failed on (they hand the joint to the standby until the primary's next boundary).
+    false_losses = fusion.text().count("[fitter-lost]")
     run.killed = True
     t_kill = time.time()  # before the kill: the delays below are upper bounds
     primary.kill()
@@ -117,7 +121,7 @@ def t_kill_primary(run):
           f"first boundary after the detection: {first}, {to_first_ms:.0f} ms on); lease {LEASE_MS} ms, boundary "
           f"{boundary_ms:.0f} ms; the standby wrote its latest parameters again (boundaries {rewrites}), the fusion "
           f"took its boundary {took} first; longest stale run "
-          f"{longest} samples; {switches_before} owner switch(es) before the kill")
+          f"{longest} samples; {switches_before} owner switch(es) and {false_losses} lost liveliness before the kill")
     check(len(rewrites) >= 1, "the standby did not write its latest parameters again at the takeover")
     check(detect_ms <= DETECT_MAX_MS, f"the fusion saw the primary's lost liveliness {detect_ms:.0f} ms after the "
                                       f"kill (bound {DETECT_MAX_MS} ms)")
