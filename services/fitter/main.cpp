@@ -128,8 +128,8 @@ int main(int argc, char** argv) {
   spdlog::info("ready: {} joint(s), domain {}, {} mode, session {:016x}", cfg->joints.size(),
                node->domain(), lockstep ? "lockstep" : "live", session);
   if (cfg->pb.live().fitter_failover())
-    spdlog::info("fail-over: parameters published with exclusive ownership, strength {}",
-                 cfg->pb.live().fitter_strength());
+    spdlog::info("fail-over: parameters published with exclusive ownership, strength {}, liveliness lease {} ms",
+                 cfg->pb.live().fitter_strength(), failover_cfg->lease_ms);
   else if (strength >= 0)
     spdlog::warn("--strength has no effect without live {{ fitter_failover: true }}");
 

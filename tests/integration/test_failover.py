@@ -23,10 +23,10 @@ RATE_HZ = 100
 CHECK_EVERY = 25          # core default: one boundary = 25 samples = 250 ms at 100 Hz
 LEASE_MS = 50             # live.fitter_lease_ms default (kDefaultFitterLeaseMs)
 CONFIRM_MS = 25           # TakeoverRepublishParams::confirm_ns: the standby's second write
-# Bounds, near the 10 runs quoted in deploy/README.md ("Fitter fail-over"; 2-core machine, load
+# Bounds, near the 12 runs quoted in deploy/README.md ("Fitter fail-over"; 2-core machine, load
 # 1-11): the fusion logged the loss 42-58 ms after the kill (the lease, less up to one assertion
 # period of lease/4, plus the fusion's poll of at most 10 ms), then adopted at the first
-# boundary after it (20-240 ms of stream later; once, 10 ms before a boundary, at the next),
+# boundary after it (20-240 ms of stream later; twice, 10 ms before a boundary, at the next),
 # 51-299 ms after the kill. Margins: 22 ms over the slowest detection seen (timers on a loaded
 # host); the delay bound is that plus one boundary plus 20 ms (51 ms over the slowest seen).
 DETECT_MAX_MS = LEASE_MS + 30
