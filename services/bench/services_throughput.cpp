@@ -4,6 +4,11 @@
 // CPU per reading per process and the processing and end-to-end latencies (both stamps are
 // CLOCK_MONOTONIC on this host, written into ImuSample/JointAngle by the services).
 //
+// --stall-fusion AT:DUR adds an overload phase: the fusion is stopped (SIGSTOP) DUR s after AT s of
+// streaming, so it is at any multiple of its capacity, then continued; the benchmark reports how
+// long after SIGCONT the angles are gap-free and real-time again (the recovery), what was lost
+// meanwhile (and whether the fusion counted it), and the loss and latency of the normal phase after.
+//
 // Whatever happens, the services stop with the benchmark: they run in their own process group,
 // get SIGTERM when the benchmark dies (PR_SET_PDEATHSIG, also after SIGKILL of the benchmark),
 // and the whole run is bounded by --timeout.
@@ -16,6 +21,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -133,7 +139,8 @@ std::uint64_t missing_in_log(const std::string& path) {
 
 int main(int argc, char** argv) {
   CLI::App app{"services_throughput: loss, CPU and latency of gateway -> fitter/fusion -> angle over DDS "
-               "(docs/SERVICES-BENCH.md). Exit 0 = zero loss, 1 = loss, 2 = usage, 3 = the run failed "
+               "(docs/SERVICES-BENCH.md). Exit 0 = zero loss (with --stall-fusion: recovered, and zero loss after the "
+               "recovery), 1 = loss, 2 = usage, 3 = the run failed "
                "or timed out."};
   int joints = 4, domain = 60;
   double rate = 1000, duration = 10, timeout = 0;
@@ -164,8 +171,24 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::IsMember({"frames", "per-reading"}));
   app.add_option("--batch-ticks", batch_ticks, "Config gateway.batch_ticks (frames only)")
       ->capture_default_str()->check(CLI::Range(1u, 128u));
+  std::string stall_spec;
+  double realtime_ms = 20, caught_up_s = 1;
+  app.add_option("--stall-fusion", stall_spec, "AT:DUR: overload phase, the fusion stopped (SIGSTOP) for DUR s from AT s "
+                 "after the gateway's start, then continued (SIGCONT); reports the recovery")
+      ->check([](const std::string& v) {
+        double a = 0, d = 0;
+        char c = 0;
+        return std::sscanf(v.c_str(), "%lf:%lf%c", &a, &d, &c) == 2 && a >= 0 && d > 0 && d <= 600
+                   ? std::string() : std::string("expected AT:DUR in s, AT >= 0, 0 < DUR <= 600");
+      });
+  app.add_option("--realtime-ms", realtime_ms, "With --stall-fusion: an angle is real-time when its end-to-end "
+                 "latency is at most this, ms")->capture_default_str()->check(CLI::Range(0.1, 10000.0));
+  app.add_option("--caught-up-s", caught_up_s, "With --stall-fusion: recovered = gap-free real-time angles for this "
+                 "long, s")->capture_default_str()->check(CLI::Range(0.01, 60.0));
   JF_PARSE_CLI(app, argc, argv);
   if (!setup_logging("bench", log_level)) return 2;
+  double stall_at = -1, stall_s = 0;
+  if (!stall_spec.empty()) std::sscanf(stall_spec.c_str(), "%lf:%lf", &stall_at, &stall_s);
   install_shutdown_handlers();
   if (timeout <= 0) timeout = duration + 60;
   const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long>(timeout * 1000));
@@ -245,16 +268,52 @@ int main(int argc, char** argv) {
   std::vector<double> lat_us, proc_us;  // from the sample's own publish / from the look-ahead's
   lat_us.reserve(rows * static_cast<std::size_t>(joints));
   proc_us.reserve(rows * static_cast<std::size_t>(joints));
+  // Every angle as received, for the recovery (--stall-fusion).
+  struct Rx {
+    Clock::time_point at;
+    std::uint32_t joint;
+    std::uint64_t seq;
+    double e2e_us;
+  };
+  std::vector<Rx> rx;
+  if (stall_at >= 0) rx.reserve(rows * static_cast<std::size_t>(joints));
+  std::map<std::string, std::uint32_t> joint_index;
+  for (int j = 0; j < joints; ++j) joint_index["j" + std::to_string(j)] = static_cast<std::uint32_t>(j);
+  // The overload phase runs on its own thread, so that its timing does not depend on the angles.
+  enum class Stall { Before, Stopped, Continued };
+  std::atomic<Stall> stall{Stall::Before};
+  std::atomic<bool> stall_quit{false};
+  Clock::time_point t_stop{}, t_cont{};  // written by the stall thread before `stall` changes
+  std::thread staller;
+  if (stall_at >= 0)
+    staller = std::thread([&] {
+      const auto sleep_until = [&](Clock::time_point t) {
+        while (!stall_quit && Clock::now() < t) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      };
+      sleep_until(t_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(stall_at)));
+      if (stall_quit) return;
+      kill(fusion, SIGSTOP);
+      t_stop = Clock::now();
+      stall = Stall::Stopped;
+      sleep_until(t_stop + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(stall_s)));
+      kill(fusion, SIGCONT);  // also when quitting early: never leave it stopped
+      t_cont = Clock::now();
+      stall = Stall::Continued;
+    });
   msg::JointAngle a;
   svc::dds::SampleInfo info;
   auto last_rx = t_start, first_rx = t_start;
   bool any = false, timed_out = false;
   while (!shutdown_requested()) {
-    reader->wait_for_unread_message({0, 100'000'000});
+    reader->wait_for_unread_message({0, stall_at >= 0 ? 5'000'000u : 100'000'000u});
     while (reader->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       ++count[a.joint_id()];
       lat_us.push_back(static_cast<double>(a.publish_ns() - a.source_publish_ns()) * 1e-3);
+      if (stall_at >= 0) {
+        const auto it = joint_index.find(a.joint_id());
+        if (it != joint_index.end()) rx.push_back({Clock::now(), it->second, a.seq(), lat_us.back()});
+      }
       proc_us.push_back(static_cast<double>(a.publish_ns() - a.input_publish_ns()) * 1e-3);
       last_rx = Clock::now();
       if (!any) first_rx = last_rx;
@@ -262,12 +321,18 @@ int main(int argc, char** argv) {
     }
     reap(gateway, r_gateway, false);
     // Done when the gateway has exited and nothing came for 2 s (the last angles drained).
-    if (r_gateway.done && Clock::now() - std::max(last_rx, t_start) > std::chrono::seconds(2)) break;
+    if (r_gateway.done && Clock::now() - std::max(last_rx, t_start) > std::chrono::seconds(2) &&
+        stall != Stall::Stopped)
+      break;
     if (Clock::now() > deadline) {
       timed_out = true;
       spdlog::error("--timeout {} s reached: stopping the services", timeout);
       break;
     }
+  }
+  if (staller.joinable()) {
+    stall_quit = true;
+    staller.join();
   }
   // The fitter's and fusion's stream cost: sampled now, before their shutdown (which is not the stream's).
   const double fitter_cpu = cpu_seconds(fitter) - fitter_cpu0, fusion_cpu = cpu_seconds(fusion) - fusion_cpu0;
@@ -283,6 +348,52 @@ int main(int argc, char** argv) {
   const std::uint64_t lost = expected - std::min(total, expected);
   const std::uint64_t counted = missing_in_log((work / "fusion.log").string());
   std::vector<double> l = lat_us, q = proc_us;
+  // Recovery: the first angle after SIGCONT from which, for caught_up_s of receive time, every
+  // angle follows its joint's previous one by one seq and is at most realtime_ms old.
+  bool recovered = false;
+  double recovery_ms = -1, after_e2e_p99 = 0;
+  std::uint64_t lost_after = 0, after_angles = 0;
+  if (stall == Stall::Continued) {
+    std::vector<std::int64_t> last(static_cast<std::size_t>(joints), -1);
+    std::vector<bool> good(rx.size(), false);
+    for (std::size_t i = 0; i < rx.size(); ++i) {
+      auto& prev = last[rx[i].joint];
+      good[i] = (prev < 0 || rx[i].seq == static_cast<std::uint64_t>(prev) + 1) && rx[i].e2e_us <= 1e3 * realtime_ms;
+      prev = static_cast<std::int64_t>(rx[i].seq);
+    }
+    std::size_t streak = rx.size();  // start of the current good streak (index), rx.size() = none
+    std::size_t rec = rx.size();
+    for (std::size_t i = 0; i < rx.size(); ++i) {
+      if (rx[i].at < t_cont) continue;
+      if (!good[i]) {
+        streak = rx.size();
+        continue;
+      }
+      if (streak == rx.size()) streak = i;
+      if (rx[i].at - rx[streak].at >= std::chrono::duration<double>(caught_up_s)) {
+        rec = streak;
+        break;
+      }
+    }
+    if (rec < rx.size()) {
+      recovered = true;
+      recovery_ms = 1e3 * std::chrono::duration<double>(rx[rec].at - t_cont).count();
+      // The normal phase, from the recovery on: every joint's seqs must follow without a gap.
+      std::vector<std::int64_t> seen(static_cast<std::size_t>(joints), -1);
+      std::vector<double> e2e;
+      for (std::size_t i = rec; i < rx.size(); ++i) {
+        auto& prev = seen[rx[i].joint];
+        if (prev >= 0 && rx[i].seq > static_cast<std::uint64_t>(prev) + 1) lost_after += rx[i].seq - prev - 1;
+        prev = static_cast<std::int64_t>(rx[i].seq);
+        e2e.push_back(rx[i].e2e_us);
+        ++after_angles;
+      }
+      // Joints whose last angle is not the stream's last row lost their tail too.
+      for (const auto p : seen)
+        if (p >= 0 && static_cast<std::uint64_t>(p) + 1 < rows) lost_after += rows - 1 - static_cast<std::uint64_t>(p);
+      after_e2e_p99 = pct(e2e, 0.99);
+    }
+  }
   const double per_reading = 1e6 / static_cast<double>(readings);
   std::printf("services_throughput: %d joints = %d sensors x %.0f Hz (%.0f IMU samples/s), %.0f s of data, "
               "transport %s, IMU %s%s\n", joints, 2 * joints, rate, 2 * joints * rate, duration, transport.c_str(),
@@ -303,18 +414,35 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(readings), wall, gw_cpu * per_reading, 100 * gw_cpu / wall,
               fitter_cpu * per_reading, 100 * fitter_cpu / wall, fusion_cpu * per_reading, 100 * fusion_cpu / wall,
               (gw_cpu + fitter_cpu + fusion_cpu) * per_reading);
+  if (stall != Stall::Before) {
+    if (recovered)
+      std::printf("  overload: fusion stopped %.2f s from %.1f s; recovered (gap-free, end-to-end <= %.0f ms for %.1f s) "
+                  "%.0f ms after SIGCONT; normal phase after: %llu angles, %llu lost, end-to-end p99 %.0f us\n",
+                  std::chrono::duration<double>(t_cont - t_stop).count(), stall_at, realtime_ms, caught_up_s, recovery_ms,
+                  static_cast<unsigned long long>(after_angles), static_cast<unsigned long long>(lost_after), after_e2e_p99);
+    else
+      std::printf("  overload: fusion stopped %.2f s from %.1f s; NOT recovered (no %.1f s of gap-free angles within "
+                  "%.0f ms end-to-end after SIGCONT)\n", std::chrono::duration<double>(t_cont - t_stop).count(),
+                  stall_at, caught_up_s, realtime_ms);
+  }
   // One line per run for tables (services/bench/run_matrix.sh).
   std::printf("RESULT sensors=%d transport=%s layout=%s batch_ticks=%u imu=%s loss_pct=%.4f counted=%llu proc_p50=%.0f proc_p99=%.0f "
               "proc_p999=%.0f e2e_p50=%.0f e2e_p99=%.0f e2e_p999=%.0f cpu_us_gateway=%.1f cpu_us_fitter=%.1f "
-              "cpu_us_fusion=%.1f cpu_us_all=%.1f realtime=%.3f timed_out=%d\n",
+              "cpu_us_fusion=%.1f cpu_us_all=%.1f realtime=%.3f timed_out=%d%s\n",
               2 * joints, transport.c_str(), imu_layout.c_str(), batch_ticks, best_effort ? "best_effort" : "reliable",
               expected ? 100.0 * static_cast<double>(lost) / static_cast<double>(expected) : 0.0,
               static_cast<unsigned long long>(counted), pct(q, 0.5), pct(q, 0.99), pct(q, 0.999), pct(l, 0.5),
               pct(l, 0.99), pct(l, 0.999), gw_cpu * per_reading, fitter_cpu * per_reading, fusion_cpu * per_reading,
-              (gw_cpu + fitter_cpu + fusion_cpu) * per_reading, streaming / data_s, timed_out ? 1 : 0);
+              (gw_cpu + fitter_cpu + fusion_cpu) * per_reading, streaming / data_s, timed_out ? 1 : 0,
+              stall == Stall::Before ? ""
+                  : fmt::format(" stall_s={:.2f} recovery_ms={:.0f} lost_after={} after_e2e_p99={:.0f}",
+                                std::chrono::duration<double>(t_cont - t_stop).count(), recovery_ms, lost_after,
+                                after_e2e_p99).c_str());
   std::fflush(stdout);
   node.reset();
-  if (total == expected && !timed_out) {
+  // With an overload phase, loss during it is expected: the result is the recovery.
+  const bool ok = stall_at >= 0 ? recovered && lost_after == 0 : total == expected;
+  if (ok && !timed_out) {
     fs::remove_all(work);
     return 0;
   }
