@@ -73,7 +73,7 @@ set(JF_IT_FEATURE_TESTS
     "test_input_formats:gateway_dialect:ONCE" "test_input_formats:gateway_unit_message:ONCE"
     "test_input_formats:pipeline_default_args:ONCE"
     "test_sensor_lost:sensor_lost:ONCE" "test_sensor_lost:udp_ids_ready:ONCE"
-    "test_overload:fusion_stalled:BOTH")
+    "test_overload:fusion_stalled:BOTH" "test_overload:fusion_throttled:BOTH")
 foreach(entry ${JF_IT_FEATURE_TESTS})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 file)

@@ -18,7 +18,7 @@ appears, and check:
     (each stop shows in its rows after the SIGCONT as lateness or as a gap, together >= 80 % of it);
   - B, never stopped, keeps its angles coming, gap-free and on time, from A's first stop to
     AFTER_S after its last SIGCONT: a stalled reader costs the others nothing;
-  - throttled: A's angles keep coming in every slot it runs, at most a stop plus REALTIME_MS late;
+  - throttled: A's angles keep coming in every slot it runs, at most a stop plus LATE_MS late;
   - after the last SIGCONT, A is back (CAUGHT_UP_S of gap-free rows within REALTIME_MS) within
     RECOVERY_S, and then loses nothing and stays within LATE_MS for AFTER_S.
 Lateness: the wall time at which a row appears in the CSV (polled every 5 ms; the fusion flushes
@@ -39,16 +39,22 @@ from harness import check, main  # noqa: E402
 RATE_HZ = 1000       # per sensor; frames (one per tick) at the same rate
 DEPTH = 256          # dds.live_imu_depth (the default), frames
 OVERLOAD_AT_S = 5.0  # stream time of A's first stop (after the fitter's first fits)
-# Real time, for these tests: a row at most this much later than the fastest row before the
-# overload. Measured on the 2-core machine shared with other engineers' builds (load average
-# 3-10), 10 runs over both tests and transports: fusion B's latest row 41-63 ms, fusion A's
-# latest row before the overload 49-115 ms (the 115 at start-up, while the fitter's first fit ran).
+# Measured 2026-12-16 on the 2-core machine shared with three other engineers' builds and tests
+# (load average 9-12), 23 runs over both tests and transports (12 with these exact bounds):
+# - fusion B's latest row while A was overloaded (to AFTER_S after): 12-165 ms; over a whole run
+#   up to 333 ms (outside the overload, when the machine itself held B back);
+# - recovery after the last SIGCONT: 0.010-0.159 s;
+# - with dds.live_imu_depth 2000 (the live depth before issue 12) fusion_stalled recovered in
+#   0.555-0.673 s (3 runs, both transports) and fails on RECOVERY_S.
+# Real time, for the recovery: a row at most this much later than the fastest row before the
+# overload (B's p99 over a run was 10-60 ms, 97-254 ms in the busiest runs).
 REALTIME_MS = 100.0
-# After the last SIGCONT: time until A's rows are gap-free and within REALTIME_MS for good.
-# Measured 0.037-0.057 s in the runs above; the bound leaves a scheduling hiccup of a loaded
-# 2-core machine on top (~5x), and is half of issue 12's 1 s.
+# Recovered = CAUGHT_UP_S of gap-free rows within REALTIME_MS; it must start within RECOVERY_S of
+# the last SIGCONT: about twice the slowest recovery measured, under a third of issue 12's 1 s.
 RECOVERY_S = 0.3
 CAUGHT_UP_S = 1.0
+# After the recovery, and for B during the overload: nothing lost and no row later than LATE_MS
+# for AFTER_S (1.8 x B's latest row measured while A was overloaded).
 AFTER_S = 2.0
 LATE_MS = 300.0
 
@@ -235,14 +241,17 @@ def t_fusion_throttled(run):
         return stops
 
     rows, late, stops = overloaded_pipeline(run, 14, throttle)
-    # Angles keep coming while A is overloaded: rows in every slot it runs, none later than a stop
-    # plus real time.
+    # Angles keep coming while A is overloaded: rows in every slot it runs, none later than the
+    # stop before plus LATE_MS (the lateness does not pile up over the six stops: 2.4 s if it did).
+    # Measured 401-414 ms, once 529 ms while fusion B's p99 rose to 57 ms (load average ~11). A
+    # fusion that catches up at only ~3x real time (300 us of extra work per pair, tried once)
+    # fails here: 796 ms.
     for (s, c), (s_next, _) in zip(stops, stops[1:]):
         slot = [l for (seen, _), l in zip(rows, late) if c <= seen <= s_next + 0.01]
         check(slot, f"fusion A: no angle while it ran from +{c - stops[0][0]:.2f} to +{s_next - stops[0][0]:.2f} s")
-        check(max(slot) <= 1000.0 * (c - s) + REALTIME_MS,
+        check(max(slot) <= 1000.0 * (c - s) + LATE_MS,
               f"fusion A: a row {max(slot):.0f} ms late while throttled (bound: the stop, {1000.0 * (c - s):.0f} ms, "
-              f"+ {REALTIME_MS:.0f} ms)")
+              f"+ {LATE_MS:.0f} ms)")
 
 
 TESTS = {
