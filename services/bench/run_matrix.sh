@@ -5,7 +5,7 @@
 #   env SENSORS="8 16 32 64" TRANSPORTS="udp shm" RUNS=3 DURATION=10 TIMEOUT=(DURATION + 60)
 # Extra options pass through, e.g. --imu-best-effort, --dds-extra 'live_imu_depth: 2000',
 # --gateway-extra '...' (a gateway option such as a frames-vs-readings switch).
-# Run it in a network namespace of its own if other DDS programs share the machine (/work/iso).
+# Run it in a network namespace of its own if other DDS programs share the machine (e.g. `unshare -n -m` with loopback up and a private /dev/shm).
 set -euo pipefail
 build=${1:-build}
 shift || true

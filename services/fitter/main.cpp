@@ -10,6 +10,7 @@
 #include <deque>
 #include <random>
 
+#include "jointflow/exit_codes.hpp"
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/convert.hpp"
 #include "jointflow/svc/dds.hpp"
@@ -82,20 +83,20 @@ int main(int argc, char** argv) {
                  "overrides live.fitter_strength")
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{2147483647}));
   JF_PARSE_CLI(app, argc, argv);
-  if (!setup_logging("fitter", co.log_level)) return 2;
+  if (!setup_logging("fitter", co.log_level)) return exit_code::kUsage;
   install_shutdown_handlers();
 
   auto cfg = load_config(co.config);
   if (!cfg) {
     spdlog::error("{}", cfg.status().message());
-    return 2;
+    return exit_code::kUsage;
   }
   if (strength >= 0) cfg.value().pb.mutable_live()->set_fitter_strength(static_cast<std::uint32_t>(strength));
   const bool lockstep = cfg->lockstep();
   auto node_r = DdsNode::create(*cfg, co.domain, "jointflow-fitter");
   if (!node_r) {
     spdlog::error("{}", node_r.status().message());
-    return 3;
+    return exit_code::kDds;
   }
   auto node = std::move(node_r).value();
   ImuInput input(*cfg);  // takes both IMU layouts (frames and per-reading samples)
@@ -107,9 +108,9 @@ int main(int argc, char** argv) {
   // another fitter's writer stops asserting its liveliness (takeover_republish.hpp).
   const bool failover = cfg->pb.live().fitter_failover();
   auto* params_r = failover ? node->reader(TopicId::Params) : nullptr;
-  if (!imu || !params || (lockstep && (!boundary || !progress_w)) || (failover && !params_r)) return 3;
+  if (!imu || !params || (lockstep && (!boundary || !progress_w)) || (failover && !params_r)) return exit_code::kDds;
   auto failover_cfg = fitter_failover(*cfg);  // checked by DdsNode::create already
-  if (!failover_cfg) return 2;
+  if (!failover_cfg) return exit_code::kUsage;
   ParamsLiveliness liveliness(*failover_cfg, params);  // asserts the writer's liveliness (fail-over)
 
   // A new session id per start lets the fusion tell a restarted fitter from an old one.

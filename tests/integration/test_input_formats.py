@@ -11,7 +11,7 @@ fitter and fusion in lockstep:
         config with gateway options (it used to fail with "no config file '--'"); the gateway
         replays at rate 5 and angles come out; Ctrl-C (SIGINT) stops every service cleanly (the
         script's exit code is then 130). The default
-        config's domain 0, inside the test's own network namespace (/work/iso) (domain 217 is
+        config's domain 0, inside a network namespace of its own (domain 217 is
         only this test's shared-memory check).
 Env: JF_BIN_DIR, JF_SOURCE_DIR."""
 import csv

@@ -2,12 +2,12 @@
 """CPU seconds of two fail-over fitters (strengths 10, 5) and the fusion over a 20 s live sim run at
 100 Hz (from start to the gateway's end), once per config given: what the jointflow/params
 liveliness assertions (every fitter_lease_ms / 4) cost. deploy/README.md, "Fitter fail-over".
-    cd build && JF_BIN_DIR=$PWD/bin JF_IT_TRANSPORT=udp /work/iso python3 ../bench/failover_cost.py \
+    cd build && JF_BIN_DIR=$PWD/bin JF_IT_TRANSPORT=udp python3 ../services/bench/failover_cost.py \
         'live { fitter_failover: true }' 'live { fitter_failover: true fitter_lease_ms: 1000 }'
 Uses the integration harness (tests/integration/harness.py) and DDS domain 163."""
 import os
 import sys
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "integration"))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tests", "integration"))
 import harness
 from harness import Run
 
