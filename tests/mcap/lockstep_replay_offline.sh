@@ -15,6 +15,7 @@
 # usage: lockstep_replay_offline.sh BIN_DIR SOURCE_DIR WORK_DIR DOMAIN [LAYOUT]
 set -euo pipefail
 source "$(dirname "$0")/checks.sh"
+source "$(dirname "$0")/processes.sh"
 bin=$(cd "$1" && pwd) src=$(cd "$2" && pwd) work=$3 domain=$4 layout=${5:-IMU_LAYOUT_FRAMES}
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
 cat > cfg.pbtxt <<CFG
@@ -24,27 +25,6 @@ dds { domain_id: $domain profiles_file: "$src/deploy/jointflow-qos.xml" particip
 mode: LOCKSTEP
 gateway { imu_layout: $layout source: SOURCE_CSV csv { path: "$src/data/openaxes_circle-100.csv" t_sensor: "proximal" s_sensor: "distal" } }
 CFG
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
-  command -v fastdds >/dev/null && fastdds shm clean >/dev/null 2>&1 || true
-}
-trap cleanup EXIT
-start() {  # start NAME CMD...: background, log to NAME.log
-  local name=$1; shift
-  "$@" > "$name.log" 2>&1 &
-  pids+=($!)
-  echo $! > "$name.pid"
-}
-wait_log() {  # wait_log NAME PATTERN
-  for _ in $(seq 1 300); do grep -q "$2" "$1.log" 2>/dev/null && return 0; sleep 0.1; done
-  echo "timeout waiting for '$2' in $1.log"; cat "$1.log"; return 1
-}
-wait_exit() {  # wait_exit NAME: the process must exit 0 within 240 s
-  local pid; pid=$(cat "$1.pid")
-  for _ in $(seq 1 2400); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
-  wait "$pid" || { echo "$1 failed"; tail -20 "$1.log"; return 1; }
-}
 
 start rec "$bin/jointflow-record" -c cfg.pbtxt -o live.mcap
 wait_log rec "recording"

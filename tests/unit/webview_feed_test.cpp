@@ -11,23 +11,13 @@
 #include <thread>
 
 #include "../../clients/webview/live_feed.hpp"
+#include "sse_payloads.hpp"
 
 using namespace jointflow::webview;
 using namespace std::chrono_literals;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-
-// All "data:" payloads of the SSE messages named `event` in a concatenation of messages.
-std::vector<std::string> payloads(const std::string& stream, const std::string& event) {
-  std::vector<std::string> out;
-  const std::string head = "event: " + event + "\ndata: ";
-  for (std::size_t p = stream.find(head); p != std::string::npos; p = stream.find(head, p + 1)) {
-    const std::size_t b = p + head.size();
-    out.push_back(stream.substr(b, stream.find('\n', b) - b));
-  }
-  return out;
-}
 
 std::string drain(ClientQueue& q) {
   std::string s;
@@ -158,9 +148,9 @@ TEST(WebviewFeed, BatchesOneMessagePerJointPerFlush) {
   auto c = f.connect();
   EXPECT_EQ(f.clients(), 1u);
   const std::string hello = drain(*c);
-  ASSERT_EQ(payloads(hello, "hello").size(), 1u);
+  ASSERT_EQ(sse_payloads(hello, "hello").size(), 1u);
   EXPECT_NE(hello.find("\"joints\":[\"ankle\",\"knee\"]"), std::string::npos) << hello;
-  EXPECT_TRUE(payloads(hello, "history").empty());  // no data yet
+  EXPECT_TRUE(sse_payloads(hello, "history").empty());  // no data yet
 
   EXPECT_EQ(f.flush(), 0);  // nothing pending: nothing sent
   std::string out;
@@ -170,7 +160,7 @@ TEST(WebviewFeed, BatchesOneMessagePerJointPerFlush) {
   f.on_angle("ankle", 0.0, NAN, 0, 0);
   EXPECT_EQ(f.flush(), 2);
   const std::string s = drain(*c);
-  const auto a = payloads(s, "angles");
+  const auto a = sse_payloads(s, "angles");
   ASSERT_EQ(a.size(), 2u);
   EXPECT_EQ(a[0], "{\"joint\":\"ankle\",\"t\":[0],\"angle_deg\":[null],\"params_version\":0,"
                   "\"status\":\"initialising\",\"total\":1,\"zero\":\"uncalibrated\"}");
@@ -179,13 +169,13 @@ TEST(WebviewFeed, BatchesOneMessagePerJointPerFlush) {
   // The next flush carries only what came after.
   f.on_angle("knee", 0.05, 50.0 * kPi / 180.0, 2, 1);
   EXPECT_EQ(f.flush(), 1);
-  const auto a2 = payloads(drain(*c), "angles");
+  const auto a2 = sse_payloads(drain(*c), "angles");
   ASSERT_EQ(a2.size(), 1u);
   EXPECT_NE(a2[0].find("\"t\":[0.05],\"angle_deg\":[50],\"params_version\":2"), std::string::npos) << a2[0];
   // The zero state of the newest angle travels with the batch (the page shows "uncalibrated").
   f.on_angle("knee", 0.06, 0.0, 2, 1, /*zero_source=*/1);
   EXPECT_EQ(f.flush(), 1);
-  const auto a3 = payloads(drain(*c), "angles");
+  const auto a3 = sse_payloads(drain(*c), "angles");
   ASSERT_EQ(a3.size(), 1u);
   EXPECT_NE(a3[0].find("\"zero\":\"standing\"}"), std::string::npos) << a3[0];
   f.disconnect(c);
@@ -200,7 +190,7 @@ TEST(WebviewFeed, BatchIsBoundedBetweenFlushes) {
   drain(*c);
   for (int k = 0; k < 10; ++k) f.on_angle("knee", k, 0, 1, 1);
   f.flush();
-  const auto a = payloads(drain(*c), "angles");
+  const auto a = sse_payloads(drain(*c), "angles");
   ASSERT_EQ(a.size(), 1u);
   EXPECT_NE(a[0].find("\"t\":[6,7,8,9]"), std::string::npos) << a[0];
   EXPECT_NE(f.status_json(1).find("\"batch_dropped\":6"), std::string::npos);
@@ -215,13 +205,13 @@ TEST(WebviewFeed, NewPageGetsHistoryThenContinuesWithoutGapOrDuplicate) {
   f.on_angle("knee", 5, 0, 1, 1);  // pending, not yet in history
   auto c = f.connect();
   const std::string first = drain(*c);
-  const auto h = payloads(first, "history");
+  const auto h = sse_payloads(first, "history");
   ASSERT_EQ(h.size(), 1u);
   EXPECT_NE(h[0].find("\"t\":[2,3,4]"), std::string::npos) << h[0];
   EXPECT_NE(h[0].find("\"total\":5"), std::string::npos) << h[0];
-  EXPECT_TRUE(payloads(first, "angles").empty());
+  EXPECT_TRUE(sse_payloads(first, "angles").empty());
   f.flush();
-  const auto a = payloads(drain(*c), "angles");
+  const auto a = sse_payloads(drain(*c), "angles");
   ASSERT_EQ(a.size(), 1u);
   EXPECT_NE(a[0].find("\"t\":[5]"), std::string::npos) << a[0];
 }
@@ -248,7 +238,7 @@ TEST(WebviewFeed, ParamsForwardedOnNewVersionStatusOrWindowOnly) {
   p.kind = 0;
   p.status = 2;
   EXPECT_TRUE(f.on_params("knee", p));  // scheduled window, held
-  const auto ps = payloads(drain(*c), "params");
+  const auto ps = sse_payloads(drain(*c), "params");
   ASSERT_EQ(ps.size(), 4u);
   EXPECT_NE(ps[1].find("\"version\":1,"), std::string::npos) << ps[1];
   EXPECT_NE(ps[1].find("\"status\":\"fitted\""), std::string::npos) << ps[1];
@@ -261,8 +251,8 @@ TEST(WebviewFeed, ParamsForwardedOnNewVersionStatusOrWindowOnly) {
   // the last one last.
   auto late = f.connect();
   const std::string backlog = drain(*late);
-  EXPECT_TRUE(payloads(backlog, "params").empty());
-  const auto lp = payloads(backlog, "markers");
+  EXPECT_TRUE(sse_payloads(backlog, "params").empty());
+  const auto lp = sse_payloads(backlog, "markers");
   ASSERT_EQ(lp.size(), 1u);
   EXPECT_NE(lp[0].rfind("\"status\":\"held\""), std::string::npos);
   EXPECT_GT(lp[0].rfind("\"status\":\"held\""), lp[0].rfind("\"status\":\"slip_refit\""));
@@ -280,13 +270,13 @@ TEST(WebviewFeed, SlowClientDropsWithoutAffectingOthers) {
   for (int b = 0; b < 100; ++b) {
     f.on_angle("knee", b, 0, 1, 1);
     f.flush();
-    fast_batches += static_cast<int>(payloads(drain(*fast), "angles").size());
+    fast_batches += static_cast<int>(sse_payloads(drain(*fast), "angles").size());
   }
   EXPECT_EQ(fast_batches, 100);
   EXPECT_EQ(fast->dropped(), 0u);
   EXPECT_EQ(slow->queued(), 8u);
   EXPECT_EQ(slow->dropped(), 92u);
-  const auto kept = payloads(drain(*slow), "angles");
+  const auto kept = sse_payloads(drain(*slow), "angles");
   ASSERT_EQ(kept.size(), 8u);
   EXPECT_NE(kept.front().find("\"t\":[92]"), std::string::npos) << kept.front();  // oldest dropped
   const std::string st = f.status_json(0);

@@ -13,21 +13,12 @@
 #include <vector>
 
 #include "../../clients/webview/live_feed.hpp"
+#include "sse_payloads.hpp"
 
 using namespace jointflow::webview;
 using namespace std::chrono_literals;
 
 namespace {
-
-std::vector<std::string> payloads(const std::string& stream, const std::string& event) {
-  std::vector<std::string> out;
-  const std::string head = "event: " + event + "\ndata: ";
-  for (std::size_t p = stream.find(head); p != std::string::npos; p = stream.find(head, p + 1)) {
-    const std::size_t b = p + head.size();
-    out.push_back(stream.substr(b, stream.find('\n', b) - b));
-  }
-  return out;
-}
 
 std::string drain(ClientQueue& q) {
   std::string s;
@@ -82,15 +73,15 @@ TEST(WebviewMarkers, LatePageGetsTheSameMarkersAsAPageOpenFromTheStart) {
   feed_run(f);
   const std::vector<Mark> seen_live = marks_in([&] {
     std::string all;
-    for (const auto& p : payloads(drain(*early), "params")) all += p + "\n";
+    for (const auto& p : sse_payloads(drain(*early), "params")) all += p + "\n";
     return all;
   }());
   ASSERT_EQ(seen_live.size(), 6u);  // the check boundary at 7.5 s changes nothing: not forwarded
 
   auto late = f.connect();
   const std::string backlog = drain(*late);
-  ASSERT_EQ(payloads(backlog, "history").size(), 1u);
-  const auto m = payloads(backlog, "markers");
+  ASSERT_EQ(sse_payloads(backlog, "history").size(), 1u);
+  const auto m = sse_payloads(backlog, "markers");
   ASSERT_EQ(m.size(), 1u) << backlog.substr(0, 500);
   EXPECT_EQ(m[0].rfind("{\"joint\":\"knee\",\"markers\":[", 0), 0u) << m[0];
   const std::vector<Mark> late_marks = marks_in(m[0]);
@@ -124,7 +115,7 @@ TEST(WebviewMarkers, HistoryIsBoundedAndLabelsStayUniqueInIt) {
     f.on_params("knee", p);
   }
   auto late = f.connect();
-  const auto m = payloads(drain(*late), "markers");
+  const auto m = sse_payloads(drain(*late), "markers");
   ASSERT_EQ(m.size(), 1u);
   const auto marks = marks_in(m[0]);
   ASSERT_EQ(marks.size(), 4u);  // the newest 4 of 10
@@ -140,7 +131,7 @@ TEST(WebviewMarkers, NoMarkersNoMessage) {
   f.on_angle("knee", 1.0, 0.1, 0, 0);
   f.flush();
   auto c = f.connect();
-  EXPECT_TRUE(payloads(drain(*c), "markers").empty());
+  EXPECT_TRUE(sse_payloads(drain(*c), "markers").empty());
 }
 
 // A restarted fitter counts versions from 1 again: its "v1" must not read like the kept one.
@@ -156,7 +147,7 @@ TEST(WebviewMarkers, RestartedVersionsStayUnique) {
   }
   auto late = f.connect();
   std::vector<std::string> labels;
-  for (const auto& mk : marks_in(payloads(drain(*late), "markers").at(0))) labels.push_back(mk.label);
+  for (const auto& mk : marks_in(sse_payloads(drain(*late), "markers").at(0))) labels.push_back(mk.label);
   const std::vector<std::string> expected{"v1", "v2", "v1 #2", "v2 #2"};
   EXPECT_EQ(labels, expected);
 }
