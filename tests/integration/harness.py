@@ -204,6 +204,15 @@ def offline(run, csv_in, out_name):
     return out
 
 
+def sim(run, name, *args):
+    """jointflow-sim ARGS writing the run's file `name`; returns its path."""
+    out = run.path(name)
+    r = subprocess.run([os.path.join(BIN, "jointflow-sim"), "--out", out, *args], capture_output=True, text=True,
+                       timeout=120)
+    check(r.returncode == 0, f"jointflow-sim failed: {r.stderr}")
+    return out
+
+
 def same_file(a, b):
     with open(a, "rb") as fa, open(b, "rb") as fb:
         da, db = fa.read(), fb.read()

@@ -12,7 +12,7 @@ import urllib.error
 import urllib.request
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from harness import BIN, check, main, read_angles, same_file  # noqa: E402
+from harness import BIN, check, main, read_angles, same_file, sim  # noqa: E402
 
 # The simulated walk stands still 15..22 s (sim time); the command goes out once the fusion has
 # output past 16.2 s (jointflow-ctl takes 0.5-3 s to discover the fusion here), so its last second (the default --from-last) lies inside the pause.
@@ -23,14 +23,6 @@ DEG = 5.0
 # pause average 4.987 deg (error 0.013); tests/unit/zero_command_test.cpp measures 5.028 deg (0.028) for
 # a command at 18 s on the same walk. The error depends on where the command lands: bound 0.05 deg.
 STILL_MEAN_TOL = 0.05
-
-
-def sim(run, name, *args):
-    out = run.path(name)
-    r = subprocess.run([os.path.join(BIN, "jointflow-sim"), "--out", out, *args], capture_output=True, text=True,
-                       timeout=120)
-    check(r.returncode == 0, f"jointflow-sim failed: {r.stderr}")
-    return out
 
 
 def ctl(cfg, *args, timeout=30):

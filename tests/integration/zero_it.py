@@ -9,15 +9,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from harness import BIN, check, main, read_angles, same_file  # noqa: E402
-
-
-def sim(run, name, *args):
-    out = run.path(name)
-    r = subprocess.run([os.path.join(BIN, "jointflow-sim"), "--out", out, *args], capture_output=True, text=True,
-                       timeout=120)
-    check(r.returncode == 0, f"jointflow-sim failed: {r.stderr}")
-    return out
+from harness import BIN, check, main, read_angles, same_file, sim  # noqa: E402
 
 
 def offline(run, csv_in, out_name, *args):
