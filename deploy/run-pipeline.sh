@@ -10,7 +10,11 @@
 #   deploy/run-pipeline.sh -- --rate 5               # the default config, gateway at 5x
 #   deploy/run-pipeline.sh --webview                 # also jointflow-webview: open http://127.0.0.1:8088/
 # Env: JF_BIN (default build/bin), JF_PRINT_EVERY (default 25), JF_ANGLES_OUT (fusion --angles-out),
-#      JF_LOG_LEVEL (default info).
+#      JF_LOG_LEVEL (default info), JF_SETTLE_S (default 1: seconds between starting the consumers
+#      and the gateway).
+# Signals: the first SIGINT/SIGTERM stops every service cleanly (one SIGINT each); a second is
+# ignored (GNU timeout and terminals often deliver the same stop twice); a third makes the services
+# exit at once, without cleanup.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(dirname "$here")"
@@ -55,24 +59,51 @@ end_args=()
 # If any service fails, the others are stopped and this script exits with the failing code.
 declare -A name_of=()   # pid -> program, for the processes still running
 stopping=0
+signals=0
+wait_service() {  # wait_service PID: sets rc to its exit code; a signal arriving meanwhile does not cut it short
+  local p=$1
+  while :; do
+    rc=0
+    wait "$p" 2>/dev/null || rc=$?
+    # A trapped signal ends `wait` early (code > 128) while the service still runs: wait again.
+    if [ "$rc" -gt 128 ] && kill -0 "$p" 2>/dev/null; then continue; fi
+    return 0
+  done
+}
 stop_all() {  # one SIGINT to each service still running, then wait for all of them
   local p
   if [ "$stopping" = 0 ]; then
     stopping=1
     for p in "${!name_of[@]}"; do kill -INT "$p" 2>/dev/null || true; done
   fi
-  local rc
   for p in "${!name_of[@]}"; do
-    rc=0
-    wait "$p" 2>/dev/null || rc=$?
+    wait_service "$p"
     [ "$rc" = 0 ] || echo "run-pipeline: ${name_of[$p]} exited with code $rc" >&2
     unset "name_of[$p]"
   done
 }
+# GNU timeout signals this script and then its whole process group, and a terminal may add one:
+# the same stop often arrives twice, microseconds apart, while the first one's handler is still
+# forwarding. Bash runs the trap again, nested, at the next command; the nested run must neither
+# forward again nor exit (an `exit` there abandoned the outer forwarding loop half way: the
+# services not yet signalled ran on and the launcher waited for them for ever). So only the first
+# signal stops; the second is ignored; a third (the operator insists) makes each service's own
+# third-signal rule apply: it exits at once without cleanup.
 on_signal() {
-  echo "run-pipeline: stopping (one SIGINT to each service)" >&2
-  stop_all
-  exit 130
+  # One command counts and reads: a nested run may start between any two commands, and a count
+  # read back from the global after it would make both runs see 2 (and neither stop).
+  local n=$((signals += 1))
+  if [ "$n" = 1 ]; then
+    echo "run-pipeline: stopping (one SIGINT to each service)" >&2
+    stop_all
+    exit 130
+  elif [ "$n" = 3 ]; then
+    echo "run-pipeline: third stop signal: the services exit at once, without cleanup" >&2
+    local p
+    for p in "${!name_of[@]}"; do kill -INT "$p" 2>/dev/null || true; done
+    sleep 0.1  # two signals sent back to back would merge into one pending signal
+    for p in "${!name_of[@]}"; do kill -INT "$p" 2>/dev/null || true; done
+  fi
 }
 trap on_signal INT TERM
 trap stop_all EXIT
@@ -90,7 +121,7 @@ fusion_pid=$last_pid
 if [ -n "$webview_port" ]; then  # loopback only; stops with the pipeline
   start jointflow-webview -c "$cfg" --log-level warn --bind 127.0.0.1 --port "$webview_port"
 fi
-sleep 1  # let fitter and fusion subscribe (lockstep waits for them anyway)
+sleep "${JF_SETTLE_S:-1}"  # let fitter and fusion subscribe (lockstep waits for them anyway)
 gw_args=(); [ "$lockstep" = 0 ] && gw_args=(--wait-readers 2)
 start jointflow-gateway -c "$cfg" --log-level "$lvl" "${gw_args[@]}" "$@"
 gw_pid=$last_pid
@@ -99,7 +130,7 @@ gw_pid=$last_pid
 while [ "${#name_of[@]}" -gt 0 ]; do
   done_pid=""
   if wait -n -p done_pid "${!name_of[@]}"; then st=0; else st=$?; fi
-  [ -n "$done_pid" ] || continue  # interrupted by a signal (handled by on_signal)
+  [ -n "${done_pid:-}" ] || continue  # interrupted by a signal (handled by on_signal)
   prog="${name_of[$done_pid]}"
   unset "name_of[$done_pid]"
   if [ "$st" != 0 ]; then
