@@ -71,7 +71,8 @@ struct FitterParams {
   double check_s = 0.25;         // s, the check block when `check_every` is 0
   double min_gyro_rms = 0.05;    // rad/s, each sensor, below which a window is "standing still"
   double min_axis_info = 1e-8;   // (rad/s)^2, smallest eigenvalue of H^T H / N for j: a first fit
-                                 // or slip refit below it is not informative (one-axis motion).
+                                 // or slip refit below it is not informative (next to no
+                                 // excitation; NOT one-axis motion, see README "method" rule 9).
                                  // Measured: OpenAXES robot windows 7e-8..6e-5 (and fit well),
                                  // simulated gait 0.5..1.5, thigh-still knee swings ~0.5.
   double max_rel_cost_j = 0.35;  // accept a j fit only if RMS(e_j) / RMS(|g|) is below this
