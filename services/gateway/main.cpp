@@ -167,6 +167,11 @@ class Publisher {
     }
   }
   std::uint64_t published() const { return published_; }
+  // Whether the tick now being filled is published when it ends (per reading: always). A paced
+  // source needs to wait for the clock only before such a tick: the readings of a batch are sent
+  // together when its last tick is due, so waking for each of its other ticks bought nothing and
+  // cost a context switch per tick.
+  bool tick_publishes() const { return !frames_ || builder_.next_tick_completes(); }
   std::uint64_t frames_published() const { return frames_published_; }
   std::uint64_t failed() const { return failed_; }
   bool frames() const { return frames_; }
@@ -252,7 +257,7 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
   const auto start = std::chrono::steady_clock::now();
   const std::uint64_t window = cfg.max_in_flight();
   for (std::size_t r = 0; r < n && !shutdown_requested(); ++r) {
-    if (rate > 0) {
+    if (rate > 0 && pub.tick_publishes()) {
       const auto due = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                    std::chrono::duration<double>((tab.t[r] - tab.t[0]) / rate));
       // In slices, so that SIGTERM is seen within 0.1 s even across a long gap at a slow rate.

@@ -1,6 +1,7 @@
 // ImuFrame encoding and checking (services/common imu_frame_codec): what the gateway packs comes
 // out unchanged (seq, validity, values bit for bit, through CDR too), and hostile frames are
 // rejected and counted without disturbing the readings around them.
+#include <vector>
 #include <gtest/gtest.h>
 
 #include <fastcdr/Cdr.h>
@@ -106,6 +107,23 @@ TEST(ImuFrameCodec, BuilderHoldsAtMostTheBound) {
   }
   EXPECT_FALSE(b.fits(1));
   EXPECT_EQ(b.pending(), msg::IMU_FRAME_MAX_READINGS);
+}
+
+// The paced gateway waits for the clock only before a tick that completes a frame.
+TEST(ImuFrameCodec, NextTickCompletesOnlyTheLastTickOfABatch) {
+  ImuFrameBuilder b(table().hash(), 3);
+  std::vector<bool> completes;
+  for (int tick = 0; tick < 3; ++tick) {
+    completes.push_back(b.next_tick_completes());
+    b.add(reading(0, tick));
+    b.end_tick();
+  }
+  EXPECT_EQ(completes, (std::vector<bool>{false, false, true}));
+  EXPECT_TRUE(b.ready());
+  b.clear();
+  EXPECT_FALSE(b.next_tick_completes());  // a new batch
+  ImuFrameBuilder one(table().hash(), 1);
+  EXPECT_TRUE(one.next_tick_completes());  // one tick per frame: every tick is sent
 }
 
 TEST(ImuFrameCodec, FrameOfAnotherSensorListIsRejectedWhole) {

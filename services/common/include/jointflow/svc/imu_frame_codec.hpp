@@ -50,6 +50,8 @@ class ImuFrameBuilder {
   void add(const FrameReading& r);  // precondition: fits(1)
   void end_tick() { ++ticks_; }
   bool ready() const { return ticks_ >= batch_ticks_ && !frame_.readings().empty(); }
+  // The next end_tick() completes a batch (ready() then, if it holds a reading).
+  bool next_tick_completes() const { return ticks_ + 1 >= batch_ticks_; }
   bool empty() const { return frame_.readings().empty(); }
   std::size_t pending() const { return frame_.readings().size(); }
   // The pending frame, stamped with the next frame_seq and `publish_ns`; the caller writes it,
