@@ -53,8 +53,9 @@ int main(int argc, char** argv) {
                  "Knee-only flexion with the thigh still TIME_S:DURATION_S[:AMPLITUDE_DEG[:FREQ_HZ]] "
                  "(defaults 40 deg, 0.5 Hz; put it inside a pause; repeatable)");
   app.add_option("--slip", slip_args,
-                 "Sensor slip about its segment's long axis SENSOR:TIME_S:ANGLE_DEG[:DURATION_S], "
-                 "SENSOR = T|S, default duration 0.2 s (repeatable)");
+                 "Sensor slip about its segment's long axis SENSOR:TIME_S:ANGLE_DEG[:DURATION_S[:SHIFT_M]], "
+                 "SENSOR = T|S, default duration 0.2 s; SHIFT_M: the cuff also slides along the segment "
+                 "(+ = towards the hip), default 0 (repeatable)");
 
   app.add_option("--cadence", p.cadence_spm, "Cadence, steps/min")->capture_default_str();
   app.add_option("--speed", p.walk_speed_mps, "Walking speed, m/s")->capture_default_str();

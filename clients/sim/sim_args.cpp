@@ -35,9 +35,9 @@ bool parse_number(const std::string& s, double* out) {
 Result<sim::SlipEvent> parse_slip(const std::string& text) {
   const auto parts = split(text, ':');
   auto fail = [&](const std::string& why) {
-    return Status::invalid("--slip '" + text + "': " + why + " (expected SENSOR:TIME_S:ANGLE_DEG[:DURATION_S])");
+    return Status::invalid("--slip '" + text + "': " + why + " (expected SENSOR:TIME_S:ANGLE_DEG[:DURATION_S[:SHIFT_M]])");
   };
-  if (parts.size() != 3 && parts.size() != 4) return fail("wrong number of fields");
+  if (parts.size() < 3 || parts.size() > 5) return fail("wrong number of fields");
   sim::SlipEvent e;
   if (parts[0] == "T" || parts[0] == "t") {
     e.sensor = sim::Sensor::T;
@@ -50,6 +50,8 @@ Result<sim::SlipEvent> parse_slip(const std::string& text) {
   if (!parse_number(parts[2], &e.angle_deg)) return fail("angle must be a number");
   if (parts.size() == 4 && (!parse_number(parts[3], &e.duration_s) || e.duration_s <= 0.0))
     return fail("duration must be a number > 0");
+  if (parts.size() == 5 && (!parse_number(parts[4], &e.shift_m) || !(std::abs(e.shift_m) <= 0.2)))
+    return fail("shift must be a number of metres in [-0.2, 0.2]");
   return e;
 }
 

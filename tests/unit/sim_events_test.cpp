@@ -79,6 +79,28 @@ TEST(SimSlip, SlipRotatesAxisBySlipAngle) {
   }
 }
 
+// A slip with a shift (issue 13's "-35 deg shank slip plus 2 cm"): the cuff also slides along
+// the segment by shift_m. The axis is what the rotation alone gives; the sensor's position
+// relative to the joint centre moves by exactly |shift_m| (any frame: a rotation keeps lengths).
+TEST(SimSlip, ShiftMovesTheSensorAlongTheSegmentOnly) {
+  SimParams p = base();
+  p.slips.push_back({20.0, Sensor::S, -35.0, 0.2, 0.02});
+  const SimResult r = run(p);
+  SimParams q = p;
+  q.slips[0].shift_m = 0.0;
+  const SimResult turn_only = run(q);
+  const std::size_t before = index_at(r, 19.9), after = index_at(r, 20.3);
+  EXPECT_LT((r.truth[before].o_s - turn_only.truth[before].o_s).norm(), 1e-12);
+  for (double t = 20.3; t < 39.0; t += 1.7) {
+    const std::size_t k = index_at(r, t);
+    EXPECT_NEAR((r.truth[k].o_s - turn_only.truth[k].o_s).norm(), 0.02, 1e-9) << t;
+    EXPECT_LT((r.truth[k].j_s - turn_only.truth[k].j_s).norm(), 1e-12) << t;
+    EXPECT_NEAR(r.angle_deg[k], turn_only.angle_deg[k], 1e-12) << t;
+  }
+  // The shank cuff sits below the knee (dist_s_m): sliding towards the hip brings it closer.
+  EXPECT_LT(r.truth[after].o_s.norm(), turn_only.truth[after].o_s.norm());
+}
+
 // During the slip itself the sensor turns about the bone line, which is normal to j, so the
 // gyro identity d(angle)/dt = g_T.j_T - g_S.j_S keeps holding with the instantaneous truth.
 TEST(SimSlip, FlexionRateIdentityHoldsThroughSlip) {

@@ -189,6 +189,21 @@ TEST(SimKinematics, JetDerivativesMatchFiniteDifferences) {
   }
 }
 
+// The slip's slide along the segment (SlipEvent::shift_m) carries its own derivatives.
+TEST(SimKinematics, SlipShiftDerivativesMatchFiniteDifferences) {
+  SimParams p = rigid_params();
+  p.slips.push_back({12.0, Sensor::S, -35.0, 0.3, 0.02});
+  const KneeModel m(p);
+  const double h = 1e-5;
+  for (double t = 12.02; t < 12.3; t += 0.037) {
+    const KinematicState c = m.evaluate(t);
+    const Vec3 dv = numeric_derivative([&](double x) { return Vec3(m.evaluate(x).p_sensor_s.v); }, t, h);
+    const Vec3 dd = numeric_derivative([&](double x) { return Vec3(m.evaluate(x).p_sensor_s.d); }, t, h);
+    EXPECT_LT((dv - c.p_sensor_s.d).norm(), 1e-6 * std::max(1.0, c.p_sensor_s.d.norm())) << t;
+    EXPECT_LT((dd - c.p_sensor_s.dd).norm(), 1e-4 * std::max(1.0, c.p_sensor_s.dd.norm())) << t;
+  }
+}
+
 // The accelerometer measures gravity (and nothing else) while standing still.
 TEST(SimKinematics, StandingStillMeasuresGravityOnly) {
   const SimResult r = run(rigid_params());

@@ -145,6 +145,14 @@ Jet KneeModel::slip_angle(Sensor s, double t) const {
   return a;
 }
 
+Jet KneeModel::slip_shift(Sensor s, double t) const {
+  Jet d;
+  for (const auto& e : p_.slips) {
+    if (e.sensor == s) d = d + e.shift_m * smootherstep(t, e.t_s, e.duration_s);
+  }
+  return d;
+}
+
 Jet KneeModel::knee_swing_deg(double t) const {
   Jet k;
   for (const auto& q : p_.knee_swings) {
@@ -198,7 +206,8 @@ void KneeModel::sensor_pose(Sensor s, double t, const Jet& gait, const JetMat& r
                        gait * JetVec::from(wob.trans[0].at(t), wob.trans[1].at(t), wob.trans[2].at(t));
 
   *r_out = r_seg * r_cuff * r_wob * JetMat::constant(mount(s));
-  *p_out = p_origin + r_seg * (JetVec::constant(Vec3(0.0, 0.0, axial)) + r_cuff * local);
+  const JetVec along = JetVec::from(Jet(), Jet(), Jet::constant(axial) + slip_shift(s, t));
+  *p_out = p_origin + r_seg * (along + r_cuff * local);
 }
 
 KinematicState KneeModel::evaluate(double t) const {

@@ -70,6 +70,7 @@ Status validate(const SimParams& p) {
     const std::string f = "slips[" + std::to_string(i) + "]";
     if (!finite(s.t_s) || !finite(s.angle_deg)) return bad(f, "t_s and angle_deg must be finite");
     if (!(s.duration_s > 0.0 && finite(s.duration_s))) return bad(f, "duration_s must be > 0");
+    if (!(std::abs(s.shift_m) <= 0.2)) return bad(f, "shift_m must be in [-0.2, 0.2] m");
   }
   if (!(p.gyr_noise >= 0.0)) return bad("gyr_noise", "must be >= 0");
   if (!(p.acc_noise >= 0.0)) return bad("acc_noise", "must be >= 0");

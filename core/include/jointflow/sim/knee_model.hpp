@@ -57,6 +57,7 @@ class KneeModel {
   Jet gait_amplitude(double t) const;
   Jet heading(double t) const;
   Jet slip_angle(Sensor s, double t) const;
+  Jet slip_shift(Sensor s, double t) const;  // m, along the segment's long axis
   Jet knee_swing_deg(double t) const;
   Vec3 path_position(double t) const;  // m, integral of the horizontal walking velocity
   Vec3 walk_velocity(double t) const;  // m/s

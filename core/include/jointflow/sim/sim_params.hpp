@@ -23,6 +23,9 @@ struct SlipEvent {
   Sensor sensor = Sensor::T;
   double angle_deg = 0.0;   // deg, about the segment +z (up) axis, right-hand rule
   double duration_s = 0.2;  // s, time the slip takes (> 0)
+  // m, the cuff also moves along the segment's long axis (+z, towards the hip) by this much
+  // during the slip: a strap that slides as well as turns (issue 13: "-35 deg plus 2 cm").
+  double shift_m = 0.0;
 };
 
 // A standing pause in the middle of the walk. The gait fades out over gait_ramp_s before t_s,
