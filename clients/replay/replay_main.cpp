@@ -20,6 +20,7 @@
 #include "dds_proto.hpp"
 #include "jointflow/mcap/reader.hpp"
 #include "jointflow/svc/config.hpp"
+#include "jointflow/svc/consumer_gate.hpp"
 #include "jointflow/svc/dds.hpp"
 #include "jointflow/svc/process.hpp"
 
@@ -126,42 +127,6 @@ std::string key_of(const Sample& s) {
   }
   return {};
 }
-
-// Lockstep flow control, as in the gateway: the slowest (consumer, joint) bounds what may go out.
-class Gate {
- public:
-  Gate(svc::dds::DataReader* r, const svc::LoadedConfig& cfg) : r_(r) {
-    for (const char* c : {"fitter", "fusion"})
-      for (const auto& j : cfg.joints) processed_[{c, j.id}] = {0, false};
-  }
-  void poll() {
-    msg::Progress p;
-    svc::dds::SampleInfo info;
-    while (r_->take_next_sample(&p, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      auto it = processed_.find({p.consumer(), p.joint_id()});
-      if (it == processed_.end()) continue;
-      it->second.first = std::max(it->second.first, p.processed_seq());
-      it->second.second = true;
-    }
-  }
-  bool all_seen() const {
-    return std::all_of(processed_.begin(), processed_.end(), [](const auto& kv) { return kv.second.second; });
-  }
-  std::uint64_t min_processed() const {
-    std::uint64_t m = UINT64_MAX;
-    for (const auto& [k, v] : processed_) m = std::min(m, v.first);
-    return m;
-  }
-  void wait(int ms) {
-    r_->wait_for_unread_message({0, std::uint32_t(ms) * 1'000'000u});
-    poll();
-  }
-
- private:
-  svc::dds::DataReader* r_;
-  std::map<std::pair<std::string, std::string>, std::pair<std::uint64_t, bool>> processed_;
-};
 
 // Decodes a recorded payload and writes it on its topic.
 class Publisher {
@@ -364,11 +329,11 @@ int replay(const Options& o) {
     spdlog::info("{}: {} samples to replay", svc::topic_name(id), n);
   }
 
-  std::unique_ptr<Gate> gate;
+  std::unique_ptr<svc::ConsumerGate> gate;
   if (o.lockstep) {
     auto* r = (*node)->reader(svc::TopicId::Progress);
     if (!r) return 1;
-    gate = std::make_unique<Gate>(r, *cfg);
+    gate = std::make_unique<svc::ConsumerGate>(r, *cfg);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg->consumers_wait_ms());
     spdlog::info("lockstep: waiting for fitter and fusion");
     while (!svc::shutdown_requested() && !gate->all_seen()) {
@@ -396,7 +361,7 @@ int replay(const Options& o) {
         recording::ImuSample peek;
         peek.ParseFromArray(s.payload.data(), int(s.payload.size()));
         gate->poll();
-        while (!(peek.flags() & 4u) && peek.seq() >= gate->min_processed() + in_flight && !svc::shutdown_requested())
+        while (!(peek.flags() & msg::IMU_END_OF_STREAM) && peek.seq() >= gate->min_processed() + in_flight && !svc::shutdown_requested())
           gate->wait(20);
       }
       if (pub.publish(s)) ++published;

@@ -15,6 +15,7 @@
 
 #include "jointflow/exit_codes.hpp"
 #include "jointflow/svc/config.hpp"
+#include "jointflow/svc/consumer_gate.hpp"
 #include "jointflow/svc/dds.hpp"
 #include "jointflow/svc/imu_frame_codec.hpp"
 #include "jointflow/svc/input_limits_config.hpp"
@@ -28,61 +29,6 @@ using namespace jointflow;
 using namespace jointflow::svc;
 
 namespace {
-
-// Lockstep flow control: the slowest (consumer, joint) bounds what may be published.
-class ConsumerGate {
- public:
-  ConsumerGate(svc::dds::DataReader* r, const LoadedConfig& cfg) : r_(r) {
-    for (const char* c : {"fitter", "fusion"})
-      for (const auto& j : cfg.joints) state_[{c, j.id}] = {0, false, false};
-  }
-  void poll() {
-    msg::Progress p;
-    svc::dds::SampleInfo info;
-    while (r_->take_next_sample(&p, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      auto it = state_.find({p.consumer(), p.joint_id()});
-      if (it == state_.end()) continue;
-      it->second.seen = true;
-      it->second.processed = std::max(it->second.processed, p.processed_seq());
-      it->second.finished = it->second.finished || p.finished();
-    }
-  }
-  bool all_seen() const {
-    for (const auto& [k, s] : state_)
-      if (!s.seen) return false;
-    return true;
-  }
-  bool all_finished() const {
-    for (const auto& [k, s] : state_)
-      if (!s.finished) return false;
-    return true;
-  }
-  std::uint64_t min_processed() const {
-    std::uint64_t m = UINT64_MAX;
-    for (const auto& [k, s] : state_) m = std::min(m, s.processed);
-    return m;
-  }
-  std::string missing() const {
-    std::string out;
-    for (const auto& [k, s] : state_)
-      if (!s.seen) out += (out.empty() ? "" : ", ") + k.first + "/" + k.second;
-    return out;
-  }
-  // Waits for new progress for up to `ms`.
-  void wait(int ms) {
-    r_->wait_for_unread_message({0, static_cast<std::uint32_t>(ms) * 1'000'000u});
-    poll();
-  }
-
- private:
-  struct S {
-    std::uint64_t processed;
-    bool seen, finished;
-  };
-  svc::dds::DataReader* r_;
-  std::map<std::pair<std::string, std::string>, S> state_;
-};
 
 // True if every sensor of row r is within its limits; counts the first offending sensor.
 bool row_plausible(const SourceTable& tab, std::size_t r, const std::vector<InputLimits>& limits,
