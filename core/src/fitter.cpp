@@ -203,15 +203,15 @@ ParameterFitter::ParameterFitter(const FitterParams& params) : given_(params), p
     s_.baseline_cost_j = p_.warm_start.cost_j;
   }
   // All counts given in samples: nothing to wait for (the rate does not matter).
-  if (!needs_rate(given_)) resolve_rate(kFallbackRateHz);
+  if (auto g = BoundaryGrid::once_known(given_, std::nullopt)) install_grid(*g);
 }
 
 // Fills in the sample counts and sizes the window ring. Samples derived before the rate was
 // known are replayed; no boundary can fall among them (validate: blocks >= kRateProbeSamples).
-void ParameterFitter::resolve_rate(double rate_hz) {
-  p_ = resolved_for_rate(given_, rate_hz);
-  resolved_ = true;
-  s_.window = SampleWindow(static_cast<std::size_t>(p_.window + 4 * p_.check_every + 16));
+void ParameterFitter::install_grid(const BoundaryGrid& g) {
+  p_ = resolved_for_rate(given_, g.rate_hz());
+  grid_ = g;
+  s_.window = SampleWindow(static_cast<std::size_t>(g.window() + 4 * g.check_every() + 16));
   std::vector<DerivedSample> early;
   early.swap(s_.before_rate);
   for (const DerivedSample& d : early) on_sample(d);
@@ -220,12 +220,12 @@ void ParameterFitter::resolve_rate(double rate_hz) {
 std::optional<ParamsUpdate> ParameterFitter::push(const ImuPairSample& s) {
   ++s_.pushed;
   const std::optional<DerivedSample> d = s_.delay.push(s);
-  if (!resolved_) {
+  if (!grid_) {
     s_.rate.push(s.t);
-    if (s_.rate.ready()) resolve_rate(s_.rate.rate_hz());
+    if (s_.rate.ready()) install_grid(BoundaryGrid::for_rate(given_, s_.rate.rate_hz()));
   }
   if (!d) return std::nullopt;
-  if (!resolved_) {
+  if (!grid_) {
     s_.before_rate.push_back(*d);
     return std::nullopt;
   }
@@ -234,9 +234,9 @@ std::optional<ParamsUpdate> ParameterFitter::push(const ImuPairSample& s) {
 
 std::vector<ParamsUpdate> ParameterFitter::finish() {
   std::vector<ParamsUpdate> out;
-  if (!resolved_) {  // a stream shorter than the probe
+  if (!grid_) {  // a stream shorter than the probe
     s_.rate.finish();
-    resolve_rate(s_.rate.rate_hz());
+    install_grid(BoundaryGrid::for_rate(given_, s_.rate.rate_hz()));
   }
   for (const DerivedSample& d : s_.delay.finish())
     if (auto u = on_sample(d)) out.push_back(*u);
@@ -250,7 +250,7 @@ std::optional<ParamsUpdate> ParameterFitter::on_sample(const DerivedSample& d) {
   // The standing pose stands in for the neutral pose of the flexion sign (the same span the fusion
   // calibrates on: both detect it on the same samples).
   if (s_.standing.push(d)) s_.zero_samples = s_.standing.samples();
-  if ((d.index + 1) % static_cast<std::uint64_t>(p_.check_every) != 0) return std::nullopt;
+  if (!grid_->is_boundary(d.index)) return std::nullopt;
   return process_boundary(d.index);
 }
 

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "jointflow/boundary_grid.hpp"
 #include "jointflow/fitter_state.hpp"
 #include "jointflow/param_range.hpp"
 #include "jointflow/params_update.hpp"
@@ -155,14 +156,16 @@ class ParameterFitter {
 
   // The parameters in use: sample counts are filled in once the rate is known (rate_known()).
   const FitterParams& params() const { return p_; }
-  bool rate_known() const { return resolved_; }
+  bool rate_known() const { return grid_.has_value(); }
+  // The boundary grid, once the rate is known (boundary_grid.hpp).
+  const std::optional<BoundaryGrid>& grid() const { return grid_; }
   std::uint64_t samples_pushed() const { return s_.pushed; }
   // Everything the fitter has changed since construction (buffers, estimate, slip detection).
   const FitterState& state() const { return s_; }
 
  private:
   std::optional<ParamsUpdate> on_sample(const DerivedSample& d);
-  void resolve_rate(double rate_hz);
+  void install_grid(const BoundaryGrid& g);
   ParamsUpdate process_boundary(std::uint64_t b);
   void monitor_slip(std::uint64_t b);
   std::int64_t slip_change_point(const JointParams& old_p, const JointParams& new_p,
@@ -182,8 +185,8 @@ class ParameterFitter {
   double zero_interval_mean(const JointParams& p) const;
 
   FitterParams given_;    // as constructed (durations not yet in samples)
-  FitterParams p_;        // in use; sample counts filled in once resolved_
-  bool resolved_ = false;
+  FitterParams p_;        // in use; sample counts filled in once the grid is known
+  std::optional<BoundaryGrid> grid_;  // none until the rate is known
   FitterState s_;
 };
 
