@@ -20,16 +20,9 @@ void Pipeline::push(const ImuPairSample& s) {
 }
 
 void Pipeline::finish() {
-  pending_ = fitter_.finish();
-  std::size_t next = 0;
-  while (auto out = fusion_.finish_next()) {
-    on_angle_(*out);
-    while (next < pending_.size() && pending_[next].boundary_sample <= out->index)
-      deliver(pending_[next++]);
-  }
-  while (next < pending_.size()) deliver(pending_[next++]);
-  pending_.clear();
-  fusion_.cancel_pending_commands("the stream ended before the command's sample");
+  PendingUpdates pending;
+  for (ParamsUpdate& u : fitter_.finish()) pending.push(std::move(u));
+  finish_fusion(fusion_, pending, on_angle_, [this](const ParamsUpdate& u) { deliver(u); });
 }
 
 PipelineRun run_pipeline(const PipelineParams& p, const std::vector<ImuPairSample>& samples) {

@@ -8,6 +8,7 @@
 #include "jointflow/fitter.hpp"
 #include "jointflow/fusion.hpp"
 #include "jointflow/input_guard.hpp"
+#include "jointflow/pending_updates.hpp"
 
 namespace jointflow {
 
@@ -25,7 +26,9 @@ class Pipeline {
   Pipeline(const PipelineParams& p, AngleSink on_angle, ParamsSink on_params = nullptr);
   // A sample the input guard rejects is dropped (counted in guard()): it reaches neither filter.
   void push(const ImuPairSample& s);
-  void finish();  // flushes the two-sample look-ahead at the end of the stream
+  // Flushes the two-sample look-ahead at the end of the stream (finish_fusion, as the fusion
+  // service does).
+  void finish();
   // A run-time re-zero (AngleFusion::request_zero): applies at the output of c.apply_index.
   Status request_zero(const ZeroCommand& c) { return fusion_.request_zero(c); }
   // The re-zeros' outcomes decided since the last call; at finish(), those never reached are
@@ -41,7 +44,6 @@ class Pipeline {
   AngleFusion fusion_;
   AngleSink on_angle_;
   ParamsSink on_params_;
-  std::vector<ParamsUpdate> pending_;  // updates not yet adopted (their boundary not yet output)
 };
 
 // Convenience for tests and tools: run a whole recording.
