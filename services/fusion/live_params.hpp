@@ -1,0 +1,42 @@
+#pragma once
+// Live: the fitter's parameters on jointflow/params, handed to each joint's core::LiveAdoption as
+// they arrive, and adopted at the fusion's own boundaries as LiveAdoption decides (never waiting:
+// the angles are marked Stale while the fitter is quiet). With fail-over, also says when a
+// fitter's writer loses or regains its liveliness (Fast DDS has already handed its joints to the
+// next strongest fitter; this only reports when, and at which sample).
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "fusion_joint.hpp"
+#include "jointflow/svc/config.hpp"
+#include "jointflow/svc/dds.hpp"
+#include "jointflow/svc/publisher_watch.hpp"
+
+namespace jointflow::svc {
+
+class LiveParams {
+ public:
+  // `failover`: live.fitter_failover (the reader is EXCLUSIVE with a liveliness lease).
+  LiveParams(dds::DataReader* reader, bool failover, const LoadedConfig& cfg,
+             const std::vector<std::unique_ptr<FusionJoint>>& joints, PublisherWatch* fitters);
+
+  // Takes every JointParameters received (and, with fail-over, the liveliness changes).
+  void poll();
+  // At joint k's boundary that ended with its sample b (right after that output): takes what
+  // arrived, adopts what LiveAdoption decides and marks the angles stale or not.
+  void adopt_at_boundary(std::size_t k, std::uint64_t b);
+
+ private:
+  void report_liveliness_changes();
+  void log_staleness_change(std::size_t k, std::uint64_t b, const AdoptionDecision& d);
+
+  dds::DataReader* reader_;
+  bool failover_;
+  bool lost_seen_ = false;  // a fitter's writer lost its liveliness once (then regains are logged)
+  const LoadedConfig& cfg_;
+  const std::vector<std::unique_ptr<FusionJoint>>& joints_;
+  PublisherWatch* fitters_;
+};
+
+}  // namespace jointflow::svc

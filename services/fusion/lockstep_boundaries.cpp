@@ -1,0 +1,93 @@
+#include "lockstep_boundaries.hpp"
+
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+#include "jointflow/svc/convert.hpp"
+#include "jointflow/svc/process.hpp"
+
+namespace jointflow::svc {
+
+namespace {
+// Between looks at the reader while waiting (s, ns).
+const ::eprosima::fastrtps::Duration_t kPollWait{0, 20'000'000};
+}  // namespace
+
+LockstepBoundaries::LockstepBoundaries(dds::DataReader* reader, const LoadedConfig& cfg,
+                                       const std::vector<std::unique_ptr<FusionJoint>>& joints,
+                                       PublisherWatch* fitters)
+    : reader_(reader), cfg_(cfg), joints_(joints), fitters_(fitters) {}
+
+void LockstepBoundaries::take_received() {
+  msg::JointParameters m;
+  dds::SampleInfo info;
+  while (reader_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    if (fitters_) fitters_->observe(m.joint_id(), info);
+    for (std::size_t k = 0; k < joints_.size(); ++k) {
+      if (cfg_.joints[k].id != m.joint_id()) continue;
+      LockstepParamsState& ls = joints_[k]->lockstep;
+      if (m.end_of_stream()) {
+        ls.end_of_stream = true;
+      } else {
+        ls.fitter_first_seq = m.first_seq();
+        ls.boundaries.push(from_msg(m));
+      }
+    }
+  }
+}
+
+void LockstepBoundaries::drop_before(std::size_t k, std::uint64_t b) {
+  PendingUpdates& q = joints_[k]->lockstep.boundaries;
+  while (!q.empty() && q.front().boundary_sample < b) {
+    spdlog::warn("joint {}: dropping parameters of boundary sample {} (< {})", cfg_.joints[k].id,
+                 q.front().boundary_sample, b);
+    q.pop_front();
+  }
+}
+
+std::optional<ParamsUpdate> LockstepBoundaries::wait_for(std::size_t k, std::uint64_t b) {
+  FusionJoint& j = *joints_[k];
+  const auto& id = cfg_.joints[k].id;
+  PendingUpdates& q = j.lockstep.boundaries;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg_.params_wait_ms());
+  while (true) {
+    take_received();
+    drop_before(k, b);
+    if (!q.empty()) {
+      if (q.front().boundary_sample != b) {
+        spdlog::error("joint {}: expected boundary at sample {}, got {}", id, b, q.front().boundary_sample);
+        return std::nullopt;
+      }
+      if (j.lockstep.fitter_first_seq != j.first_seq)
+        spdlog::error("joint {}: fitter started at seq {}, fusion at {}: lockstep needs both from the start", id,
+                      j.lockstep.fitter_first_seq, j.first_seq);
+      ParamsUpdate u = q.front();
+      q.pop_front();
+      return u;
+    }
+    if (j.lockstep.end_of_stream || shutdown_requested()) return std::nullopt;
+    if (std::chrono::steady_clock::now() > deadline) {
+      spdlog::error("joint {}: no parameters for the boundary at sample {} within {} ms; going on without "
+                    "them (exit code 4 at the end)", id, b, cfg_.params_wait_ms());
+      ++stalled_;
+      return std::nullopt;
+    }
+    reader_->wait_for_unread_message(kPollWait);
+  }
+}
+
+void LockstepBoundaries::wait_end_of_stream(std::size_t k) {
+  const LockstepParamsState& ls = joints_[k]->lockstep;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg_.params_wait_ms());
+  while (!ls.end_of_stream && !shutdown_requested() && std::chrono::steady_clock::now() < deadline) {
+    reader_->wait_for_unread_message(kPollWait);
+    take_received();
+  }
+  if (!ls.end_of_stream) spdlog::error("joint {}: no end-of-stream from the fitter", cfg_.joints[k].id);
+}
+
+}  // namespace jointflow::svc
