@@ -120,7 +120,7 @@ class AngleFusion {
   void cancel_pending_commands(const std::string& reason);
   std::uint64_t params_version() const { return s_.version; }
   // The data's rate measured from the first time stamps, as the fitter measures it; the fusion
-  // service derives the fitter's boundary grid from it (resolved_for_rate).
+  // service derives the fitter's boundary grid from it (BoundaryGrid::once_known).
   bool rate_known() const { return s_.rate.ready(); }
   double rate_hz() const { return s_.rate.rate_hz(); }
   // Everything the fusion has changed since construction (buffers, parameters in use, filter).
