@@ -174,8 +174,8 @@ Status build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::Csv
   read.check_units = !opt.no_unit_check;
   read.limits_t.max_gyro_rad_s = opt.max_gyro_rad_s;
   read.limits_t.max_acc_m_s2 = opt.max_acc_m_s2;
-  if (std::string e = check_input_limits(read.limits_t); !e.empty()) {
-    return Status::invalid("--max-gyro / --max-acc: " + e + " (got " + std::to_string(opt.max_gyro_rad_s) + ", " +
+  if (Status limits = check_input_limits(read.limits_t); !limits) {
+    return Status::invalid("--max-gyro / --max-acc: " + limits.message() + " (got " + std::to_string(opt.max_gyro_rad_s) + ", " +
             std::to_string(opt.max_acc_m_s2) + ")");
   }
   read.limits_s = read.limits_t;

@@ -59,8 +59,7 @@ Status check_ranges(const std::vector<ParamRange>& table,
   for (const auto& [name, v] : values) {
     const ParamRange* r = find_range(table, name);
     if (!r) return Status::invalid(std::string("internal: no range for ") + name);
-    const std::string e = range_error(*r, v);
-    if (!e.empty()) return Status::invalid(prefix + e);
+    if (Status st = check_range(*r, v); !st) return Status::invalid(prefix + st.message());
   }
   return Status::ok();
 }

@@ -77,17 +77,16 @@ Status validate(const FusionParams& p) {
   for (const auto& [name, v] : values) {
     const ParamRange* r = find_range(fusion_param_ranges(), name);
     if (!r) return Status::invalid(std::string("internal: no range for ") + name);
-    if (std::string e = range_error(*r, v); !e.empty()) return Status::invalid(e);
+    if (Status st = check_range(*r, v); !st) return st;
   }
   // history 0 = history_s at the data's rate (checked below).
   if (p.history != 0)
-    if (std::string e = range_error(*find_range(fusion_param_ranges(), "history"), double(p.history)); !e.empty())
-      return Status::invalid(e);
+    if (Status st = check_range(*find_range(fusion_param_ranges(), "history"), double(p.history)); !st) return st;
   if (p.zero.enabled) {
     for (const auto& [name, v] : {std::pair<const char*, double>{"t0", p.zero.t0}, {"t1", p.zero.t1},
                                   {"angle_deg", p.zero.angle_deg}}) {
-      if (std::string e = range_error(*find_range(zero_reference_ranges(), name), v); !e.empty())
-        return Status::invalid("zero." + e);
+      if (Status st = check_range(*find_range(zero_reference_ranges(), name), v); !st)
+        return Status::invalid("zero." + st.message());
     }
     if (!(p.zero.t1 > p.zero.t0)) return Status::invalid("zero reference needs t0 < t1");
   }

@@ -10,12 +10,13 @@ bool all_finite(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.
 
 }  // namespace
 
-std::string check_input_limits(const InputLimits& l) {
+Status check_input_limits(const InputLimits& l) {
   // Upper bounds far above any sensor (1e4 rad/s, 1e5 m/s^2 = 10,000 g) only catch typos.
   if (!(l.max_gyro_rad_s > 0.0 && l.max_gyro_rad_s <= 1e4))
-    return "max_gyro_rad_s must be in (0, 1e4] rad/s";
-  if (!(l.max_acc_m_s2 > 0.0 && l.max_acc_m_s2 <= 1e5)) return "max_acc_m_s2 must be in (0, 1e5] m/s^2";
-  return "";
+    return Status::invalid("max_gyro_rad_s must be in (0, 1e4] rad/s");
+  if (!(l.max_acc_m_s2 > 0.0 && l.max_acc_m_s2 <= 1e5))
+    return Status::invalid("max_acc_m_s2 must be in (0, 1e5] m/s^2");
+  return Status::ok();
 }
 
 const char* to_string(RejectReason r) {

@@ -23,10 +23,10 @@ std::string number(double v) {
 }
 }  // namespace
 
-std::string range_error(const ParamRange& r, double v) {
-  if (v >= r.min && v <= r.max) return {};  // false for NaN
-  return std::string(r.field) + " must be in [" + number(r.min) + ", " + number(r.max) + "]" +
-         (*r.unit ? " " : "") + r.unit + " (got " + number(v) + ")";
+Status check_range(const ParamRange& r, double v) {
+  if (v >= r.min && v <= r.max) return Status::ok();  // false for NaN
+  return Status::invalid(std::string(r.field) + " must be in [" + number(r.min) + ", " + number(r.max) + "]" +
+         (*r.unit ? " " : "") + r.unit + " (got " + number(v) + ")");
 }
 
 }  // namespace jointflow

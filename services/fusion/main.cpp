@@ -470,9 +470,8 @@ int main(int argc, char** argv) {
     csv = std::make_unique<AngleCsvFiles>(angles_out);
     std::vector<std::string> ids;
     for (const auto& j : cfg->joints) ids.push_back(j.id);
-    const auto err = csv->open(ids);
-    if (!err.empty()) {
-      spdlog::error("{}", err);
+    if (const Status opened = csv->open(ids); !opened) {
+      spdlog::error("{}", opened.message());
       return exit_code::kUsage;  // the --angles-out path given cannot be written
     }
   }

@@ -479,9 +479,8 @@ int main(int argc, char** argv) {
                              : !g.udp().bind_address().empty() ? g.udp().bind_address() : "127.0.0.1";
     const unsigned port = udp_port ? udp_port : g.udp().port() ? g.udp().port() : 8400;
     udp_in = std::make_unique<gateway::UdpInput>(*cfg, exit_at_end);
-    const auto err = udp_in->open(addr, port);
-    if (!err.empty()) {
-      spdlog::error("{}", err);
+    if (const Status bound = udp_in->open(addr, port); !bound) {
+      spdlog::error("{}", bound.message());
       return exit_code::kUsage;
     }
     spdlog::info("listening for IMU packets on udp://{}:{}", addr, udp_in->port());

@@ -31,21 +31,22 @@ UdpInput::~UdpInput() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-std::string UdpInput::open(const std::string& address, unsigned port) {
+Status UdpInput::open(const std::string& address, unsigned port) {
   fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  if (fd_ < 0) return std::string("socket: ") + std::strerror(errno);
+  if (fd_ < 0) return Status::io(std::string("socket: ") + std::strerror(errno));
   int rcvbuf = 8 << 20;  // bursts of several boards at 1 kHz
   ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
   sockaddr_in sa{};
   sa.sin_family = AF_INET;
   sa.sin_port = htons(static_cast<std::uint16_t>(port));
-  if (::inet_pton(AF_INET, address.c_str(), &sa.sin_addr) != 1) return "bad UDP bind address '" + address + "'";
+  if (::inet_pton(AF_INET, address.c_str(), &sa.sin_addr) != 1)
+    return Status::invalid("bad UDP bind address '" + address + "'");
   if (::bind(fd_, reinterpret_cast<sockaddr*>(&sa), sizeof sa) != 0)
-    return "bind " + address + ":" + std::to_string(port) + ": " + std::strerror(errno);
+    return Status::io("bind " + address + ":" + std::to_string(port) + ": " + std::strerror(errno));
   socklen_t len = sizeof sa;
   ::getsockname(fd_, reinterpret_cast<sockaddr*>(&sa), &len);
   port_ = ntohs(sa.sin_port);
-  return "";
+  return Status::ok();
 }
 
 void UdpInput::poll(int timeout_ms, std::vector<Reading>& out, std::vector<std::string>& eos) {

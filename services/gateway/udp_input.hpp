@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "jointflow/status.hpp"
 #include "jointflow/svc/config.hpp"
 #include "sensor_stream.hpp"
 
@@ -48,8 +49,8 @@ class UdpInput {
   // stray one must not end fitting in a live run.
   UdpInput(const svc::LoadedConfig& cfg, bool honour_end_of_stream);
   ~UdpInput();
-  // Binds; returns "" or an error message.
-  std::string open(const std::string& address, unsigned port);
+  // Binds: Ok, or InvalidArgument (an address that is not IPv4) / IoError (socket, bind).
+  Status open(const std::string& address, unsigned port);
   // Waits up to timeout_ms for datagrams and decodes what arrived. `eos` gets sensors that ended.
   void poll(int timeout_ms, std::vector<Reading>& out, std::vector<std::string>& eos);
   // Decodes one datagram (public for tests). Returns false (and counts) if it is dropped.

@@ -90,10 +90,10 @@ TEST(InputGuard, DefaultsAreTheCommonSensorRanges) {
   const InputLimits l;
   EXPECT_EQ(l.max_gyro_rad_s, 35.0);
   EXPECT_DOUBLE_EQ(l.max_acc_m_s2, 16.0 * 9.80665);
-  EXPECT_EQ(check_input_limits(l), "");
-  EXPECT_NE(check_input_limits({0.0, 10.0}), "");
-  EXPECT_NE(check_input_limits({std::nan(""), 10.0}), "");
-  EXPECT_NE(check_input_limits({35.0, -1.0}), "");
+  EXPECT_TRUE(check_input_limits(l).is_ok());
+  EXPECT_EQ(check_input_limits({0.0, 10.0}).message(), "max_gyro_rad_s must be in (0, 1e4] rad/s");
+  EXPECT_EQ(check_input_limits({std::nan(""), 10.0}).code(), StatusCode::InvalidArgument);
+  EXPECT_EQ(check_input_limits({35.0, -1.0}).message(), "max_acc_m_s2 must be in (0, 1e5] m/s^2");
 }
 
 TEST(InputGuard, RejectsEachKindOfBadValueAndCountsItBySensorAndReason) {

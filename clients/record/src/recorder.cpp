@@ -263,7 +263,8 @@ class TopicRecorder : public dds::DataReaderListener {
   std::uint64_t received_ = 0, lost_ = 0;
 };
 
-std::vector<svc::TopicId> select_topics(const RecordOptions& opt, std::string& error) {
+// The topics to record (--topic, --topic-regex, else those recorded by default), or why none.
+Result<std::vector<svc::TopicId>> select_topics(const RecordOptions& opt) {
   std::vector<svc::TopicId> out;
   const svc::TopicId all[] = {svc::TopicId::Imu,      svc::TopicId::Params,  svc::TopicId::Boundary,
                               svc::TopicId::Angle,    svc::TopicId::Progress, svc::TopicId::Command,
@@ -272,16 +273,12 @@ std::vector<svc::TopicId> select_topics(const RecordOptions& opt, std::string& e
   try {
     if (!opt.topic_regex.empty()) re = std::regex(opt.topic_regex);
   } catch (const std::regex_error& e) {
-    error = "--topic-regex: " + std::string(e.what());
-    return {};
+    return Status::invalid("--topic-regex: " + std::string(e.what()));
   }
   for (const auto& t : opt.topics) {
     bool known = false;
     for (auto id : all) known = known || t == svc::topic_name(id);
-    if (!known) {
-      error = "--topic: unknown topic '" + t + "'";
-      return {};
-    }
+    if (!known) return Status::invalid("--topic: unknown topic '" + t + "'");
   }
   for (auto id : all) {
     const std::string name = svc::topic_name(id);
@@ -290,7 +287,7 @@ std::vector<svc::TopicId> select_topics(const RecordOptions& opt, std::string& e
     if (chosen && !opt.topic_regex.empty()) chosen = std::regex_match(name, re);
     if (chosen) out.push_back(id);
   }
-  if (out.empty()) error = "no topic selected";
+  if (out.empty()) return Status::invalid("no topic selected");
   return out;
 }
 
@@ -309,12 +306,12 @@ int run_record(const RecordOptions& opt) {
     spdlog::error("{}", cfg.status().message());
     return 2;
   }
-  std::string err;
-  const auto topics = select_topics(opt, err);
-  if (!err.empty()) {
-    spdlog::error("{}", err);
+  const auto chosen = select_topics(opt);
+  if (!chosen) {
+    spdlog::error("{}", chosen.status().message());
     return 2;
   }
+  const std::vector<svc::TopicId>& topics = *chosen;
   // Declared before the participant so that they outlive it: Fast DDS may still be inside a
   // listener callback while the participant is being deleted.
   Queue queue(opt.queue_limit);

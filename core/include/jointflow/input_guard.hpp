@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <string>
 
+#include "jointflow/status.hpp"
 #include "jointflow/types.hpp"
 
 namespace jointflow {
@@ -32,8 +33,8 @@ struct InputLimits {
   double max_acc_m_s2 = 16.0 * kStandardGravityMs2;  // m/s^2 (16 g = 156.9 m/s^2), > 0
 };
 
-// "" when usable; otherwise what is wrong, naming the field (for option/config errors).
-std::string check_input_limits(const InputLimits& l);
+// Ok when usable; otherwise InvalidArgument naming the field (for option/config errors).
+Status check_input_limits(const InputLimits& l);
 
 enum class RejectReason : int {
   TimeNotFinite = 0,     // t is NaN or Inf

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "jointflow/status.hpp"
+
 namespace jointflow {
 
 struct ParamRange {
@@ -17,8 +19,8 @@ struct ParamRange {
 
 // The table entry for `field`, or nullptr.
 const ParamRange* find_range(const std::vector<ParamRange>& table, const std::string& field);
-// "" when min <= v <= max (NaN is outside every range), else "<field> must be in [min, max] <unit>
-// (got v)".
-std::string range_error(const ParamRange& r, double v);
+// Ok when min <= v <= max (NaN is outside every range), else InvalidArgument "<field> must be in
+// [min, max] <unit> (got v)" naming the bare field (callers put the path or file:line in front).
+Status check_range(const ParamRange& r, double v);
 
 }  // namespace jointflow

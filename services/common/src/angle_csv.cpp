@@ -8,19 +8,19 @@ AngleCsvFiles::~AngleCsvFiles() {
   for (auto& [j, f] : files_) std::fclose(f);
 }
 
-std::string AngleCsvFiles::open(const std::vector<std::string>& joints) {
+Status AngleCsvFiles::open(const std::vector<std::string>& joints) {
   const auto pos = pattern_.find("{joint}");
   if (pos == std::string::npos && joints.size() > 1)
-    return "--angles-out: several joints need a {joint} placeholder in '" + pattern_ + "'";
+    return Status::invalid("--angles-out: several joints need a {joint} placeholder in '" + pattern_ + "'");
   for (const auto& j : joints) {
     std::string path = pattern_;
     if (pos != std::string::npos) path.replace(pos, 7, j);
     std::FILE* f = std::fopen(path.c_str(), "w");
-    if (!f) return path + ": cannot open for writing";
+    if (!f) return Status::io(path + ": cannot open for writing");
     std::fprintf(f, "%s\n", io::kAngleCsvHeader);
     files_[j] = f;
   }
-  return "";
+  return Status::ok();
 }
 
 void AngleCsvFiles::write(const std::string& joint, const AngleOutput& a) {

@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <sstream>
 
@@ -42,40 +43,46 @@ class Collector : public pb::io::ErrorCollector {
   std::string text_;
 };
 
-// dds.system_id, dds.discovery_server, dds.discovery_server_id: "" if fine, else
-// "field: what is wrong". A system id is a DDS partition name, where * ? [ ] are wildcards (a
-// pipeline named "*" would join every system): hence the narrow alphabet.
-std::string check_fleet_fields(const config::DdsConfig& d) {
+// True for "a.b.c.d:port": four decimal octets 0..255 and a port 1..65535.
+bool ipv4_host_port(const std::string& ds) {
+  const auto colon = ds.rfind(':');
+  if (colon == std::string::npos || colon + 1 >= ds.size() || colon > 15) return false;
+  const std::string host = ds.substr(0, colon), port = ds.substr(colon + 1);
+  if (port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos) return false;
+  const long p = std::stol(port);
+  if (p < 1 || p > 65535) return false;
+  int parts = 0;
+  std::size_t at = 0;
+  while (at <= host.size()) {
+    const auto dot = std::min(host.find('.', at), host.size());
+    const std::string part = host.substr(at, dot - at);
+    if (part.empty() || part.size() > 3 || part.find_first_not_of("0123456789") != std::string::npos ||
+        std::stoi(part) > 255)
+      return false;
+    ++parts;
+    at = dot + 1;
+  }
+  return parts == 4;
+}
+
+// dds.system_id, dds.discovery_server, dds.discovery_server_id: Ok, or InvalidArgument
+// "<at(field)>: dds.<field>: what is wrong". A system id is a DDS partition name, where * ? [ ]
+// are wildcards (a pipeline named "*" would join every system): hence the narrow alphabet.
+Status check_fleet_fields(const config::DdsConfig& d, const std::function<std::string(const char*)>& at) {
+  auto bad = [&](const char* field, const std::string& what) {
+    return Status::invalid(at(field) + ": dds." + field + ": " + what);
+  };
   const std::string& id = d.system_id();
-  if (id.size() > 64) return "system_id: at most 64 characters (has " + std::to_string(id.size()) + ")";
+  if (id.size() > 64) return bad("system_id", "at most 64 characters (has " + std::to_string(id.size()) + ")");
   for (const char ch : id)
     if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '_' && ch != '-')
-      return "system_id: only A-Z a-z 0-9 . _ - allowed (found '" + std::string(1, ch) + "')";
+      return bad("system_id", "only A-Z a-z 0-9 . _ - allowed (found '" + std::string(1, ch) + "')");
   const std::string& ds = d.discovery_server();
-  if (!ds.empty()) {
-    const std::string bad = "discovery_server: must be IPv4 'a.b.c.d:port' with port 1..65535, got '" + ds + "'";
-    const auto colon = ds.rfind(':');
-    if (colon == std::string::npos || colon + 1 >= ds.size() || colon > 15) return bad;
-    const std::string host = ds.substr(0, colon), port = ds.substr(colon + 1);
-    if (port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos) return bad;
-    const long p = std::stol(port);
-    if (p < 1 || p > 65535) return bad;
-    int parts = 0;
-    std::size_t at = 0;
-    while (at <= host.size()) {
-      const auto dot = std::min(host.find('.', at), host.size());
-      const std::string part = host.substr(at, dot - at);
-      if (part.empty() || part.size() > 3 || part.find_first_not_of("0123456789") != std::string::npos ||
-          std::stoi(part) > 255)
-        return bad;
-      ++parts;
-      at = dot + 1;
-    }
-    if (parts != 4) return bad;
-  }
-  if (d.discovery_server_id() > 255) return "discovery_server_id: must be 0..255";
-  if (d.discovery_server_id() != 0 && ds.empty()) return "discovery_server_id: set without discovery_server";
-  return "";
+  if (!ds.empty() && !ipv4_host_port(ds))
+    return bad("discovery_server", "must be IPv4 'a.b.c.d:port' with port 1..65535, got '" + ds + "'");
+  if (d.discovery_server_id() > 255) return bad("discovery_server_id", "must be 0..255");
+  if (d.discovery_server_id() != 0 && ds.empty()) return bad("discovery_server_id", "set without discovery_server");
+  return Status::ok();
 }
 
 // Points validation errors at the field's line using the parser's location tree.
@@ -135,12 +142,6 @@ void apply(const config::FusionConfig& c, FusionParams& f) {
   if (c.has_adaptive_r_tau_s()) f.adaptive_r_tau_s = c.adaptive_r_tau_s();
   if (c.has_min_in_plane_acc()) f.min_in_plane_acc = c.min_in_plane_acc();
   if (c.has_history_s()) f.history_s = c.history_s();
-}
-
-// The core's own validation, so the services accept exactly what jointflow-offline accepts.
-std::string check_fitter(const FitterParams& f) {
-  const Status st = validate(f);
-  return st.is_ok() ? std::string() : st.message();
 }
 
 // Rules that involve more than one field (each field's own range is checked by
@@ -307,11 +308,11 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
       spec.params.fitter.warm_start = *w;
     }
     if (!j.save_params_file().empty()) spec.save_params_file = out.resolve(j.save_params_file());
-    const std::string bad = check_fitter(spec.params.fitter);
-    if (!bad.empty()) {
+    // The core's own validation, so the services accept exactly what jointflow-offline accepts.
+    if (const Status fi = validate(spec.params.fitter); !fi) {
       const bool own = j.has_fitter();
       return Status::invalid((own ? loc.at(t, j, "fitter") : loc.at(&tree, c, "fitter")) + ": " +
-                             (own ? jn + ".fitter." : std::string("fitter.")) + bad);
+                             (own ? jn + ".fitter." : std::string("fitter.")) + fi.message());
     }
     if (const Status fs = validate(spec.params.fusion); !fs) {
       const bool own = j.has_fusion();
@@ -334,11 +335,10 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
     return Status::invalid(loc.at(t, c.dds(), "imu_best_effort") +
                            ": dds.imu_best_effort: mode LOCKSTEP needs every IMU sample (RELIABLE)");
   }
-  if (const std::string bad = check_fleet_fields(c.dds()); !bad.empty()) {
-    const auto* t = tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("dds"), -1);
-    const std::string field = bad.substr(0, bad.find(':'));
-    return Status::invalid(loc.at(t, c.dds(), field) + ": dds." + bad);
-  }
+  const auto* dds_tree = tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("dds"), -1);
+  if (Status st = check_fleet_fields(c.dds(), [&](const char* field) { return loc.at(dds_tree, c.dds(), field); });
+      !st)
+    return st;
   out.profiles_file = out.resolve(c.dds().profiles_file());
   if (!out.profiles_file.empty() && !std::filesystem::exists(out.profiles_file)) {
     const auto* t = tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("dds"), -1);
@@ -397,14 +397,14 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
     }
   }
   // Plausibility limits (their own file): checked, then copied into every joint's input guard.
-  const std::string bad_limits = check_input_limits_config(c, [&](int i, const char* field) {
+  const Status limits = check_input_limits_config(c, [&](int i, const char* field) {
     const auto* cd = c.GetDescriptor();
     const auto* st = i < 0 ? &tree : tree.GetTreeForNested(cd->FindFieldByName("sensor"), i);
     const pb::Message& owner = i < 0 ? static_cast<const pb::Message&>(c) : c.sensor(i);
     const auto* lt = st ? st->GetTreeForNested(owner.GetDescriptor()->FindFieldByName(i < 0 ? "input_limits" : "limits"), -1) : nullptr;
     return loc.at(lt, i < 0 ? c.input_limits() : c.sensor(i).limits(), field);
   });
-  if (!bad_limits.empty()) return Status::invalid(bad_limits);
+  if (!limits) return limits;
   apply_input_limits(out);
   if (Status st = check_between_fields(out, loc, tree); !st) return st;
   return out;

@@ -65,14 +65,15 @@ bool id_field(const pb::FieldDescriptor* fd) {
   return fd->name() == "id" && (m == "Sensor" || m == "Joint");
 }
 
-std::string id_error(const std::string& v) {
-  if (v.size() > 64) return "must be at most 64 characters (got " + std::to_string(v.size()) + ")";
+// Ok, or what is wrong with a Sensor / Joint id (the message's path is put in front by the caller).
+Status check_id(const std::string& v) {
+  if (v.size() > 64) return Status::invalid("must be at most 64 characters (got " + std::to_string(v.size()) + ")");
   for (char ch : v) {
     const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
                     ch == '_' || ch == '.' || ch == '-';
-    if (!ok) return "may hold only letters, digits, '_', '.' and '-'";
+    if (!ok) return Status::invalid("may hold only letters, digits, '_', '.' and '-'");
   }
-  return {};
+  return Status::ok();
 }
 
 double number(const pb::Message& m, const pb::FieldDescriptor* fd) {
@@ -134,8 +135,8 @@ class Walker {
       case pb::FieldDescriptor::CPPTYPE_STRING: {
         const std::string v = r->GetString(m, fd);
         if (id_field(fd)) {
-          const std::string e = id_error(v);
-          return e.empty() ? Status::ok() : bad(fd, tree, name + ": " + e);
+          const Status id_ok = check_id(v);
+          return id_ok ? Status::ok() : bad(fd, tree, name + ": " + id_ok.message());
         }
         if (v.size() > 4096)
           return bad(fd, tree, name + ": must be at most 4096 bytes (got " + std::to_string(v.size()) + ")");
@@ -146,10 +147,10 @@ class Walker {
     const std::vector<ParamRange>* table = config_ranges(fd->containing_type()->name());
     const ParamRange* range = table ? find_range(*table, fd->name()) : nullptr;
     if (!range) return Status::ok();  // config_ranges_test keeps every numeric field in a table
-    const std::string e = range_error(*range, number(m, fd));
-    if (e.empty()) return Status::ok();
-    // range_error names the bare field; the message names the whole path.
-    return bad(fd, tree, name.substr(0, name.size() - fd->name().size()) + e);
+    const Status in_range = check_range(*range, number(m, fd));
+    if (in_range) return Status::ok();
+    // check_range names the bare field; the message names the whole path.
+    return bad(fd, tree, name.substr(0, name.size() - fd->name().size()) + in_range.message());
   }
 
   Status bad(const pb::FieldDescriptor* fd, const pb::TextFormat::ParseInfoTree* tree,

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "jointflow/fusion.hpp"
+#include "jointflow/status.hpp"
 
 namespace jointflow::svc {
 
@@ -14,8 +15,9 @@ class AngleCsvFiles {
   // `pattern` may contain "{joint}"; without it, only a single joint may be written.
   explicit AngleCsvFiles(std::string pattern) : pattern_(std::move(pattern)) {}
   ~AngleCsvFiles();
-  // Opens every joint's file up front (so errors show at start). Returns "" or an error.
-  std::string open(const std::vector<std::string>& joints);
+  // Opens every joint's file up front (so errors show at start): Ok, or InvalidArgument (several
+  // joints without "{joint}") / IoError (a file that cannot be written), naming the path.
+  Status open(const std::vector<std::string>& joints);
   void write(const std::string& joint, const AngleOutput& a);
   void flush();
 

@@ -6,6 +6,7 @@
 
 #include "config.pb.h"
 #include "jointflow/input_guard.hpp"
+#include "jointflow/status.hpp"
 
 namespace jointflow::svc {
 
@@ -18,8 +19,9 @@ InputLimits sensor_input_limits(const config::Config& c, const std::string& id);
 // "file:line:col" of `field` of sensor[i].limits (i >= 0) or of input_limits (i = -1).
 using LimitsLocator = std::function<std::string(int sensor_index, const char* field)>;
 
-// "" or the first bad limit, as "file:line:col: sensor[1].limits.max_gyro_rad_s: must be ...".
-std::string check_input_limits_config(const config::Config& c, const LimitsLocator& at);
+// Ok, or the first bad limit as InvalidArgument
+// "file:line:col: sensor[1].limits.max_gyro_rad_s: must be ...".
+Status check_input_limits_config(const config::Config& c, const LimitsLocator& at);
 
 // Sets every joint's core input guard (PipelineParams::input) to its two sensors' limits.
 void apply_input_limits(LoadedConfig& cfg);
