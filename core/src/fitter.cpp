@@ -276,112 +276,128 @@ double ParameterFitter::zero_interval_mean(const JointParams& p) const {
   return std::accumulate(a.acc.begin(), a.acc.end(), 0.0) / static_cast<double>(a.acc.size());
 }
 
-ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
-  const std::uint64_t ce = static_cast<std::uint64_t>(p_.check_every);
-  const std::uint64_t hop = static_cast<std::uint64_t>(p_.effective_hop());
-  const std::uint64_t window = static_cast<std::uint64_t>(p_.window);
-  const bool is_window = (b + 1) % hop == 0;
-  if (is_window) ++s_.window_count;
-
+// The update every boundary gets before any fit: where it falls on the grid, and the estimate in use.
+ParamsUpdate ParameterFitter::boundary_update(std::uint64_t b, bool is_window) const {
   ParamsUpdate u;
-  u.boundary_index = (b + 1) / ce - 1;
+  u.boundary_index = (b + 1) / static_cast<std::uint64_t>(p_.check_every) - 1;
   u.boundary_sample = b;
   u.window_index = s_.window_count > 0 ? s_.window_count - 1 : 0;
   u.kind = is_window ? BoundaryKind::Window : BoundaryKind::Check;
-  auto fill_current = [&] {
-    u.has_params = s_.has_params;
-    u.params = s_.current;
-    u.version = s_.version;
-    u.status = s_.last_status;
-  };
-  fill_current();
+  show_estimate_in_use(u);
+  return u;
+}
+
+void ParameterFitter::show_estimate_in_use(ParamsUpdate& u) const {
+  u.has_params = s_.has_params;
+  u.params = s_.current;
+  u.version = s_.version;
+  u.status = s_.last_status;
+}
+
+// One boundary. The steps run in order of precedence, and the first that produces new
+// parameters answers the boundary: (1) a pending slip refit, (2) the growing refits after one,
+// (3) the fast start, (4) on the hop grid, the scheduled window. A check boundary where none of
+// them fits repeats the estimate in use.
+ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
+  const bool is_window = (b + 1) % static_cast<std::uint64_t>(p_.effective_hop()) == 0;
+  if (is_window) ++s_.window_count;
+  ParamsUpdate u = boundary_update(b, is_window);
 
   if (s_.has_params && p_.slip_detection) monitor_slip(b);
-
-  // 1. A detected slip: refit on post-slip data as soon as there is enough of it.
-  if (s_.slip.start >= 0) {
-    const std::uint64_t first = static_cast<std::uint64_t>(s_.slip.fit_first);
-    const std::uint64_t len = b >= first ? b - first + 1 : 0;
-    if (len >= s_.slip.min_refit) {
-      const Span sw = span(first, b);
-      const SampleSpan& w = sw.ptrs;
-      const double old_rms = axis_rms(w, s_.current.j_t, s_.current.j_s);
-      ParamsUpdate trial = u;
-      const JointParams before = s_.current;
-      const std::uint64_t before_version = s_.version;
-      const double before_baseline = s_.baseline_cost_j;
-      if (fit_range(first, b, FitMode::Slip, trial)) {
-        if (trial.cost_j < 0.5 * old_rms) {
-          trial.status = FitStatus::SlipRefit;
-          trial.slip_sample = slip_change_point(before, s_.current, b);
-          s_.slip.change_point = trial.slip_sample;
-          s_.last_status = FitStatus::SlipRefit;
-          s_.slip.post_slip_first = s_.slip.fit_first;
-          s_.slip.last_refit_len = len;
-          s_.slip.start = -1;
-          s_.slip.elevated_run = 0;
-          return trial;
-        }
-        // Not better than the old parameters: it was no slip. Undo.
-        s_.current = before;
-        s_.version = before_version;
-        s_.baseline_cost_j = before_baseline;
-        s_.slip.start = -1;
-        s_.slip.elevated_run = 0;
-      } else if (len >= window) {
-        s_.slip.start = -1;  // never found usable post-slip data: give up on this detection
-        s_.slip.elevated_run = 0;
-      }
-      fill_current();
-    }
-  }
-
-  // 2. After a slip refit, refit on the growing post-slip data (doubling) until a full window.
-  if (!is_window && s_.slip.start < 0 && s_.slip.post_slip_first >= 0 && s_.slip.last_refit_len > 0) {
-    const std::uint64_t first = static_cast<std::uint64_t>(s_.slip.post_slip_first);
-    const std::uint64_t len = b - first + 1;
-    if (len >= window) {
-      s_.slip.last_refit_len = 0;
-    } else if (len >= 2 * s_.slip.last_refit_len) {
-      ParamsUpdate trial = u;
-      if (fit_range(first, b, FitMode::Regular, trial)) {
-        trial.status = FitStatus::SlipRefit;
-        // Same slip: the fusion turns its pre-slip basis again with these better parameters and
-        // re-anchors over the longer post-slip span (AngleFusion::adopt).
-        trial.slip_sample = s_.slip.change_point;
-        s_.last_status = FitStatus::SlipRefit;
-        s_.slip.last_refit_len = len;
-        return trial;
-      }
-    }
-  }
-
-  // 3. Fast start: a first fit before the first window, then refits on the growing span.
+  if (s_.slip.start >= 0)
+    if (auto refit = refit_after_slip(b, u)) return *refit;
+  if (!is_window && s_.slip.start < 0)
+    if (auto refit = grow_post_slip_refit(b, u)) return *refit;
   if (!is_window && s_.slip.start < 0 && p_.fast_start_s > 0.0)
     if (auto fs = fast_start(b, u)) return *fs;
-
   if (!is_window) return u;
+  return scheduled_window(b, std::move(u));
+}
 
-  // 4. The scheduled window: the last s_w samples (never reaching back before a slip).
+// Step 1. A detected slip: a refit on the post-slip data once there are slip.min_refit samples
+// of it, retried at every boundary. It is kept only if it explains those data much better than
+// the parameters in use; otherwise it was no slip and the estimate in use is put back. A whole
+// window without a usable refit abandons the detection. Refreshes `u` when the state changed.
+std::optional<ParamsUpdate> ParameterFitter::refit_after_slip(std::uint64_t b, ParamsUpdate& u) {
+  const std::uint64_t first = static_cast<std::uint64_t>(s_.slip.fit_first);
+  const std::uint64_t len = b >= first ? b - first + 1 : 0;
+  if (len < s_.slip.min_refit) return std::nullopt;
+  const Span post_slip = span(first, b);
+  const double old_rms = axis_rms(post_slip.ptrs, s_.current.j_t, s_.current.j_s);
+  const EstimateInUse before{s_.current, s_.version, s_.baseline_cost_j};
+  ParamsUpdate trial = u;
+  if (fit_range(first, b, FitMode::Slip, trial)) {
+    if (trial.cost_j < 0.5 * old_rms) {
+      trial.status = FitStatus::SlipRefit;
+      trial.slip_sample = slip_change_point(before.params, s_.current, b);
+      s_.slip.change_point = trial.slip_sample;
+      s_.last_status = FitStatus::SlipRefit;
+      s_.slip.post_slip_first = s_.slip.fit_first;
+      s_.slip.last_refit_len = len;
+      end_slip_detection();
+      return trial;
+    }
+    s_.current = before.params;  // not better than the old parameters: it was no slip
+    s_.version = before.version;
+    s_.baseline_cost_j = before.baseline_cost_j;
+    end_slip_detection();
+  } else if (len >= static_cast<std::uint64_t>(p_.window)) {
+    end_slip_detection();  // never found usable post-slip data: give up on this detection
+  }
+  show_estimate_in_use(u);
+  return std::nullopt;
+}
+
+void ParameterFitter::end_slip_detection() {
+  s_.slip.start = -1;
+  s_.slip.elevated_run = 0;
+}
+
+// Step 2. After a slip refit, regular refits on the growing post-slip data, each on at least
+// twice the samples of the last, until the post-slip data fill a window (the scheduled windows
+// then take over).
+std::optional<ParamsUpdate> ParameterFitter::grow_post_slip_refit(std::uint64_t b, const ParamsUpdate& u) {
+  if (s_.slip.post_slip_first < 0 || s_.slip.last_refit_len == 0) return std::nullopt;
+  const std::uint64_t first = static_cast<std::uint64_t>(s_.slip.post_slip_first);
+  const std::uint64_t len = b - first + 1;
+  if (len >= static_cast<std::uint64_t>(p_.window)) {
+    s_.slip.last_refit_len = 0;
+    return std::nullopt;
+  }
+  if (len < 2 * s_.slip.last_refit_len) return std::nullopt;
+  ParamsUpdate trial = u;
+  if (!fit_range(first, b, FitMode::Regular, trial)) return std::nullopt;
+  trial.status = FitStatus::SlipRefit;
+  // Same slip: the fusion turns its pre-slip basis again with these better parameters and
+  // re-anchors over the longer post-slip span (AngleFusion::adopt).
+  trial.slip_sample = s_.slip.change_point;
+  s_.last_status = FitStatus::SlipRefit;
+  s_.slip.last_refit_len = len;
+  return trial;
+}
+
+// Step 4. The scheduled window: the last `window` samples, never reaching back before a slip.
+// Held while a detected slip waits for its post-slip data.
+ParamsUpdate ParameterFitter::scheduled_window(std::uint64_t b, ParamsUpdate u) {
+  const std::uint64_t window = static_cast<std::uint64_t>(p_.window);
   std::uint64_t first = b + 1 >= window ? b + 1 - window : 0;
   if (s_.slip.post_slip_first >= 0) first = std::max(first, static_cast<std::uint64_t>(s_.slip.post_slip_first));
+  u.status = s_.has_params ? FitStatus::Held : FitStatus::Initialising;  // unless the fit says so
   if (s_.slip.start >= 0) {
-    u.status = s_.has_params ? FitStatus::Held : FitStatus::Initialising;
     u.note = "slip suspected: waiting for post-slip data";
     s_.last_status = u.status;
     return u;
   }
   const FitMode mode = s_.has_params ? FitMode::Regular : FitMode::First;
-  u.status = s_.has_params ? FitStatus::Held : FitStatus::Initialising;  // unless the fit says so
   const bool fitted = fit_range(first, b, mode, u);
   s_.last_status = u.status;
   if (mode == FitMode::First && fitted) s_.settle_until = static_cast<std::int64_t>(b + window);
   return u;
 }
 
-// Before the first parameters: a first fit on the last (at most `window`) samples once
-// fast_start_s of them exist and both sensors move, kept only if informative enough for its
-// length. After any first fit, for one window: a regular refit on the last (at most `window`)
+// Step 3 of a boundary. Before the first parameters: a first fit on the last (at most
+// `window`) samples once fast_start_s of them exist and both sensors move, kept only if
+// informative enough for its length. After any first fit, for one window: a regular refit on the last (at most `window`)
 // samples at every check boundary (carried covariance, improvement test), so the parameters of
 // a short first span are replaced as soon as more motion says better, instead of lasting a whole
 // window (the transient after the first fit).
@@ -397,10 +413,7 @@ std::optional<ParamsUpdate> ParameterFitter::fast_start(std::uint64_t b, const P
     if (!(dt > 0.0) || static_cast<double>(n) * dt < p_.fast_start_s) return std::nullopt;
     // Cheap motion test on the last fast_start_s before the multi-start.
     const std::uint64_t recent = std::min<std::uint64_t>(n, static_cast<std::uint64_t>(std::lround(p_.fast_start_s / dt)));
-    const Span sr = span(b + 1 - recent, b);
-    double rt = 0.0, rs = 0.0;
-    gyro_rms(sr.ptrs, &rt, &rs);
-    if (std::min(rt, rs) < p_.min_gyro_rms) return std::nullopt;
+    if (!both_sensors_move(span(b + 1 - recent, b).ptrs)) return std::nullopt;
     ParamsUpdate trial = u;
     if (!fit_range(first, b, FitMode::First, trial, p_.fast_start_min_info)) return std::nullopt;
     s_.last_status = trial.status;
@@ -452,9 +465,7 @@ void ParameterFitter::monitor_slip(std::uint64_t b) {
   const std::uint64_t first = b + 1 - ce;
   const Span sw = span(first, b);
   const SampleSpan& w = sw.ptrs;
-  double rt = 0.0, rs = 0.0;
-  gyro_rms(w, &rt, &rs);
-  if (std::min(rt, rs) < p_.min_gyro_rms) return;  // too little motion to tell either way
+  if (!both_sensors_move(w)) return;  // too little motion to tell either way
   const double rms = axis_rms(w, s_.current.j_t, s_.current.j_s);
   const bool elevated = rms > std::max(p_.slip_ratio * s_.baseline_cost_j, p_.slip_floor);
   if (!elevated) {
@@ -479,127 +490,182 @@ void ParameterFitter::monitor_slip(std::uint64_t b) {
   }
 }
 
-bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode mode,
-                                ParamsUpdate& u, double min_info) {
+namespace {
+// A refused fit: why, for the update's note (the estimate in use is unchanged).
+bool refuse(ParamsUpdate& u, const char* why) {
+  u.note = why;
+  return false;
+}
+bool finite_axes(const AxisFit& af) { return af.j_t.allFinite() && af.j_s.allFinite(); }
+}  // namespace
+
+// The steps of one fit of [first, last]: the span and its motion, the axes, their signs (first
+// fit and slip refit), the information they carry, the positions, and the new estimate. A step
+// that refuses says why in u.note and leaves the estimate in use as it was.
+bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode mode, ParamsUpdate& u,
+                                double min_info) {
   if (min_info < 0.0) min_info = p_.min_axis_info;
   const Span sw = span(first, last);
   const SampleSpan& w = sw.ptrs;
-  if (w.empty()) {
-    u.note = "no samples";
-    return false;
+  if (w.empty()) return refuse(u, "no samples");
+  describe_span(w, u);
+  if (!both_sensors_move(w)) return refuse(u, "low excitation: a sensor is nearly still");
+
+  AxisFit af = fit_axes_for(mode, w);
+  u.axis_info = af.min_info;
+  if (!finite_axes(af)) return refuse(u, "axis fit diverged");
+  if (residual_too_large(af)) return refuse(u, "axis fit rejected: residual too large for a hinge");
+  if (mode == FitMode::Regular && confirms_estimate_in_use(af, u)) return false;
+
+  const Offsets o0 = offsets_in_use();
+  JointParams np = mode == FitMode::Regular ? continued_axes(af) : axes_with_signs(w, mode, o0, af, u);
+  // Regular windows start from the carried covariance, which holds what earlier windows said about
+  // the weak directions; the improvement test above keeps them from wandering. The first fit and
+  // slip refits have no such prior and must be informative on their own.
+  if (mode != FitMode::Regular && af.min_info < min_info)
+    return refuse(u, "low excitation: axis not observable (motion about one axis only)");
+
+  const PositionFit pf = fit_positions_for(sw.raw, mode, o0, np);
+  u.cost_o = pf.rms;
+  const bool o_fitted = usable_positions(pf);
+  if (o_fitted) {
+    np.o_t = pf.o_t;
+    np.o_s = pf.o_s;
+  } else {
+    np.o_t = o0.o_t;
+    np.o_s = o0.o_s;
+    shift_along_axis(np.o_t, np.o_s, np.j_t, np.j_s);
+    u.note = "positions held (not observable in this window)";
   }
+  if (!finite(np)) return refuse(u, "fit produced non-finite parameters");
+  install(np, af, mode, o_fitted ? &pf.cov : nullptr, u);
+  return true;
+}
+
+// Where the fitted span lies, and how well the estimate in use explains it (cost_j, rad/s).
+void ParameterFitter::describe_span(const SampleSpan& w, ParamsUpdate& u) const {
   u.fit_first_sample = w.front()->index;
   u.fit_last_sample = w.back()->index;
   u.t_begin = w.front()->s.t;
   u.t_end = w.back()->s.t;
   if (s_.has_params) u.cost_j = axis_rms(w, s_.current.j_t, s_.current.j_s);
+}
+
+// Both sensors turn by at least min_gyro_rms (RMS |g|): a still sensor says nothing about its axis.
+bool ParameterFitter::both_sensors_move(const SampleSpan& w) const {
   double rt = 0.0, rs = 0.0;
   gyro_rms(w, &rt, &rs);
-  if (std::min(rt, rs) < p_.min_gyro_rms) {
-    u.note = "low excitation: a sensor is nearly still";
-    return false;
-  }
-  const EkfConfig c = ekf_config(p_);
-  AxisFit af;
-  if (mode == FitMode::First) {
-    af = fit_axes_multistart(w, p_.multistart_grid, c);
-  } else {
-    const bool regular = mode == FitMode::Regular;
-    af = fit_axes(w, s_.current.j_t, s_.current.j_s, c,
-                  p_.carry_covariance && regular ? &s_.cov_j : nullptr, regular ? &s_.current.o_t : nullptr,
-                  regular ? &s_.current.o_s : nullptr);
-    if (mode == FitMode::Slip && af.rms > p_.max_rel_cost_j * af.rms_gyro)
-      af = fit_axes_multistart(w, p_.multistart_grid, c);
-  }
-  u.axis_info = af.min_info;
-  if (!af.j_t.allFinite() || !af.j_s.allFinite()) {
-    u.note = "axis fit diverged";
-    return false;
-  }
-  if (af.rms > p_.max_rel_cost_j * af.rms_gyro) {
-    u.note = "axis fit rejected: residual too large for a hinge";
-    return false;
-  }
+  return !(std::min(rt, rs) < p_.min_gyro_rms);
+}
 
-  if (mode == FitMode::Regular && p_.min_rel_improvement > 0.0 &&
-      af.rms > (1.0 - p_.min_rel_improvement) * u.cost_j) {
-    // The parameters in use explain this window about as well as its own minimiser: keep them.
-    u.status = FitStatus::Fitted;
-    u.note = "confirmed: refit would lower RMS e_j by only " +
-             std::to_string(static_cast<int>(100.0 * (1.0 - af.rms / std::max(u.cost_j, 1e-12)))) + "%";
-    return false;
-  }
+// The residual is too large for a hinge: RMS e_j above max_rel_cost_j x RMS |g|.
+bool ParameterFitter::residual_too_large(const AxisFit& af) const {
+  return af.rms > p_.max_rel_cost_j * af.rms_gyro;
+}
+
+// The axis fit of each mode: the first fit is a multi-start over the sphere; the others start
+// from the axes in use, a regular window also from their covariance and offsets (axial rows). A
+// slip refit that lands in a minimum too poor for a hinge starts again from the multi-start.
+AxisFit ParameterFitter::fit_axes_for(FitMode mode, const SampleSpan& w) const {
+  const EkfConfig c = ekf_config(p_);
+  if (mode == FitMode::First) return fit_axes_multistart(w, p_.multistart_grid, c);
+  const bool regular = mode == FitMode::Regular;
+  const AxisFit af = fit_axes(w, s_.current.j_t, s_.current.j_s, c,
+                              p_.carry_covariance && regular ? &s_.cov_j : nullptr,
+                              regular ? &s_.current.o_t : nullptr, regular ? &s_.current.o_s : nullptr);
+  if (mode == FitMode::Slip && residual_too_large(af)) return fit_axes_multistart(w, p_.multistart_grid, c);
+  return af;
+}
+
+// A regular refit that lowers RMS e_j by less than min_rel_improvement: the parameters in use
+// explain this window about as well as its own minimiser, so they are kept (and said to fit).
+bool ParameterFitter::confirms_estimate_in_use(const AxisFit& af, ParamsUpdate& u) const {
+  if (!(p_.min_rel_improvement > 0.0 && af.rms > (1.0 - p_.min_rel_improvement) * u.cost_j)) return false;
+  u.status = FitStatus::Fitted;
+  u.note = "confirmed: refit would lower RMS e_j by only " +
+           std::to_string(static_cast<int>(100.0 * (1.0 - af.rms / std::max(u.cost_j, 1e-12)))) + "%";
+  return true;
+}
+
+ParameterFitter::Offsets ParameterFitter::offsets_in_use() const {
+  if (!s_.has_params) return {Vec3::Zero(), Vec3::Zero()};
+  return {s_.current.o_t, s_.current.o_s};
+}
+
+// A regular window's axes: e_j cannot tell j from -j, so each stays on the side of the one in use.
+JointParams ParameterFitter::continued_axes(const AxisFit& af) const {
   JointParams np;
   np.j_t = af.j_t;
   np.j_s = af.j_s;
-  const Vec3 o_t0 = s_.has_params ? s_.current.o_t : Vec3::Zero();
-  const Vec3 o_s0 = s_.has_params ? s_.current.o_s : Vec3::Zero();
+  if (np.j_t.dot(s_.current.j_t) < 0.0) np.j_t = -np.j_t;
+  if (np.j_s.dot(s_.current.j_s) < 0.0) np.j_s = -np.j_s;
+  return np;
+}
 
-  if (mode == FitMode::Regular) {
-    // Continuity: e_j cannot tell j from -j; keep each axis on the side of the previous one.
-    if (np.j_t.dot(s_.current.j_t) < 0.0) np.j_t = -np.j_t;
-    if (np.j_s.dot(s_.current.j_s) < 0.0) np.j_s = -np.j_s;
-  } else {
-    // Relative sign from the data (needs positions for the joint-centre accelerations).
-    const PositionFit prelim = fit_positions(w, o_t0, o_s0, np.j_t, np.j_s, c);
-    np.o_t = prelim.o_t;
-    np.o_s = prelim.o_s;
-    if (resolve_relative_sign(w, np).sign < 0) np.j_s = -np.j_s;
-    int global = +1;
-    if (mode == FitMode::Slip) {
-      global = np.j_t.dot(s_.current.j_t) + np.j_s.dot(s_.current.j_s) >= 0.0 ? +1 : -1;
-    } else if (p_.flexion_sign == 0) {
-      global = flexion_sign_heuristic(w, np, zero_interval_mean(np));
-    } else {
-      global = canonical_axis_sign(np.j_t) * p_.flexion_sign;
-    }
-    np.j_t *= global;
-    np.j_s *= global;
-    // With the signs settled, refine with the accelerometer axial rows as regular windows do.
-    if (p_.axial_weight > 0.0) {
-      const AxisFit refined = fit_axes(w, np.j_t, np.j_s, c, nullptr, &np.o_t, &np.o_s);
-      if (refined.j_t.allFinite() && refined.j_s.allFinite() &&
-          refined.rms <= p_.max_rel_cost_j * refined.rms_gyro) {
-        af = refined;
-        np.j_t = af.j_t.dot(np.j_t) >= 0.0 ? af.j_t : Vec3(-af.j_t);
-        np.j_s = af.j_s.dot(np.j_s) >= 0.0 ? af.j_s : Vec3(-af.j_s);
-        u.axis_info = af.min_info;
-      }
+// First fit and slip refit: the signs e_j leaves open. The relative sign comes from the data
+// (it needs positions for the joint-centre accelerations, hence a preliminary position fit), the
+// global one from global_axis_sign. With the signs settled, the accelerometer axial rows refine
+// the axes as in regular windows; `af` and u.axis_info then describe the refined fit.
+JointParams ParameterFitter::axes_with_signs(const SampleSpan& w, FitMode mode, const Offsets& o0, AxisFit& af,
+                                             ParamsUpdate& u) const {
+  const EkfConfig c = ekf_config(p_);
+  JointParams np;
+  np.j_t = af.j_t;
+  np.j_s = af.j_s;
+  const PositionFit prelim = fit_positions(w, o0.o_t, o0.o_s, np.j_t, np.j_s, c);
+  np.o_t = prelim.o_t;
+  np.o_s = prelim.o_s;
+  if (resolve_relative_sign(w, np).sign < 0) np.j_s = -np.j_s;
+  const int global = global_axis_sign(w, mode, np);
+  np.j_t *= global;
+  np.j_s *= global;
+  if (p_.axial_weight > 0.0) {
+    const AxisFit refined = fit_axes(w, np.j_t, np.j_s, c, nullptr, &np.o_t, &np.o_s);
+    if (finite_axes(refined) && refined.rms <= p_.max_rel_cost_j * refined.rms_gyro) {
+      af = refined;
+      np.j_t = af.j_t.dot(np.j_t) >= 0.0 ? af.j_t : Vec3(-af.j_t);
+      np.j_s = af.j_s.dot(np.j_s) >= 0.0 ? af.j_s : Vec3(-af.j_s);
+      u.axis_info = af.min_info;
     }
   }
+  return np;
+}
 
-  // Regular windows start from the carried covariance, which holds what earlier windows said about
-  // the weak directions; the improvement test above keeps them from wandering. The first fit and
-  // slip refits have no such prior and must be informative on their own.
-  if (mode != FitMode::Regular && af.min_info < min_info) {
-    u.note = "low excitation: axis not observable (motion about one axis only)";
-    return false;
-  }
+// +1 or -1 for both axes: a slip refit keeps the side of the axes in use (the angle's sign must
+// not flip at a slip); a first fit takes the flexion convention, from the neutral pose when it is
+// automatic (flexion_sign 0) or as configured.
+int ParameterFitter::global_axis_sign(const SampleSpan& w, FitMode mode, const JointParams& np) const {
+  if (mode == FitMode::Slip) return np.j_t.dot(s_.current.j_t) + np.j_s.dot(s_.current.j_s) >= 0.0 ? +1 : -1;
+  if (p_.flexion_sign == 0) return flexion_sign_heuristic(w, np, zero_interval_mean(np));
+  return canonical_axis_sign(np.j_t) * p_.flexion_sign;
+}
+
+// The positions for the settled axes, on the samples as received (o feeds the fusion's raw data),
+// from the offsets in use; a regular window also from their carried covariance.
+PositionFit ParameterFitter::fit_positions_for(const SampleSpan& raw, FitMode mode, const Offsets& o0,
+                                               const JointParams& np) const {
   const bool carry_o = p_.carry_covariance && mode == FitMode::Regular;
-  const PositionFit pf =
-      fit_positions(sw.raw, o_t0, o_s0, np.j_t, np.j_s, c, carry_o ? &s_.cov_o : nullptr);
-  u.cost_o = pf.rms;
-  const bool o_ok = pf.o_t.allFinite() && pf.o_s.allFinite() && pf.min_info >= p_.min_pos_info &&
-                    pf.o_t.norm() <= p_.max_offset && pf.o_s.norm() <= p_.max_offset;
-  if (o_ok) {
-    np.o_t = pf.o_t;
-    np.o_s = pf.o_s;
-    s_.cov_o = pf.cov;
-  } else {
-    np.o_t = o_t0;
-    np.o_s = o_s0;
-    shift_along_axis(np.o_t, np.o_s, np.j_t, np.j_s);
-    u.note = "positions held (not observable in this window)";
-  }
-  if (!finite(np)) {
-    u.note = "fit produced non-finite parameters";
-    return false;
-  }
+  return fit_positions(raw, o0.o_t, o0.o_s, np.j_t, np.j_s, ekf_config(p_), carry_o ? &s_.cov_o : nullptr);
+}
+
+// Fitted positions are kept when finite, observable (min_pos_info) and within max_offset.
+bool ParameterFitter::usable_positions(const PositionFit& pf) const {
+  return pf.o_t.allFinite() && pf.o_s.allFinite() && pf.min_info >= p_.min_pos_info &&
+         pf.o_t.norm() <= p_.max_offset && pf.o_s.norm() <= p_.max_offset;
+}
+
+// The accepted fit becomes the estimate in use. fitted_cov_o: the position fit's posterior when
+// the positions were fitted, null when they were held.
+void ParameterFitter::install(const JointParams& np, const AxisFit& af, FitMode mode,
+                              const Eigen::Matrix<double, 6, 6>* fitted_cov_o, ParamsUpdate& u) {
   s_.current = np;
   // Sign flips of the axes change the spherical angles; a fresh start of the covariance is the
   // honest choice after the first fit and after a slip.
   s_.cov_j = mode == FitMode::Regular ? af.cov : Eigen::Matrix4d(p_.ekf_p0 * Eigen::Matrix4d::Identity());
-  if (mode != FitMode::Regular && !o_ok) s_.cov_o = p_.ekf_p0 * Eigen::Matrix<double, 6, 6>::Identity();
+  if (fitted_cov_o)
+    s_.cov_o = *fitted_cov_o;
+  else if (mode != FitMode::Regular)
+    s_.cov_o = p_.ekf_p0 * Eigen::Matrix<double, 6, 6>::Identity();
   s_.has_params = true;
   ++s_.version;
   s_.baseline_cost_j = af.rms;
@@ -608,7 +674,6 @@ bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode
   u.version = s_.version;
   u.cost_j = af.rms;
   u.status = FitStatus::Fitted;
-  return true;
 }
 
 const char* fit_status_name(int code, const char* none) {

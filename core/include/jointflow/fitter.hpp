@@ -163,15 +163,52 @@ class ParameterFitter {
  private:
   std::optional<ParamsUpdate> on_sample(const DerivedSample& d);
   void resolve_rate(double rate_hz);
+
+  // One boundary (process_boundary) and its steps, in order of precedence.
   ParamsUpdate process_boundary(std::uint64_t b);
+  ParamsUpdate boundary_update(std::uint64_t b, bool is_window) const;
+  void show_estimate_in_use(ParamsUpdate& u) const;
+  std::optional<ParamsUpdate> refit_after_slip(std::uint64_t b, ParamsUpdate& u);
+  std::optional<ParamsUpdate> grow_post_slip_refit(std::uint64_t b, const ParamsUpdate& u);
+  std::optional<ParamsUpdate> fast_start(std::uint64_t b, const ParamsUpdate& u);
+  ParamsUpdate scheduled_window(std::uint64_t b, ParamsUpdate u);
+  // What a slip refit replaces: put back when the refit is no better than it (it was no slip).
+  struct EstimateInUse {
+    JointParams params;
+    std::uint64_t version = 0;
+    double baseline_cost_j = 0.0;  // rad/s
+  };
+  void end_slip_detection();
+
   void monitor_slip(std::uint64_t b);
   std::int64_t slip_change_point(const JointParams& old_p, const JointParams& new_p,
                                  std::uint64_t b) const;
+
+  // One fit (fit_range) and its steps.
   enum class FitMode { First, Regular, Slip };
   // Fits [first, last]; fills u and returns true when the fit was accepted and installed.
   // min_info: the information a First / Slip fit needs (default min_axis_info).
   bool fit_range(std::uint64_t first, std::uint64_t last, FitMode mode, ParamsUpdate& u, double min_info = -1.0);
-  std::optional<ParamsUpdate> fast_start(std::uint64_t b, const ParamsUpdate& u);
+  // The sensor offsets o_t, o_s (m) a position fit starts from.
+  struct Offsets {
+    Vec3 o_t;
+    Vec3 o_s;
+  };
+  void describe_span(const SampleSpan& w, ParamsUpdate& u) const;
+  bool both_sensors_move(const SampleSpan& w) const;
+  bool residual_too_large(const AxisFit& af) const;
+  AxisFit fit_axes_for(FitMode mode, const SampleSpan& w) const;
+  bool confirms_estimate_in_use(const AxisFit& af, ParamsUpdate& u) const;
+  Offsets offsets_in_use() const;  // zero before the first fit
+  JointParams continued_axes(const AxisFit& af) const;
+  JointParams axes_with_signs(const SampleSpan& w, FitMode mode, const Offsets& o0, AxisFit& af,
+                              ParamsUpdate& u) const;
+  int global_axis_sign(const SampleSpan& w, FitMode mode, const JointParams& np) const;
+  PositionFit fit_positions_for(const SampleSpan& raw, FitMode mode, const Offsets& o0, const JointParams& np) const;
+  bool usable_positions(const PositionFit& pf) const;
+  void install(const JointParams& np, const AxisFit& af, FitMode mode, const Eigen::Matrix<double, 6, 6>* fitted_cov_o,
+               ParamsUpdate& u);
+
   // A copy of samples [first, last] with smoothed gyros, and pointers to it.
   struct Span {
     std::vector<DerivedSample> data;
