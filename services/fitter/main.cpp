@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include <deque>
+#include <optional>
 #include <random>
 
 #include "jointflow/exit_codes.hpp"
@@ -68,6 +69,189 @@ void save_last_params(const JointSpec& spec, const ParameterFitter& fitter) {
     spdlog::info("joint {}: parameters version {} saved to {}", spec.id, st.version, spec.save_params_file);
 }
 
+// The fitter's DDS endpoints: jointflow/params always; jointflow/boundary and progress in
+// lockstep; with fail-over, its own reader of jointflow/params (who owns each joint).
+struct Endpoints {
+  svc::dds::DataWriter* params = nullptr;
+  svc::dds::DataWriter* boundary = nullptr;
+  svc::dds::DataWriter* progress = nullptr;
+  svc::dds::DataReader* params_r = nullptr;
+};
+
+// Null when an endpoint the mode needs could not be created.
+std::optional<Endpoints> open_endpoints(DdsNode& node, bool lockstep, bool failover) {
+  Endpoints e;
+  e.params = node.writer(TopicId::Params);
+  e.boundary = lockstep ? node.writer(TopicId::Boundary) : nullptr;
+  e.progress = lockstep ? node.writer(TopicId::Progress) : nullptr;
+  e.params_r = failover ? node.reader(TopicId::Params) : nullptr;
+  if (!e.params || (lockstep && (!e.boundary || !e.progress)) || (failover && !e.params_r)) return std::nullopt;
+  return e;
+}
+
+// Turns the core's updates into JointParameters on the wire: every boundary on jointflow/params
+// (and jointflow/boundary in lockstep), the end-of-stream marker, and, in a takeover, the latest
+// parameters again. Logs what an operator follows (new versions, window outcomes, advice).
+class ParamsPublisher {
+ public:
+  ParamsPublisher(const LoadedConfig& cfg, const Endpoints& out, std::uint64_t session, std::vector<FitJoint>& fits)
+      : cfg_(cfg), out_(out), session_(session), fits_(fits), latest_(fits.size()), takeover_(fits.size()) {}
+
+  void publish(std::size_t k, const ParamsUpdate& u) {
+    FitJoint& f = fits_[k];
+    to_msg(u, m_);
+    m_.joint_id(cfg_.joints[k].id);
+    m_.session(session_);
+    m_.first_seq(f.first_seq);
+    m_.end_of_stream(false);
+    m_.boundary_timestamp_ns(f.timestamp_of(u.boundary_sample));
+    out_.params->write(&m_);
+    if (out_.boundary) out_.boundary->write(&m_);
+    latest_[k] = m_;
+    takeover_.published(k);
+    ++f.updates;
+    const bool new_version = u.version != f.last_version;
+    f.last_version = u.version;
+    log_update(k, u, new_version);
+  }
+
+  // Lockstep: tells the fusion nothing else is coming for joint k.
+  void end_of_stream(std::size_t k) {
+    if (!out_.boundary) return;
+    m_ = msg::JointParameters();
+    m_.joint_id(cfg_.joints[k].id);
+    m_.session(session_);
+    m_.end_of_stream(true);
+    out_.boundary->write(&m_);
+  }
+
+  // Fail-over: who owns each joint (from this fitter's own params reader) and the writers' liveliness;
+  // writes the latest parameters again when another fitter's writer was lost.
+  void watch_owners(const eprosima::fastrtps::rtps::GuidPrefix_t& self) {
+    take_owners();
+    svc::dds::LivelinessChangedStatus st;
+    out_.params_r->get_liveliness_changed_status(st);
+    log_liveliness(st, self);
+    if (st.not_alive_count_change > 0 && !own_writer(st, self)) takeover_.writers_lost(st.not_alive_count_change, monotonic_ns());
+    for (const std::size_t k : takeover_.due(monotonic_ns())) {
+      out_.params->write(&latest_[k]);
+      spdlog::info("[takeover] joint={} version={} boundary={} written again", cfg_.joints[k].id,
+                   latest_[k].version(), latest_[k].boundary_index());
+    }
+  }
+
+ private:
+  void log_update(std::size_t k, const ParamsUpdate& u, bool new_version) const {
+    const std::string& id = cfg_.joints[k].id;
+    spdlog::debug("[params] joint={} version={} boundary={} sample={} kind={} status={}", id, u.version,
+                  u.boundary_index, u.boundary_sample, u.kind == BoundaryKind::Window ? "window" : "check",
+                  to_string(u.status));
+    // The first window tells the data's rate: warn when the window lasts far from the paper's 5 s.
+    if (u.kind == BoundaryKind::Window && u.window_index == 0 && u.fit_last_sample > u.fit_first_sample &&
+        u.t_end > u.t_begin) {
+      const double rate = static_cast<double>(u.fit_last_sample - u.fit_first_sample) / (u.t_end - u.t_begin);
+      const std::string advice = window_duration_advice(fits_[k].fitter.params().window, rate);
+      if (!advice.empty()) spdlog::warn("joint {}: fitter.{}", id, advice);
+    }
+    // Every window outcome, and every new parameter set between windows (the fast start's first
+    // fit and its refits, slip refits).
+    if (u.has_params && ((u.kind == BoundaryKind::Window && u.status != FitStatus::Held) || new_version))
+      spdlog::info("[params] joint={} version={} window={} status={} cost_j={:.4f}", id, u.version,
+                   u.window_index, to_string(u.status), u.cost_j);
+  }
+
+  void take_owners() {
+    msg::JointParameters r;
+    svc::dds::SampleInfo info;
+    while (out_.params_r->take_next_sample(&r, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      for (std::size_t k = 0; k < fits_.size(); ++k)
+        if (cfg_.joints[k].id == r.joint_id()) takeover_.owner_seen(k, r.session() == session_);
+    }
+  }
+
+  // The writer whose liveliness changed last is this fitter's own (GUID prefix = participant's).
+  static bool own_writer(const svc::dds::LivelinessChangedStatus& st, const eprosima::fastrtps::rtps::GuidPrefix_t& self) {
+    const auto& h = st.last_publication_handle.value;  // the writer's GUID: prefix, then entity id
+    bool own = true;
+    for (std::size_t i = 0; i < self.size; ++i) own = own && h[i] == self.value[i];
+    return own;
+  }
+
+  void log_liveliness(const svc::dds::LivelinessChangedStatus& st, const eprosima::fastrtps::rtps::GuidPrefix_t& self) const {
+    if (st.not_alive_count_change > 0 && own_writer(st, self))
+      spdlog::warn("[takeover] this fitter's own parameters writer missed its liveliness lease ({} ms): "
+                   "an overloaded host; the standby takes the joints until the next assertion",
+                   cfg_.pb.live().fitter_lease_ms() ? cfg_.pb.live().fitter_lease_ms() : kDefaultFitterLeaseMs);
+    else if (st.not_alive_count_change > 0)
+      spdlog::warn("[takeover] another fitter's parameters writer lost its liveliness ({} alive, {} not alive): "
+                   "writing this fitter's latest parameters again", st.alive_count, st.not_alive_count);
+    else if (st.alive_count_change > 0 && st.not_alive_count == 0 && takeover_.takeovers() > 0)
+      spdlog::info("[takeover] every fitter's parameters writer is alive ({} alive)", st.alive_count);
+  }
+
+  const LoadedConfig& cfg_;
+  Endpoints out_;
+  std::uint64_t session_;
+  std::vector<FitJoint>& fits_;
+  msg::JointParameters m_;
+  std::vector<msg::JointParameters> latest_;  // what a takeover writes again
+  TakeoverRepublish takeover_;
+};
+
+// Feeds joint k's queued pairs to its fitter; at the end of its stream, its last boundaries and
+// the end-of-stream marker. Shutdown is checked per sample: a burst of queued samples, each a fit
+// when hop is small, must not keep SIGTERM waiting for longer than one fit.
+void feed_joint(std::size_t k, ImuInput& input, FitJoint& f, InputGuard& guard, ParamsPublisher& pub,
+                ProgressReporter& progress) {
+  auto& in = input.joints()[k];
+  while (!shutdown_requested()) {
+    auto p = in.pairer.next();
+    if (!p) break;
+    if (!f.started) {
+      f.started = true;
+      f.first_seq = p->seq;
+    }
+    f.last_seq = p->seq;
+    f.remember(p->timestamp_ns);
+    if (guard.accept(p->s))
+      if (auto u = f.fitter.push(p->s)) pub.publish(k, *u);
+    progress.processed(in.spec.id, p->seq);
+  }
+  if (f.finished || !in.pairer.finished()) return;
+  f.finished = true;
+  for (const auto& u : f.fitter.finish()) pub.publish(k, u);
+  pub.end_of_stream(k);
+  progress.publish(in.spec.id, f.started ? f.last_seq + 1 : 0, true);
+  spdlog::info("joint {}: end of stream after {} samples, {} boundaries published ({} unpaired, {} missing), "
+               "last version {}", in.spec.id, f.fitter.samples_pushed(), f.updates, in.pairer.dropped(),
+               input.missing(in), f.last_version);
+}
+
+void log_start(const LoadedConfig& cfg, const DdsNode& node, std::uint64_t session, const FitterFailover& failover,
+               std::int64_t strength) {
+  for (const auto& j : cfg.joints)
+    if (j.params.fitter.warm_start.enabled)
+      spdlog::info("joint {}: warm start from its initial_params_file (cost_j {:.4f} rad/s)", j.id,
+                   j.params.fitter.warm_start.cost_j);
+  spdlog::info("ready: {} joint(s), domain {}, {} mode, session {:016x}", cfg.joints.size(), node.domain(),
+               cfg.lockstep() ? "lockstep" : "live", session);
+  if (cfg.pb.live().fitter_failover())
+    spdlog::info("fail-over: parameters published with exclusive ownership, strength {}, liveliness lease {} ms",
+                 cfg.pb.live().fitter_strength(), failover.lease_ms);
+  else if (strength >= 0)
+    spdlog::warn("--strength has no effect without live {{ fitter_failover: true }}");
+}
+
+// At exit: what each joint's input guard refused, by sensor and reason.
+void log_rejected(const LoadedConfig& cfg, const std::vector<InputGuard>& guards) {
+  for (std::size_t k = 0; k < guards.size(); ++k) {
+    const auto& r = guards[k].rejected();
+    spdlog::log(r.total() ? spdlog::level::warn : spdlog::level::info, "[input-rejected] joint={} rejected={}{}{}",
+                cfg.joints[k].id, r.total(), r.total() ? " " : "", r.describe(cfg.joints[k].proximal, cfg.joints[k].distal));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -92,7 +276,6 @@ int main(int argc, char** argv) {
     return exit_code::kUsage;
   }
   if (strength >= 0) cfg.value().pb.mutable_live()->set_fitter_strength(static_cast<std::uint32_t>(strength));
-  const bool lockstep = cfg->lockstep();
   auto node_r = DdsNode::create(*cfg, co.domain, "jointflow-fitter");
   if (!node_r) {
     spdlog::error("{}", node_r.status().message());
@@ -101,155 +284,41 @@ int main(int argc, char** argv) {
   auto node = std::move(node_r).value();
   ImuInput input(*cfg);  // takes both IMU layouts (frames and per-reading samples)
   const bool imu = input.open(*node);
-  auto* params = node->writer(TopicId::Params);
-  auto* boundary = lockstep ? node->writer(TopicId::Boundary) : nullptr;
-  auto* progress_w = lockstep ? node->writer(TopicId::Progress) : nullptr;
-  // Fail-over: this fitter's own reader of jointflow/params tells who owns each joint and when
-  // another fitter's writer stops asserting its liveliness (takeover_republish.hpp).
-  const bool failover = cfg->pb.live().fitter_failover();
-  auto* params_r = failover ? node->reader(TopicId::Params) : nullptr;
-  if (!imu || !params || (lockstep && (!boundary || !progress_w)) || (failover && !params_r)) return exit_code::kDds;
+  const std::optional<Endpoints> out = open_endpoints(*node, cfg->lockstep(), cfg->pb.live().fitter_failover());
+  if (!imu || !out) return exit_code::kDds;
   auto failover_cfg = fitter_failover(*cfg);  // checked by DdsNode::create already
   if (!failover_cfg) return exit_code::kUsage;
-  ParamsLiveliness liveliness(*failover_cfg, params);  // asserts the writer's liveliness (fail-over)
+  ParamsLiveliness liveliness(*failover_cfg, out->params);  // asserts the writer's liveliness (fail-over)
 
   // A new session id per start lets the fusion tell a restarted fitter from an old one.
   const std::uint64_t session = std::random_device{}() | (std::uint64_t(std::random_device{}()) << 32);
   std::vector<FitJoint> fits;
-  for (const auto& j : cfg->joints) fits.emplace_back(j.params.fitter);
   std::vector<InputGuard> guards;  // per joint: an implausible pair never reaches the fitter
-  for (const auto& j : cfg->joints) guards.emplace_back(j.params.input);
-  ProgressReporter progress(progress_w, "fitter", cfg->progress_every());
-  if (lockstep)
+  for (const auto& j : cfg->joints) {
+    fits.emplace_back(j.params.fitter);
+    guards.emplace_back(j.params.input);
+  }
+  ProgressReporter progress(out->progress, "fitter", cfg->progress_every());
+  if (cfg->lockstep())
     for (const auto& j : cfg->joints) progress.publish(j.id, 0, false);
-  for (const auto& j : cfg->joints)
-    if (j.params.fitter.warm_start.enabled)
-      spdlog::info("joint {}: warm start from its initial_params_file (cost_j {:.4f} rad/s)", j.id,
-                   j.params.fitter.warm_start.cost_j);
-  spdlog::info("ready: {} joint(s), domain {}, {} mode, session {:016x}", cfg->joints.size(),
-               node->domain(), lockstep ? "lockstep" : "live", session);
-  if (cfg->pb.live().fitter_failover())
-    spdlog::info("fail-over: parameters published with exclusive ownership, strength {}, liveliness lease {} ms",
-                 cfg->pb.live().fitter_strength(), failover_cfg->lease_ms);
-  else if (strength >= 0)
-    spdlog::warn("--strength has no effect without live {{ fitter_failover: true }}");
+  log_start(*cfg, *node, session, *failover_cfg, strength);
 
-  msg::JointParameters m;
-  std::vector<msg::JointParameters> latest(fits.size());  // what a takeover writes again
-  TakeoverRepublish takeover(fits.size());
-  auto publish = [&](std::size_t k, const ParamsUpdate& u) {
-    const auto& spec = cfg->joints[k];
-    to_msg(u, m);
-    m.joint_id(spec.id);
-    m.session(session);
-    m.first_seq(fits[k].first_seq);
-    m.end_of_stream(false);
-    m.boundary_timestamp_ns(fits[k].timestamp_of(u.boundary_sample));
-    params->write(&m);
-    if (boundary) boundary->write(&m);
-    latest[k] = m;
-    takeover.published(k);
-    ++fits[k].updates;
-    const bool new_version = u.version != fits[k].last_version;
-    fits[k].last_version = u.version;
-    spdlog::debug("[params] joint={} version={} boundary={} sample={} kind={} status={}", spec.id,
-                  u.version, u.boundary_index, u.boundary_sample,
-                  u.kind == BoundaryKind::Window ? "window" : "check", to_string(u.status));
-    if (u.kind == BoundaryKind::Window && u.window_index == 0 && u.fit_last_sample > u.fit_first_sample &&
-        u.t_end > u.t_begin) {
-      const double rate = static_cast<double>(u.fit_last_sample - u.fit_first_sample) / (u.t_end - u.t_begin);
-      const std::string advice = window_duration_advice(fits[k].fitter.params().window, rate);
-      if (!advice.empty()) spdlog::warn("joint {}: fitter.{}", spec.id, advice);
-    }
-    // Every window outcome, and every new parameter set between windows (the fast start's first
-    // fit and its refits, slip refits).
-    if (u.has_params && ((u.kind == BoundaryKind::Window && u.status != FitStatus::Held) || new_version))
-      spdlog::info("[params] joint={} version={} window={} status={} cost_j={:.4f}", spec.id,
-                   u.version, u.window_index, to_string(u.status), u.cost_j);
-  };
-
+  ParamsPublisher pub(*cfg, *out, session, fits);
   const eprosima::fastrtps::rtps::GuidPrefix_t self = node->participant()->guid().guidPrefix;
-  auto watch_owners = [&] {
-    msg::JointParameters r;
-    svc::dds::SampleInfo info;
-    while (params_r->take_next_sample(&r, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      for (std::size_t k = 0; k < fits.size(); ++k)
-        if (cfg->joints[k].id == r.joint_id()) takeover.owner_seen(k, r.session() == session);
-    }
-    svc::dds::LivelinessChangedStatus st;
-    params_r->get_liveliness_changed_status(st);
-    const auto& h = st.last_publication_handle.value;  // the writer's GUID: prefix, then entity id
-    bool own = true;
-    for (std::size_t i = 0; i < self.size; ++i) own = own && h[i] == self.value[i];
-    if (st.not_alive_count_change > 0 && own)
-      spdlog::warn("[takeover] this fitter's own parameters writer missed its liveliness lease ({} ms): "
-                   "an overloaded host; the standby takes the joints until the next assertion",
-                   cfg->pb.live().fitter_lease_ms() ? cfg->pb.live().fitter_lease_ms() : kDefaultFitterLeaseMs);
-    else if (st.not_alive_count_change > 0) {
-      takeover.writers_lost(st.not_alive_count_change, monotonic_ns());
-      spdlog::warn("[takeover] another fitter's parameters writer lost its liveliness ({} alive, {} not alive): "
-                   "writing this fitter's latest parameters again", st.alive_count, st.not_alive_count);
-    } else if (st.alive_count_change > 0 && st.not_alive_count == 0 && takeover.takeovers() > 0) {
-      spdlog::info("[takeover] every fitter's parameters writer is alive ({} alive)", st.alive_count);
-    }
-    for (const std::size_t k : takeover.due(monotonic_ns())) {
-      params->write(&latest[k]);
-      spdlog::info("[takeover] joint={} version={} boundary={} written again", cfg->joints[k].id,
-                   latest[k].version(), latest[k].boundary_index());
-    }
-  };
-
   while (!shutdown_requested()) {
     input.wait_and_take(100);
-    if (params_r) watch_owners();
+    if (out->params_r) pub.watch_owners(self);
     bool all_done = true;
     for (std::size_t k = 0; k < fits.size(); ++k) {
-      auto& in = input.joints()[k];
-      auto& f = fits[k];
-      // Shutdown is checked per sample: a burst of queued samples, each a fit when hop is small,
-      // must not keep SIGTERM waiting for longer than one fit.
-      while (!shutdown_requested()) {
-        auto p = in.pairer.next();
-        if (!p) break;
-        if (!f.started) {
-          f.started = true;
-          f.first_seq = p->seq;
-        }
-        f.last_seq = p->seq;
-        f.remember(p->timestamp_ns);
-        if (guards[k].accept(p->s))
-          if (auto u = f.fitter.push(p->s)) publish(k, *u);
-        progress.processed(in.spec.id, p->seq);
-      }
-      if (!f.finished && in.pairer.finished()) {
-        f.finished = true;
-        for (const auto& u : f.fitter.finish()) publish(k, u);
-        if (boundary) {  // tell the lockstep fusion nothing else is coming for this joint
-          m = msg::JointParameters();
-          m.joint_id(in.spec.id);
-          m.session(session);
-          m.end_of_stream(true);
-          boundary->write(&m);
-        }
-        progress.publish(in.spec.id, f.started ? f.last_seq + 1 : 0, true);
-        spdlog::info("joint {}: end of stream after {} samples, {} boundaries published ({} unpaired, {} missing), "
-                     "last version {}", in.spec.id, f.fitter.samples_pushed(), f.updates, in.pairer.dropped(),
-                     input.missing(in), f.last_version);
-      }
-      all_done = all_done && f.finished;
+      feed_joint(k, input, fits[k], guards[k], pub, progress);
+      all_done = all_done && fits[k].finished;
     }
     if (exit_at_end && all_done) break;
   }
   // Let reliable readers get the last boundaries before the writers go away.
-  params->wait_for_acknowledgments({2, 0});
-  if (boundary) boundary->wait_for_acknowledgments({5, 0});
-  for (std::size_t k = 0; k < guards.size(); ++k) {
-    const auto& r = guards[k].rejected();
-    spdlog::log(r.total() ? spdlog::level::warn : spdlog::level::info, "[input-rejected] joint={} rejected={}{}{}",
-                cfg->joints[k].id, r.total(), r.total() ? " " : "",
-                r.describe(cfg->joints[k].proximal, cfg->joints[k].distal));
-  }
+  out->params->wait_for_acknowledgments({2, 0});
+  if (out->boundary) out->boundary->wait_for_acknowledgments({5, 0});
+  log_rejected(*cfg, guards);
   for (std::size_t k = 0; k < fits.size(); ++k) save_last_params(cfg->joints[k], fits[k].fitter);
   spdlog::info("shutting down{}", shutdown_note());
   input.close();  // before the node deletes the readers its wait set holds
