@@ -20,7 +20,7 @@ AngleSeries angle_series(const SampleSpan& w, const JointParams& p, const PlaneB
   for (std::size_t i = 0; i < w.size(); ++i) {
     const DerivedSample& d = *w[i];
     const double rate = relative_rate(d.s, p);
-    if (i > 0) g += 0.5 * (rate + prev_rate) * (d.s.t - prev_t);
+    if (i > 0) g += trapezoid_step(rate, prev_rate, d.s.t - prev_t);
     const double raw = accel_angle(d, p, b_t, b_s);
     const double acc = i == 0 ? raw : unwrap_near(raw, prev_acc);
     a.gyro.push_back(g);

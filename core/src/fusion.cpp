@@ -386,7 +386,7 @@ void AngleFusion::reanchor_after_slip(std::int64_t slip_sample, std::uint64_t fi
     const DerivedSample& d = s_.history.at(k);
     const double rate = relative_rate(d.s, s_.current);
     const double dt = d.s.t - prev_t;
-    g += 0.5 * (rate + prev_rate) * dt;
+    g += trapezoid_step(rate, prev_rate, dt);
     prev_rate = rate;
     prev_t = d.s.t;
     raw_last = accel_angle(d);
@@ -486,7 +486,7 @@ void AngleFusion::smooth_prefill() {
     const DerivedSample& d = s_.history.at(k);
     const double rate = relative_rate(d.s, s_.current);
     const double dt = k > first ? d.s.t - prev_t : 0.0;
-    if (k > first) g += 0.5 * (rate + prev_rate) * dt;
+    if (k > first) g += trapezoid_step(rate, prev_rate, dt);
     prev_rate = rate;
     prev_t = d.s.t;
     smooth_push(d, joint_centre_acceleration(d.s.acc_t, d.s.gyr_t, d.dgyr_t, s_.current.o_t),

@@ -18,6 +18,10 @@ double accel_angle(const DerivedSample& d, const JointParams& p, const PlaneBasi
 inline double relative_rate(const ImuPairSample& s, const JointParams& p) {
   return s.gyr_t.dot(p.j_t) - s.gyr_s.dot(p.j_s);
 }
+// One trapezoid step of the gyro angle, rad: the mean of two consecutive relative rates (rad/s)
+// over the time between their samples (s). Every gyro-angle integral uses this one step, so the
+// fitter's angle series, the fusion's re-anchoring and its smoothing prefill agree to the bit.
+inline double trapezoid_step(double rate, double prev_rate, double dt) { return 0.5 * (rate + prev_rate) * dt; }
 
 // Gyro angle (trapezoid rule, starting at 0) and unwrapped accelerometer angle over a span.
 struct AngleSeries {
