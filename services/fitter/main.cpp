@@ -69,6 +69,8 @@ void save_last_params(const JointSpec& spec, const ParameterFitter& fitter) {
     spdlog::info("joint {}: parameters version {} saved to {}", spec.id, st.version, spec.save_params_file);
 }
 
+using GuidPrefix = eprosima::fastrtps::rtps::GuidPrefix_t;
+
 // The fitter's DDS endpoints: jointflow/params always; jointflow/boundary and progress in
 // lockstep; with fail-over, its own reader of jointflow/params (who owns each joint).
 struct Endpoints {
@@ -127,12 +129,13 @@ class ParamsPublisher {
 
   // Fail-over: who owns each joint (from this fitter's own params reader) and the writers' liveliness;
   // writes the latest parameters again when another fitter's writer was lost.
-  void watch_owners(const eprosima::fastrtps::rtps::GuidPrefix_t& self) {
+  void watch_owners(const GuidPrefix& self) {
     take_owners();
     svc::dds::LivelinessChangedStatus st;
     out_.params_r->get_liveliness_changed_status(st);
     log_liveliness(st, self);
-    if (st.not_alive_count_change > 0 && !own_writer(st, self)) takeover_.writers_lost(st.not_alive_count_change, monotonic_ns());
+    if (st.not_alive_count_change > 0 && !own_writer(st, self))
+      takeover_.writers_lost(st.not_alive_count_change, monotonic_ns());
     for (const std::size_t k : takeover_.due(monotonic_ns())) {
       out_.params->write(&latest_[k]);
       spdlog::info("[takeover] joint={} version={} boundary={} written again", cfg_.joints[k].id,
@@ -171,14 +174,14 @@ class ParamsPublisher {
   }
 
   // The writer whose liveliness changed last is this fitter's own (GUID prefix = participant's).
-  static bool own_writer(const svc::dds::LivelinessChangedStatus& st, const eprosima::fastrtps::rtps::GuidPrefix_t& self) {
+  static bool own_writer(const svc::dds::LivelinessChangedStatus& st, const GuidPrefix& self) {
     const auto& h = st.last_publication_handle.value;  // the writer's GUID: prefix, then entity id
     bool own = true;
     for (std::size_t i = 0; i < self.size; ++i) own = own && h[i] == self.value[i];
     return own;
   }
 
-  void log_liveliness(const svc::dds::LivelinessChangedStatus& st, const eprosima::fastrtps::rtps::GuidPrefix_t& self) const {
+  void log_liveliness(const svc::dds::LivelinessChangedStatus& st, const GuidPrefix& self) const {
     if (st.not_alive_count_change > 0 && own_writer(st, self))
       spdlog::warn("[takeover] this fitter's own parameters writer missed its liveliness lease ({} ms): "
                    "an overloaded host; the standby takes the joints until the next assertion",
@@ -248,7 +251,8 @@ void log_rejected(const LoadedConfig& cfg, const std::vector<InputGuard>& guards
   for (std::size_t k = 0; k < guards.size(); ++k) {
     const auto& r = guards[k].rejected();
     spdlog::log(r.total() ? spdlog::level::warn : spdlog::level::info, "[input-rejected] joint={} rejected={}{}{}",
-                cfg.joints[k].id, r.total(), r.total() ? " " : "", r.describe(cfg.joints[k].proximal, cfg.joints[k].distal));
+                cfg.joints[k].id, r.total(), r.total() ? " " : "",
+                r.describe(cfg.joints[k].proximal, cfg.joints[k].distal));
   }
 }
 
@@ -304,7 +308,7 @@ int main(int argc, char** argv) {
   log_start(*cfg, *node, session, *failover_cfg, strength);
 
   ParamsPublisher pub(*cfg, *out, session, fits);
-  const eprosima::fastrtps::rtps::GuidPrefix_t self = node->participant()->guid().guidPrefix;
+  const GuidPrefix self = node->participant()->guid().guidPrefix;
   while (!shutdown_requested()) {
     input.wait_and_take(100);
     if (out->params_r) pub.watch_owners(self);
