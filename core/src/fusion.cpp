@@ -77,17 +77,16 @@ Status validate(const FusionParams& p) {
   for (const auto& [name, v] : values) {
     const ParamRange* r = find_range(fusion_param_ranges(), name);
     if (!r) return Status::invalid(std::string("internal: no range for ") + name);
-    if (std::string e = range_error(*r, v); !e.empty()) return Status::invalid(e);
+    if (Status st = check_range(*r, v); !st) return st;
   }
   // history 0 = history_s at the data's rate (checked below).
   if (p.history != 0)
-    if (std::string e = range_error(*find_range(fusion_param_ranges(), "history"), double(p.history)); !e.empty())
-      return Status::invalid(e);
+    if (Status st = check_range(*find_range(fusion_param_ranges(), "history"), double(p.history)); !st) return st;
   if (p.zero.enabled) {
     for (const auto& [name, v] : {std::pair<const char*, double>{"t0", p.zero.t0}, {"t1", p.zero.t1},
                                   {"angle_deg", p.zero.angle_deg}}) {
-      if (std::string e = range_error(*find_range(zero_reference_ranges(), name), v); !e.empty())
-        return Status::invalid("zero." + e);
+      if (Status st = check_range(*find_range(zero_reference_ranges(), name), v); !st)
+        return Status::invalid("zero." + st.message());
     }
     if (!(p.zero.t1 > p.zero.t0)) return Status::invalid("zero reference needs t0 < t1");
   }
@@ -387,7 +386,7 @@ void AngleFusion::reanchor_after_slip(std::int64_t slip_sample, std::uint64_t fi
     const DerivedSample& d = s_.history.at(k);
     const double rate = relative_rate(d.s, s_.current);
     const double dt = d.s.t - prev_t;
-    g += 0.5 * (rate + prev_rate) * dt;
+    g += trapezoid_step(rate, prev_rate, dt);
     prev_rate = rate;
     prev_t = d.s.t;
     raw_last = accel_angle(d);
@@ -487,7 +486,7 @@ void AngleFusion::smooth_prefill() {
     const DerivedSample& d = s_.history.at(k);
     const double rate = relative_rate(d.s, s_.current);
     const double dt = k > first ? d.s.t - prev_t : 0.0;
-    if (k > first) g += 0.5 * (rate + prev_rate) * dt;
+    if (k > first) g += trapezoid_step(rate, prev_rate, dt);
     prev_rate = rate;
     prev_t = d.s.t;
     smooth_push(d, joint_centre_acceleration(d.s.acc_t, d.s.gyr_t, d.dgyr_t, s_.current.o_t),
