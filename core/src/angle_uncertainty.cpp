@@ -13,6 +13,7 @@ void AngleUncertainty::across_axis(const Eigen::Vector2d& g_t, const Eigen::Vect
   // The same physical vector has shank-plane coordinates Rot(plane_angle) * thigh-plane ones.
   const Eigen::Vector2d t_in_s(c * g_t.x() - s * g_t.y(), s * g_t.x() + c * g_t.y());
   rot_ = rot_ * std::exp(-dt / p_.tau_hp_s) + (g_s - t_in_s) * dt;
+  turn_ += 0.5 * (g_s + t_in_s) * dt;  // what the segments share: the rotation of both (a turn)
   const double a = std::min(1.0, dt / p_.tau_var_s);
   across_ms_ += a * (rot_.squaredNorm() - across_ms_);
 }
@@ -37,8 +38,11 @@ void AngleUncertainty::correct(double k, double z, double dt) {
     block_n_ = 0;
   }
   filter_var_ = (1.0 - k) * (1.0 - k) * filter_var_ + k * k * r_eff_;
+  turn_ *= 1.0 - k;  // the filter removes this share of the gyro angle's error per correction
 }
 
-double AngleUncertainty::sigma() const { return std::sqrt(std::max(0.0, filter_var_) + fast_variance()); }
+double AngleUncertainty::sigma() const {
+  return std::sqrt(std::max(0.0, filter_var_) + fast_variance() + turn_variance());
+}
 
 }  // namespace jointflow

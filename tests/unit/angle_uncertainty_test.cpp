@@ -1,11 +1,15 @@
 // The angle's 1-sigma (AngleOutput::sigma, angle_uncertainty.hpp) against the simulator's truth:
 // the share of samples with |error| <= sigma and <= 2 sigma, on rigid and on wobbly gait.
-// Seeds 9-12 were not used while the uncertainty's constants were chosen (seeds 1-4 were).
-// Measured (docs/ACCURACY.md): rigid 61.7 % / 90.0 %, 1 deg wobble 69.9 % / 94.8 %; the bounds
-// are 4 points either side of the 1-sigma figure and 2 points below the 2-sigma one.
+// Seeds 9-12 and 13-16 were not used while the uncertainty's constants were chosen (seeds 1-4
+// were). Measured (docs/ACCURACY.md), seeds 9-12: rigid 64.3 % / 92.2 %, 1 deg wobble 69.9 % /
+// 94.8 %; seeds 13-16, rigid: 65.6 % / 92.2 %. The bounds are 4 points either side of the 1-sigma
+// figure and 1 point below the 2-sigma one (without the turn term, 3 in angle_uncertainty.hpp,
+// rigid gait gives 90.0 % and 90.9 %).
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "jointflow/angle_uncertainty.hpp"
 
 #include "jointflow/pipeline.hpp"
 #include "jointflow/sim/simulate.hpp"
@@ -62,9 +66,17 @@ Coverage coverage(double wobble_deg, std::initializer_list<std::uint64_t> seeds)
 TEST(AngleUncertainty, CoversRigidGaitOnUntunedSeeds) {
   const Coverage c = coverage(0.0, {9, 10, 11, 12});
   EXPECT_TRUE(c.all_finite);
-  EXPECT_GE(c.within_1, 57.7);
-  EXPECT_LE(c.within_1, 65.7);
-  EXPECT_GE(c.within_2, 88.0);
+  EXPECT_GE(c.within_1, 60.3);
+  EXPECT_LE(c.within_1, 68.3);
+  EXPECT_GE(c.within_2, 91.2);
+}
+
+TEST(AngleUncertainty, CoversRigidGaitOnFurtherUntunedSeeds) {
+  const Coverage c = coverage(0.0, {13, 14, 15, 16});
+  EXPECT_TRUE(c.all_finite);
+  EXPECT_GE(c.within_1, 61.6);
+  EXPECT_LE(c.within_1, 69.6);
+  EXPECT_GE(c.within_2, 91.2);
 }
 
 TEST(AngleUncertainty, CoversWobblyGaitOnUntunedSeeds) {
@@ -72,7 +84,7 @@ TEST(AngleUncertainty, CoversWobblyGaitOnUntunedSeeds) {
   EXPECT_TRUE(c.all_finite);
   EXPECT_GE(c.within_1, 65.9);
   EXPECT_LE(c.within_1, 73.9);
-  EXPECT_GE(c.within_2, 92.8);
+  EXPECT_GE(c.within_2, 93.8);
 }
 
 // Sigma follows the data: wobble makes the angle ~20x worse, and sigma must say so.
@@ -94,4 +106,25 @@ TEST(AngleUncertainty, SigmaGrowsWithWobble) {
   };
   EXPECT_LT(mean_sigma_deg(rigid), 0.2);
   EXPECT_GT(mean_sigma_deg(wobbly), 1.0);
+}
+
+// Term 3 on its own: a rotation both segments share off the hinge axis (a turn) raises sigma by
+// axis_error_rad x the angle turned, and each filter correction of gain k removes k of it.
+TEST(AngleUncertainty, TurnOffTheAxisRaisesSigmaUntilTheFilterCorrectsIt) {
+  jf::UncertaintyParams p;
+  p.about_axis_fraction = 0.0;  // the across-axis term sees nothing here anyway (shared rotation)
+  p.axis_error_rad = 0.002;     // rad, not the default: the test is of the mechanism
+  jf::AngleUncertainty u(p);
+  EXPECT_EQ(u.sigma(), 0.0);
+  const Eigen::Vector2d w(0.0, 1.0);  // rad/s, in both joint planes (plane angle 0)
+  for (int i = 0; i < 100; ++i) u.across_axis(w, w, 0.0, 0.01);  // 1 rad turned in 1 s
+  EXPECT_NEAR(u.turn_variance(), p.axis_error_rad * p.axis_error_rad, 1e-15);
+  EXPECT_NEAR(u.sigma(), p.axis_error_rad, 1e-9);
+  // Rotation about the axis is the joint's own motion: it is not in the joint plane at all, and
+  // rotation across the axis that the segments do not share is term 2's, not this one's.
+  jf::AngleUncertainty v(p);
+  for (int i = 0; i < 100; ++i) v.across_axis(w, -w, 0.0, 0.01);
+  EXPECT_EQ(v.turn_variance(), 0.0);
+  for (int i = 0; i < 100; ++i) u.correct(0.01, 0.0, 0.01);  // 100 corrections of gain 0.01
+  EXPECT_NEAR(std::sqrt(u.turn_variance()), p.axis_error_rad * std::pow(0.99, 100), 1e-12);
 }

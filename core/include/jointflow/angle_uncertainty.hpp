@@ -1,6 +1,6 @@
 #pragma once
-// AngleUncertainty: the 1-sigma of each fused angle (AngleOutput::sigma), from two parts the
-// fusion can see in its own data. Both are variances in rad^2; sigma = sqrt of their sum.
+// AngleUncertainty: the 1-sigma of each fused angle (AngleOutput::sigma), from three parts the
+// fusion can see in its own data. All are variances in rad^2; sigma = sqrt of their sum.
 //
 // 1. The complementary filter's error (slow: the part of the accelerometer angle's error that the
 //    filter lets through, its low-pass). The filter's own variance P is computed with the paper's
@@ -23,6 +23,15 @@
 //    which is what enters the angle, cannot be seen; it is taken as a fraction of the across part
 //    (0.5 for the same wobble on every axis: two axes across the hinge, one about it; 0.2 as
 //    calibrated, UncertaintyParams::about_axis_fraction).
+// 3. The gyro angle's error from rotation off the hinge axis (turns). The relative rate is the
+//    gyros projected on the fitted axes; a rotation both segments share (the walker turning: up
+//    to 180 deg in 1.5 s) has no component along a perfect axis, but along an axis off by e it
+//    leaks e x (rotation) into the gyro angle, a step the filter then removes with its own gain.
+//    The shared rotation off the axis is measured (the mean of the two gyros' joint-plane
+//    components, in shank-plane coordinates), integrated into an angle, and that integral decays
+//    by (1 - K) at each filter correction, as the error it causes does; the variance is
+//    axis_error_rad^2 x |integral|^2. On the simulator's rigid gait this is where the error's
+//    tails were (docs/ACCURACY.md): excursions of 0.1-0.27 deg after turns, outside 2 sigma.
 // What it does not cover: the constant offset of an uncalibrated angle (an arbitrary zero), the
 // error of the zero itself, and wobble that is not the same about every axis.
 #include <Eigen/Core>
@@ -42,6 +51,10 @@ struct UncertaintyParams {
   // 38-45 % within 1 sigma, its slow error missed; 4 s: 77-93 %).
   double block_s = 3.0;
   double tau_blocks = 10.0;  // blocks, time constant of the Allan variance's running mean
+  // rad, 1-sigma of the fitted axes' error that turns leak into the gyro angle (term 3): 0.001
+  // (0.057 deg) is what the simulator calibrates to (seeds 1-4: rigid gait 94-99 % within 2 sigma
+  // per seed instead of 90.2 % on seed 1; 0.002 puts 1 sigma at 73-83 %). 0 disables the term.
+  double axis_error_rad = 0.001;
 };
 
 class AngleUncertainty {
@@ -60,6 +73,9 @@ class AngleUncertainty {
   double measurement_variance() const { return r_eff_; }                       // rad^2, R_eff
   double filter_variance() const { return filter_var_; }                        // rad^2
   double fast_variance() const { return p_.about_axis_fraction * across_ms_; }  // rad^2
+  double turn_variance() const {                                                // rad^2
+    return p_.axis_error_rad * p_.axis_error_rad * turn_.squaredNorm();
+  }
   double sigma() const;                                                         // rad
 
  private:
@@ -74,6 +90,7 @@ class AngleUncertainty {
   double blocks_ = 0.0;          // block pairs seen (the mean is plain until tau_blocks)
   Eigen::Vector2d rot_ = Eigen::Vector2d::Zero();  // rad, leaky integral of the across-axis rate
   double across_ms_ = 0.0;                         // rad^2, running mean square of |rot_|
+  Eigen::Vector2d turn_ = Eigen::Vector2d::Zero(); // rad, shared rotation off the axis, decaying with K
 };
 
 }  // namespace jointflow
