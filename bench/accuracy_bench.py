@@ -7,7 +7,7 @@ runs jointflow-offline with its defaults (plus any --offline-args) and reports, 
           4 s after the first fit against the offset of the rest of the run (deg)
   sigma   the angle's 1-sigma (sigma_deg): share of samples with |error| <= sigma and <= 2 sigma
           (error = angle - truth - one offset, t >= 8 s), gait at 100 Hz, 90 s, rigid and 1 deg
-          wobble, per seed and pooled
+          wobble, per seed and pooled, and pooled over 8-20 s and from 20 s
   slip    zero shift after a slip (deg: mean error from 10 s after the slip to the end minus the
           mean error over the 10 s before it) and the recovery time (s: from the slip until the
           trailing 1-s RMS error against the pre-slip offset stays below 2 deg)
@@ -74,6 +74,7 @@ def case_sigma(args):
     print("sigma: gait 100 Hz 90 s; % of samples (t >= 8 s) with |error| <= sigma / <= 2 sigma")
     for wobble in (0.0, 1.0):
         cells, n, n1, n2 = [], 0, 0, 0
+        part = [[0, 0, 0], [0, 0, 0]]  # samples, within 1 sigma, within 2 sigma: 8-20 s, from 20 s
         for seed in args.seeds:
             sim = ["--rate", "100", "--duration", "90", "--seed", str(seed), "--gyr-noise", "0.01",
                    "--acc-noise", "0.05"] + (["--wobble", str(wobble)] if wobble > 0 else [])
@@ -84,7 +85,14 @@ def case_sigma(args):
             a2 = sum(1 for i in idx if abs(e[i] - g[i] - m) <= 2.0 * sg[i])
             cells.append("%.1f/%.1f" % (100.0 * a1 / len(idx), 100.0 * a2 / len(idx)))
             n, n1, n2 = n + len(idx), n1 + a1, n2 + a2
+            # Where the misses are: the first seconds (8-20 s, a young Allan variance) and the rest.
+            for k, sel in enumerate(([i for i in idx if t[i] < 20.0], [i for i in idx if t[i] >= 20.0])):
+                part[k][0] += len(sel)
+                part[k][1] += sum(1 for i in sel if abs(e[i] - g[i] - m) <= sg[i])
+                part[k][2] += sum(1 for i in sel if abs(e[i] - g[i] - m) <= 2.0 * sg[i])
         print("  wobble %g deg: %s  pooled %.1f/%.1f" % (wobble, "  ".join(cells), 100.0 * n1 / n, 100.0 * n2 / n))
+        print("    pooled 8-20 s %s, from 20 s %s" % tuple(
+            "%.1f/%.1f" % (100.0 * p[1] / p[0], 100.0 * p[2] / p[0]) if p[0] else "-" for p in part))
 
 
 def mean(xs):
