@@ -31,7 +31,7 @@
 //    components, in shank-plane coordinates), integrated into an angle, and that integral decays
 //    by (1 - K) at each filter correction, as the error it causes does; the variance is
 //    axis_error_rad^2 x |integral|^2. On the simulator's rigid gait this is where the error's
-//    tails were (docs/ACCURACY.md): excursions of 0.1-0.27 deg after turns, outside 2 sigma.
+//    tails were (docs/ACCURACY.md): excursions of 0.1-0.17 deg around turns, outside 2 sigma.
 // What it does not cover: the constant offset of an uncalibrated angle (an arbitrary zero), the
 // error of the zero itself, and wobble that is not the same about every axis.
 #include <Eigen/Core>
