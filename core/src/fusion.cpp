@@ -199,7 +199,7 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
   double in_plane = std::min(ut.norm(), us.norm());  // m/s^2, the smaller in-plane acceleration
   const double raw = signed_plane_angle(ut, us);
   if (s_.have_prev) {
-    s_.gyro_angle += 0.5 * (rate + s_.prev_rate) * (d.s.t - s_.prev_t);  // trapezoid (trap 6)
+    s_.gyro_angle += trapezoid_step(rate, s_.prev_rate, d.s.t - s_.prev_t);  // trapezoid (trap 6)
     // Unwrap next to the current estimate, not next to the previous accelerometer angle: when the
     // in-plane acceleration passes near zero the raw angle spins, and following it would leave
     // the accelerometer angle a full turn off.
