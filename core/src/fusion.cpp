@@ -178,6 +178,8 @@ double AngleFusion::accel_angle(const DerivedSample& d) const {
   return jointflow::accel_angle(d, s_.current, s_.basis_t, s_.basis_s);
 }
 
+// One sample through the complementary filter: the accelerometer's and the gyro's angle, the
+// filter's measurement (smoothed or not), its noise, the update, then the zero and the output.
 AngleOutput AngleFusion::process(const DerivedSample& d) {
   s_.history.append(d);
   AngleOutput o;
@@ -192,76 +194,10 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
     apply_pending_commands(d.index, d.s.t);  // refused: there is no angle to zero yet
     return o;
   }
-  const double rate = relative_rate(d.s, s_.current);
-  const Vec3 at = joint_centre_acceleration(d.s.acc_t, d.s.gyr_t, d.dgyr_t, s_.current.o_t);
-  const Vec3 as = joint_centre_acceleration(d.s.acc_s, d.s.gyr_s, d.dgyr_s, s_.current.o_s);
-  const Eigen::Vector2d ut = s_.basis_t.project(at), us = s_.basis_s.project(as);
-  double in_plane = std::min(ut.norm(), us.norm());  // m/s^2, the smaller in-plane acceleration
-  const double raw = signed_plane_angle(ut, us);
-  if (s_.have_prev) {
-    s_.gyro_angle += trapezoid_step(rate, s_.prev_rate, d.s.t - s_.prev_t);  // trapezoid (trap 6)
-    // Unwrap next to the current estimate, not next to the previous accelerometer angle: when the
-    // in-plane acceleration passes near zero the raw angle spins, and following it would leave
-    // the accelerometer angle a full turn off.
-    s_.acc_angle = unwrap_near(raw + s_.acc_offset, s_.gyro_angle + s_.ckf.estimate());
-  } else {
-    s_.gyro_angle = 0.0;
-    s_.acc_angle = raw + s_.acc_offset;
-    s_.have_prev = true;
-    // The paper starts the filter at x0 = 0, i.e. the output at the arbitrary gyro-angle zero,
-    // and lets it converge (a 10 deg transient on the RING recording). Start at the first
-    // accelerometer angle instead; P0 still lets the next measurements correct it.
-    s_.ckf.set_estimate(s_.acc_angle - s_.gyro_angle);
-    s_.uncertainty.restart(s_.ckf.variance());
-  }
-  const double step_dt = s_.have_prev ? d.s.t - s_.prev_t : 0.0;
-  s_.prev_rate = rate;
-  s_.prev_t = d.s.t;
-  // The filter's measurement: the accelerometer angle and the gyro angle at the same instant,
-  // either this sample (smooth_len 1) or the centre of the smoothing span.
-  double z_acc = s_.acc_angle, z_gyro = s_.gyro_angle;
-  bool have_meas = true;
-  if (s_.smooth_len > 1) {
-    smooth_push(d, at, as, s_.gyro_angle, step_dt);
-    have_meas = smoothed_measurement(&z_acc, &z_gyro, &in_plane);
-    // The filter starts at the first single-sample angle (above); restart it at the first
-    // smoothed one, which is what it tracks from then on.
-    if (have_meas && !s_.smooth_started) {
-      s_.ckf.set_estimate(z_acc - z_gyro);
-      s_.smooth_started = true;
-    }
-  }
-  // Q per step scaled by (dt / ckf_dt_ref_s)^2: the filter's time constant (~dt sqrt(R/Q)) is then
-  // the same in seconds at any sample rate; the paper's Q is for 10 ms steps.
-  double step_q = p_.ckf_q;
-  if (step_dt > 0.0 && p_.ckf_dt_ref_s > 0.0) {
-    const double ratio = std::min(step_dt, 1.0) / p_.ckf_dt_ref_s;  // a gap counts as at most 1 s
-    step_q = p_.ckf_q * ratio * ratio;
-  }
-  double dx = s_.ckf.estimate();
-  if (have_meas) {
-    // The angle of a vector of length m measured with noise s has noise s/m: trust the
-    // accelerometer angle less when the in-plane acceleration is small (a near-vertical axis,
-    // free fall). R is the paper's at 1 g.
-    const double scale = kGravity / std::max(in_plane, p_.min_in_plane_acc);
-    double r = p_.ckf_r * scale * scale;
-    // Adaptive R: the observed spread of the innovation (soft-tissue accelerations can make the
-    // accelerometer angle far noisier than the paper's R assumes). Exponential average.
-    const double innov = z_acc - z_gyro - s_.ckf.estimate();
-    if (p_.adaptive_r_tau_s > 0.0 && s_.have_innov) {
-      const double a = std::min(1.0, (d.s.t - s_.last_innov_t) / p_.adaptive_r_tau_s);
-      s_.innov_var += a * (innov * innov - s_.innov_var);
-    } else if (!s_.have_innov) {
-      s_.innov_var = 0.0;
-      s_.have_innov = true;
-    }
-    s_.last_innov_t = d.s.t;
-    if (p_.adaptive_r_tau_s > 0.0) r = std::max(r, s_.innov_var);
-    dx = s_.ckf.update(z_acc - z_gyro, r, step_q);
-    s_.uncertainty.correct(s_.ckf.gain(), z_acc - z_gyro, step_dt);
-  } else {
-    dx = s_.ckf.predict(step_q);
-  }
+  SampleAngles a = sample_angles(d);
+  const double step_dt = advance_angles(d, a);
+  FilterMeasurement m = filter_measurement(d, a, step_dt);
+  const double dx = filter_step(d, m, step_dt);
   const double fused = s_.gyro_angle + dx;
   s_.out_angle[d.index % s_.out_angle.size()] = fused;
   // The plane bases' coordinates of one vector differ by the raw accelerometer angle, which the
@@ -272,6 +208,108 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
   try_settle_standing();
   try_settle_zero(d.s.t);
   apply_pending_commands(d.index, d.s.t);
+  fill_output(o, fused);
+  return o;
+}
+
+AngleFusion::SampleAngles AngleFusion::sample_angles(const DerivedSample& d) const {
+  SampleAngles a;
+  a.rate = relative_rate(d.s, s_.current);
+  a.at = joint_centre_acceleration(d.s.acc_t, d.s.gyr_t, d.dgyr_t, s_.current.o_t);
+  a.as = joint_centre_acceleration(d.s.acc_s, d.s.gyr_s, d.dgyr_s, s_.current.o_s);
+  const Eigen::Vector2d ut = s_.basis_t.project(a.at), us = s_.basis_s.project(a.as);
+  a.in_plane = std::min(ut.norm(), us.norm());
+  a.raw = signed_plane_angle(ut, us);
+  return a;
+}
+
+// Integrates the gyro angle (trapezoid, trap 6) and unwraps the accelerometer angle; returns the
+// step (s, 0 at the first sample with parameters).
+double AngleFusion::advance_angles(const DerivedSample& d, const SampleAngles& a) {
+  if (s_.have_prev) {
+    s_.gyro_angle += trapezoid_step(a.rate, s_.prev_rate, d.s.t - s_.prev_t);
+    // Unwrap next to the current estimate, not next to the previous accelerometer angle: when the
+    // in-plane acceleration passes near zero the raw angle spins, and following it would leave
+    // the accelerometer angle a full turn off.
+    s_.acc_angle = unwrap_near(a.raw + s_.acc_offset, s_.gyro_angle + s_.ckf.estimate());
+  } else {
+    s_.gyro_angle = 0.0;
+    s_.acc_angle = a.raw + s_.acc_offset;
+    s_.have_prev = true;
+    // The paper starts the filter at x0 = 0, i.e. the output at the arbitrary gyro-angle zero,
+    // and lets it converge (a 10 deg transient on the RING recording). Start at the first
+    // accelerometer angle instead; P0 still lets the next measurements correct it.
+    s_.ckf.set_estimate(s_.acc_angle - s_.gyro_angle);
+    s_.uncertainty.restart(s_.ckf.variance());
+  }
+  const double step_dt = s_.have_prev ? d.s.t - s_.prev_t : 0.0;
+  s_.prev_rate = a.rate;
+  s_.prev_t = d.s.t;
+  return step_dt;
+}
+
+// The filter's measurement: the accelerometer angle and the gyro angle at the same instant,
+// either this sample (smooth_len 1) or the centre of the smoothing span.
+AngleFusion::FilterMeasurement AngleFusion::filter_measurement(const DerivedSample& d, const SampleAngles& a,
+                                                               double step_dt) {
+  FilterMeasurement m;
+  m.z_acc = s_.acc_angle;
+  m.z_gyro = s_.gyro_angle;
+  m.in_plane = a.in_plane;
+  if (s_.smooth_len > 1) {
+    smooth_push(d, a.at, a.as, s_.gyro_angle, step_dt);
+    m.available = smoothed_measurement(&m.z_acc, &m.z_gyro, &m.in_plane);
+    // The filter starts at the first single-sample angle (advance_angles); restart it at the
+    // first smoothed one, which is what it tracks from then on.
+    if (m.available && !s_.smooth_started) {
+      s_.ckf.set_estimate(m.z_acc - m.z_gyro);
+      s_.smooth_started = true;
+    }
+  }
+  return m;
+}
+
+// Q per step scaled by (dt / ckf_dt_ref_s)^2: the filter's time constant (~dt sqrt(R/Q)) is then
+// the same in seconds at any sample rate; the paper's Q is for 10 ms steps.
+double AngleFusion::step_noise(double step_dt) const {
+  if (!(step_dt > 0.0 && p_.ckf_dt_ref_s > 0.0)) return p_.ckf_q;
+  const double ratio = std::min(step_dt, 1.0) / p_.ckf_dt_ref_s;  // a gap counts as at most 1 s
+  return p_.ckf_q * ratio * ratio;
+}
+
+// The accelerometer angle's noise R for this measurement. The angle of a vector of length m
+// measured with noise s has noise s/m: trust the accelerometer angle less when the in-plane
+// acceleration is small (a near-vertical axis, free fall); R is the paper's at 1 g. Adaptive R:
+// the observed spread of the innovation (soft-tissue accelerations can make the accelerometer
+// angle far noisier than the paper's R assumes), an exponential average.
+double AngleFusion::measurement_noise(const DerivedSample& d, const FilterMeasurement& m) {
+  const double scale = kGravity / std::max(m.in_plane, p_.min_in_plane_acc);
+  double r = p_.ckf_r * scale * scale;
+  const double innov = m.z_acc - m.z_gyro - s_.ckf.estimate();
+  if (p_.adaptive_r_tau_s > 0.0 && s_.have_innov) {
+    const double a = std::min(1.0, (d.s.t - s_.last_innov_t) / p_.adaptive_r_tau_s);
+    s_.innov_var += a * (innov * innov - s_.innov_var);
+  } else if (!s_.have_innov) {
+    s_.innov_var = 0.0;
+    s_.have_innov = true;
+  }
+  s_.last_innov_t = d.s.t;
+  if (p_.adaptive_r_tau_s > 0.0) r = std::max(r, s_.innov_var);
+  return r;
+}
+
+// The filter's update with the measurement, or its prediction without one; returns its estimate
+// (fused angle minus gyro angle).
+double AngleFusion::filter_step(const DerivedSample& d, const FilterMeasurement& m, double step_dt) {
+  const double step_q = step_noise(step_dt);
+  if (!m.available) return s_.ckf.predict(step_q);
+  const double r = measurement_noise(d, m);
+  const double dx = s_.ckf.update(m.z_acc - m.z_gyro, r, step_q);
+  s_.uncertainty.correct(s_.ckf.gain(), m.z_acc - m.z_gyro, step_dt);
+  return dx;
+}
+
+void AngleFusion::fill_output(AngleOutput& o, double fused) const {
   o.angle = fused + s_.zero_offset;
   o.angle_gyro = s_.gyro_angle + s_.zero_offset;
   o.angle_acc = s_.acc_angle + s_.zero_offset;
@@ -285,7 +323,6 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
     default: o.status = AngleStatus::Tracking; break;
   }
   if (s_.stale) o.status = AngleStatus::Stale;
-  return o;
 }
 
 void AngleFusion::adopt(const ParamsUpdate& u) {

@@ -128,6 +128,25 @@ class AngleFusion {
 
  private:
   AngleOutput process(const DerivedSample& d);
+  // process() in steps (core/src/fusion.cpp).
+  struct SampleAngles {
+    double rate = 0.0;        // rad/s, relative rate about the axes
+    Vec3 at, as;              // m/s^2, joint-centre accelerations of each sensor
+    double in_plane = 0.0;    // m/s^2, the smaller in-plane acceleration
+    double raw = 0.0;         // rad, signed accelerometer angle in the current bases
+  };
+  struct FilterMeasurement {
+    double z_acc = 0.0, z_gyro = 0.0;  // rad, accelerometer and gyro angle at the same instant
+    double in_plane = 0.0;             // m/s^2, of that instant
+    bool available = true;             // false while the smoothing span fills
+  };
+  SampleAngles sample_angles(const DerivedSample& d) const;
+  double advance_angles(const DerivedSample& d, const SampleAngles& a);
+  FilterMeasurement filter_measurement(const DerivedSample& d, const SampleAngles& a, double step_dt);
+  double step_noise(double step_dt) const;
+  double measurement_noise(const DerivedSample& d, const FilterMeasurement& m);
+  double filter_step(const DerivedSample& d, const FilterMeasurement& m, double step_dt);
+  void fill_output(AngleOutput& o, double fused) const;
   void size_history(double rate_hz);
   double accel_angle(const DerivedSample& d) const;  // raw signed angle in the current basis
   void reanchor_after_slip(std::int64_t slip_sample, std::uint64_t fit_first);
