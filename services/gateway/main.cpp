@@ -186,13 +186,19 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
     spdlog::info("lockstep: waiting for fitter and fusion (up to {} ms)", cfg.consumers_wait_ms());
     while (!shutdown_requested()) {
       gate->wait(50);
-      if (gate->all_seen() && matched_readers(w) >= 2) break;
+      // The fitter and the fusion, and whoever else was asked for (--wait-readers: a recorder).
+      if (gate->all_seen() && matched_readers(w) >= std::max(2, wait_readers)) break;
       if (std::chrono::steady_clock::now() > deadline) {
-        spdlog::error("lockstep: consumers did not appear within {} ms (missing: {}; imu readers matched: {})",
-                      cfg.consumers_wait_ms(), gate->missing(), matched_readers(w));
+        const std::string missing = gate->missing();
+        spdlog::error("lockstep: consumers did not appear within {} ms (missing: {}; imu readers matched: {} of {})",
+                      cfg.consumers_wait_ms(), missing.empty() ? "none" : missing, matched_readers(w),
+                      std::max(2, wait_readers));
         return exit_code::kStalled;
       }
     }
+    // The consumers showed (by their progress) that they run; a further reader (a recorder) is
+    // seen only from the writer's side, and its own side of the match can lag (see above).
+    if (wait_readers > 2) std::this_thread::sleep_for(std::chrono::milliseconds(kReaderMatchGraceMs));
   }
   std::vector<InputLimits> limits;
   for (const auto& id : tab.sensors) limits.push_back(sensor_input_limits(cfg.pb, id));
@@ -391,8 +397,9 @@ int main(int argc, char** argv) {
   app.add_option("--udp-port", udp_port, "UDP port (default gateway.udp.port or 8400)")->check(CLI::Range(1u, 65535u));
   app.add_option("--udp-address", udp_address, "UDP bind address (default 127.0.0.1)");
   app.add_option("--wait-readers", wait_readers,
-                 "Live replay: first wait for this many jointflow/imu readers. UDP: readings that arrive "
-                 "before this many (at least 1) are matched are counted as lost per sensor")
+                 "Replay: first wait for this many IMU readers (lockstep: at least the fitter and the fusion; "
+                 "3 with a recorder that must get every sample). UDP: readings that arrive before this many "
+                 "(at least 1) are matched are counted as lost per sensor")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--exit-at-end", exit_at_end, "UDP: exit once every sensor sent end_of_stream");
   JF_PARSE_CLI(app, argc, argv);

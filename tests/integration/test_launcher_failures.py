@@ -5,7 +5,7 @@ the fusion forever); every executable exits 2 for a usage/config error such as `
 missing file (CLI11's own code was 105).
 A lockstep run whose fitter stops answering ends with exit code 4 in the gateway and the fusion
 (README, "Exit codes"; the fusion used to log "going on without" and exit 0).
-    test_launcher_failures.py gateway_fails | usage_exit_codes | lockstep_stall
+    test_launcher_failures.py gateway_fails | usage_exit_codes | lockstep_stall | lockstep_wait_readers
 Env: JF_BIN_DIR, JF_SOURCE_DIR."""
 import csv
 import os
@@ -138,10 +138,34 @@ def t_lockstep_stall(run):
     print(f"gateway exit {g_rc}, fusion exit {f_rc} after {m.group(1)} boundaries without parameters")
 
 
+def t_lockstep_wait_readers(run):
+    # --wait-readers in lockstep: the gateway also waits for a reader beyond the fitter and the
+    # fusion (a recorder that must get every sample, tests/mcap/lockstep_replay_offline.sh). With
+    # only those two there, it gives up after consumers_wait_ms, exit 4, and says how many it saw;
+    # asked for 2 (the default), the same run completes.
+    cfg = run.config("LOCKSTEP", gateway=f'csv {{ path: "{REC}" t_sensor: "thigh" s_sensor: "shank" }}',
+                     extra="lockstep { consumers_wait_ms: 2000 }\n")
+    for n, expect in ((3, 4), (2, 0)):
+        fitter = run.start(f"fitter{n}", "jointflow-fitter", "-c", cfg, "--exit-at-end")
+        fusion = run.start(f"fusion{n}", "jointflow-fusion", "-c", cfg, "--exit-at-end")
+        fitter.wait_log("ready")
+        fusion.wait_log("ready")
+        gateway = run.start(f"gateway{n}", "jointflow-gateway", "-c", cfg, "--wait-readers", str(n))
+        rc = gateway.wait_exit(60)
+        check(rc == expect, f"--wait-readers {n}: gateway exited {rc}, expected {expect}:\n{gateway.text()[-1500:]}")
+        if n == 3:
+            check("imu readers matched: 2 of 3" in gateway.text(), "the gateway did not say how many readers it saw")
+            check(fitter.stop(30) == 0 and fusion.stop(30) == 0, "fitter or fusion did not stop cleanly")
+        else:
+            check(fitter.wait_exit(60) == 0 and fusion.wait_exit(60) == 0, "fitter or fusion failed")
+    print("--wait-readers 3 with two readers: exit 4 after consumers_wait_ms; 2: the run completes")
+
+
 TESTS = {
     "gateway_fails": (t_gateway_fails, 122),
     "lockstep_stall": (t_lockstep_stall, 222),
     "usage_exit_codes": (t_usage_exit_codes, 123),
+    "lockstep_wait_readers": (t_lockstep_wait_readers, 128),
 }
 
 if __name__ == "__main__":

@@ -30,8 +30,8 @@ start fitter "$bin/jointflow-fitter" -c cfg.pbtxt --exit-at-end
 start fusion "$bin/jointflow-fusion" -c cfg.pbtxt --exit-at-end
 wait_log fitter ready
 wait_log fusion ready
-sleep 1  # let the recorder match the writers before the first sample
-start gateway "$bin/jointflow-gateway" -c cfg.pbtxt
+sleep 1  # let the recorder match the fitter's and the fusion's writers before their first sample
+start gateway "$bin/jointflow-gateway" -c cfg.pbtxt --wait-readers 3  # and the gateway's (lockstep_replay_offline.sh)
 wait_exit gateway
 wait_exit fitter
 wait_exit fusion

@@ -32,8 +32,10 @@ start fitter "$bin/jointflow-fitter" -c cfg.pbtxt --exit-at-end
 start fusion "$bin/jointflow-fusion" -c cfg.pbtxt --exit-at-end --angles-out "live-{joint}.csv"
 wait_log fitter ready
 wait_log fusion ready
-sleep 1  # let the recorder match the gateway's writer before the first sample
-start gateway "$bin/jointflow-gateway" -c cfg.pbtxt
+# The recorder discovers the gateway only once the gateway runs, and lockstep waits only for its
+# consumers: the gateway also waits for the recorder's IMU reader (3 readers), or the recorder
+# could miss the first samples (seen: its first sample was number 672).
+start gateway "$bin/jointflow-gateway" -c cfg.pbtxt --wait-readers 3
 # Stall the recorder (SIGSTOP, 2 s) as soon as the samples flow: the run takes under a second, so
 # without flow control the writers' KEEP_LAST 2000 would overwrite thousands it never received.
 wait_log gateway "replaying"
