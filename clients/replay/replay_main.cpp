@@ -336,9 +336,17 @@ int replay(const Options& o) {
     gate = std::make_unique<svc::ConsumerGate>(r, *cfg);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg->consumers_wait_ms());
     spdlog::info("lockstep: waiting for fitter and fusion");
-    while (!svc::shutdown_requested() && !gate->all_seen()) {
+    // Their progress says they run, not that their IMU readers have matched this writer: a
+    // VOLATILE reader the writer has not matched yet misses the first samples for good (seen: a
+    // replay's first 88 samples lost, integration.rezero_lockstep). Once the writer has matched
+    // them, RELIABLE delivery covers the rest (as the gateway's lockstep start does).
+    svc::dds::DataWriter* imu = pub.writer(svc::TopicId::Imu);
+    const auto imu_matched = [&] { return imu == nullptr || svc::matched_readers(imu) >= 2; };
+    while (!svc::shutdown_requested() && !(gate->all_seen() && imu_matched())) {
       if (std::chrono::steady_clock::now() > deadline) {
-        spdlog::error("lockstep: fitter/fusion did not report within {} ms", cfg->consumers_wait_ms());
+        spdlog::error("lockstep: fitter/fusion did not report within {} ms (missing: {}; imu readers matched: {} of 2)",
+                      cfg->consumers_wait_ms(), gate->missing().empty() ? "none" : gate->missing(),
+                      imu ? svc::matched_readers(imu) : 0);
         return 4;
       }
       gate->wait(50);
