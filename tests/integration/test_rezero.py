@@ -91,8 +91,9 @@ def t_rezero_lockstep(run):
         check(r.returncode == 1 and "rejected" in r.stdout and want in r.stdout,
               f"jointflow-ctl zero {args}: exit {r.returncode}, {r.stdout!r}; expected exit 1 with '{want}'")
 
-    time.sleep(1)  # the recorder matches the gateway's writer before the first sample
-    gateway = run.start("gateway", "jointflow-gateway", "-c", cfg)
+    # The recorder can discover the gateway only once it runs; lockstep waits for it as well (3 IMU
+    # readers), or it may miss the first samples (seen: a recording that began at t = 0.69 s).
+    gateway = run.start("gateway", "jointflow-gateway", "-c", cfg, "--wait-readers", "3")
     live = run.path("live-knee.csv")
     wait_sim_time(live, 8.0)  # angles exist (first fit)
 
