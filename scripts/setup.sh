@@ -14,7 +14,8 @@ REQUIRED=(cmake g++ make pkg-config
       libcpp-httplib-dev python3 procps
       pybind11-dev python3-dev python3-numpy  # the jointflow Python module (clients/python)
       libwebsocketpp-dev libasio-dev)         # jointflow-foxglove (clients/foxglove)
-OPTIONAL=(chromium iproute2 openssl)  # iproute2: two-node test (network namespaces); openssl: security test
+OPTIONAL=(chromium iproute2 openssl gdb)  # iproute2: two-node test (network namespaces); openssl: security test;
+                                          # gdb: the integration harness prints a hung process's thread stacks
 
 missing_of() {
   local p

@@ -122,9 +122,10 @@ class Proc:
         try:
             return self.p.wait(timeout=timeout)
         except subprocess.TimeoutExpired:
+            stacks = thread_stacks(self.p.pid)  # what it hangs in, before the kill loses it
             self.p.kill()
             self.p.wait()
-            raise TestFailure(f"{self.name} did not exit within {timeout} s:\n{self.text()[-3000:]}")
+            raise TestFailure(f"{self.name} did not exit within {timeout} s:\n{self.text()[-3000:]}{stacks}")
 
     def stop(self, timeout=15.0):
         if self.p.poll() is None:
@@ -135,6 +136,21 @@ class Proc:
         if self.p.poll() is None:
             self.p.kill()
             self.p.wait()
+
+
+def thread_stacks(pid):
+    """Every thread's stack of a hung process, by gdb (optional, scripts/setup.sh): a hang that shows
+    once in CI is then diagnosable from its log. Empty when gdb is absent or cannot attach."""
+    gdb = shutil.which("gdb")
+    if not gdb:
+        return "\n(no gdb: thread stacks not printed)"
+    try:
+        r = subprocess.run([gdb, "-p", str(pid), "-batch", "-nx", "-ex", "set pagination off",
+                            "-ex", "thread apply all bt 30"], capture_output=True, text=True, timeout=60)
+    except (OSError, subprocess.TimeoutExpired) as e:
+        return f"\n(gdb failed: {e})"
+    frames = [ln for ln in r.stdout.splitlines() if ln.startswith(("Thread ", "#"))]
+    return "\nthread stacks (gdb):\n" + "\n".join(frames)[-12000:]
 
 
 class Run:
