@@ -229,6 +229,10 @@ void feed_joint(std::size_t k, ImuInput& input, FitJoint& f, InputGuard& guard, 
   spdlog::info("joint {}: end of stream after {} samples, {} boundaries published ({} unpaired, {} missing), "
                "last version {}", in.spec.id, f.fitter.samples_pushed(), f.updates, in.pairer.dropped(),
                input.missing(in), f.last_version);
+  // The same counts as key=value, for scripts and tests (docs/ARCHITECTURE.md, "Summary lines").
+  spdlog::info("[end-of-stream] joint={} samples={} boundaries={} unpaired={} missing={} last_version={}",
+               in.spec.id, f.fitter.samples_pushed(), f.updates, in.pairer.dropped(), input.missing(in),
+               f.last_version);
 }
 
 void log_start(const LoadedConfig& cfg, const DdsNode& node, std::uint64_t session, const FitterFailover& failover,

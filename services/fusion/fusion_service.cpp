@@ -185,6 +185,9 @@ void FusionService::finish_joint(std::size_t k) {
   const auto& in = input_.joints()[k];
   spdlog::info("joint {}: end of stream, {} angles published ({} unpaired, {} invalid, {} missing)", id, j.outputs,
                in.pairer.dropped(), in.invalid, input_.missing(in));
+  // The same counts as key=value, for scripts and tests (docs/ARCHITECTURE.md, "Summary lines").
+  spdlog::info("[end-of-stream] joint={} angles={} unpaired={} invalid={} missing={}", id, j.outputs,
+               in.pairer.dropped(), in.invalid, input_.missing(in));
 }
 
 }  // namespace jointflow::svc

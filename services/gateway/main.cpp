@@ -257,6 +257,10 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
   spdlog::info("published {} samples ({} write failures) in {:.2f} s{}", pub.published(), pub.failed(),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
                pub.frames() ? fmt::format(", {} frames", pub.frames_published()) : std::string());
+  // The same counts as key=value, for scripts and tests (docs/ARCHITECTURE.md, "Summary lines").
+  spdlog::info("[replay-stats] samples={} write_failures={} layout={} frames={} batch_ticks={}", pub.published(),
+               pub.failed(), pub.frames() ? "frames" : "per_reading", pub.frames_published(),
+               pub.frames() ? cfg.batch_ticks() : 0);
   if (gate) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg.consumers_wait_ms());
     while (!gate->all_finished() && !shutdown_requested() && std::chrono::steady_clock::now() < deadline) gate->wait(50);
