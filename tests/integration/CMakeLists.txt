@@ -46,19 +46,23 @@ endfunction()
 # stale). Both SIGKILL a process, which leaves its shared-memory port behind; likely the writer
 # keeps pushing into the dead port that the restarted reader's port replaced. Not proven; until it
 # is understood these run on udp only, so CI stays deterministic.
-foreach(t lockstep_recording lockstep_simulated two_joints_shared_sensor late_fusion
-          udp_emulator fast_replay_shutdown live_best_effort security)
-  jf_integration_test(${t} jointflow_it ${t} 180 BOTH)
-endforeach()
-foreach(t lockstep_batch_ticks)
-  jf_integration_test(${t} jointflow_it ${t} 180 BOTH)
-endforeach()
-# lockstep_per_reading: the layout, not the transport, is under test.
-foreach(t bad_input two_nodes fitter_killed lockstep_per_reading)
-  jf_integration_test(${t} jointflow_it ${t} 180 ONCE)
+foreach(entry
+    "test_lockstep:lockstep_recording:BOTH" "test_lockstep:lockstep_simulated:BOTH"
+    "test_lockstep:lockstep_batch_ticks:BOTH"
+    # lockstep_per_reading: the layout, not the transport, is under test.
+    "test_lockstep:lockstep_per_reading:ONCE"
+    "test_shared_sensor:two_joints_shared_sensor:BOTH" "test_late_join:late_fusion:BOTH"
+    "test_udp_emulator:udp_emulator:BOTH" "test_replay_shutdown:fast_replay_shutdown:BOTH"
+    "test_best_effort:live_best_effort:BOTH" "test_security:security:BOTH"
+    "test_bad_config:bad_input:ONCE" "test_two_nodes:two_nodes:ONCE" "test_fitter_restart:fitter_killed:ONCE")
+  string(REPLACE ":" ";" parts ${entry})
+  list(GET parts 0 file)
+  list(GET parts 1 t)
+  list(GET parts 2 variants)
+  jf_integration_test(${t} ${file} ${t} 180 ${variants})
 endforeach()
 
-# One file per feature (issue 9): <file>:<test>:<variants>, each test on its own domain (see the file).
+# <file>:<test>:<variants>, each test on its own domain (see the file).
 set(JF_IT_FEATURE_TESTS
     "test_clean_stop:pipeline_timeout:BOTH" "test_clean_stop:double_signal:BOTH"
     "test_clean_stop:launcher_signals:ONCE"
@@ -66,7 +70,7 @@ set(JF_IT_FEATURE_TESTS
     "test_launcher_failures:lockstep_stall:BOTH" "test_launcher_failures:lockstep_wait_readers:ONCE"
     "test_live_adoption:fitter_stopped:BOTH" "test_live_adoption:gateway_and_fitter_restart:ONCE"
     "test_failover:kill_primary:BOTH"
-    "zero_it:lockstep_zero_warm:BOTH" "zero_it:live_sim_standing:BOTH"
+    "test_zero:lockstep_zero_warm:BOTH" "test_zero:live_sim_standing:BOTH"
     "test_rezero:rezero_lockstep:BOTH" "test_rezero:rezero_webview:ONCE"
     "test_fleets:two_systems:BOTH" "test_fleets:duplicate_publisher:BOTH"
     "test_lossy_links:lossy_lockstep:ONCE" "test_lossy_links:lossy_best_effort:ONCE"

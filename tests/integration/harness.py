@@ -127,6 +127,21 @@ class Proc:
             self.p.wait()
             raise TestFailure(f"{self.name} did not exit within {timeout} s:\n{self.text()[-3000:]}{stacks}")
 
+    def summary(self, tag, timeout=30.0, **where):
+        """Waits for a `[tag] key=value ...` line (summary_lines) whose fields include `where`
+        (e.g. joint="knee"); returns its fields. The counts a program prints in this form are read
+        as numbers here rather than by matching the sentence around them."""
+        end = time.time() + timeout
+        while True:
+            exited = self.p.poll() is not None
+            for fields in summary_lines(self.text(), tag):
+                if all(fields.get(k) == v for k, v in where.items()):
+                    return fields
+            if exited or time.time() > end:
+                why = f"exited ({self.p.returncode})" if exited else f"within {timeout} s"
+                raise TestFailure(f"{self.name}: no [{tag}] line with {where} ({why}):\n{self.text()[-3000:]}")
+            time.sleep(0.05)
+
     def stop(self, timeout=15.0):
         if self.p.poll() is None:
             self.p.send_signal(signal.SIGINT)
@@ -201,6 +216,35 @@ class Run:
                 print(f"----- {p.name} log -----\n{p.text()[-4000:]}")
 
 
+_TEXT_FIELDS = {"session", "sensor", "joint"}  # ids: strings even when all digits (a hex session id)
+
+
+def summary_lines(text, tag):
+    """Every `[tag] key=value key=value ...` line of a log, in order, as a dict per line (integer
+    values as int). The programs print their counts so (the gateway's [udp-stats] and
+    [replay-stats], the fitter's and the fusion's [end-of-stream], the fusion's [commands], ...;
+    docs/ARCHITECTURE.md, "Summary lines"). A line's fields end at the first token that is not
+    key=value."""
+    out = []
+    for m in re.finditer(r"\[" + re.escape(tag) + r"\]((?: [A-Za-z_]+=[^\s=]+)+)", text):
+        fields = {}
+        for kv in m.group(1).split():
+            k, v = kv.split("=", 1)
+            fields[k] = v if k in _TEXT_FIELDS or not re.fullmatch(r"-?(0|[1-9][0-9]*)", v) else int(v)
+        out.append(fields)
+    return out
+
+
+def received_sessions(fusion, joint):
+    """The fitter sessions a fusion took parameters from, in the order it first heard them (its
+    [received] lines, logged once per new session)."""
+    out = []
+    for fields in summary_lines(fusion.text(), "received"):
+        if fields.get("joint") == joint and (not out or out[-1] != fields["session"]):
+            out.append(fields["session"])
+    return out
+
+
 def read_angles(path, status_rows=False):
     """The angle CSV's rows (header first). A live fusion also writes status rows while a sensor
     sends nothing (status sensor_lost:<ids>, angles NaN): they are not angles, so they are left
@@ -258,7 +302,7 @@ def versions_change_only_at_boundaries(rows, check_every=25):
 def main(tests):
     name = sys.argv[1] if len(sys.argv) > 1 else ""
     if name not in tests:
-        print("usage: jointflow_it.py TEST  (" + ", ".join(tests) + ")")
+        print(f"usage: {os.path.basename(sys.argv[0])} TEST  (" + ", ".join(tests) + ")")
         return 2
     if TRANSPORT not in PROFILES:
         print(f"JF_IT_TRANSPORT={TRANSPORT!r}: must be one of {sorted(PROFILES)}")

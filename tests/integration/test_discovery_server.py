@@ -16,7 +16,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from harness import TestSkipped, check, main  # noqa: E402
 
-from jointflow_it import REC, check_lockstep_joint  # noqa: E402
+from lockstep_fixture import REC, check_lockstep_joint  # noqa: E402
 
 PORT = 11811
 

@@ -17,7 +17,8 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from harness import check, main, read_angles, versions_change_only_at_boundaries  # noqa: E402
+from harness import (check, main, read_angles, received_sessions, summary_lines,  # noqa: E402
+                     versions_change_only_at_boundaries)
 
 RATE_HZ = 100
 CHECK_EVERY = 25          # core default: one boundary = 25 samples = 250 ms at 100 Hz
@@ -51,14 +52,14 @@ def t_kill_primary(run):
     sess_s = secondary.wait_log(r"session ([0-9a-f]{16})").group(1)
     fusion.wait_log("ready")
     gateway = run.start("gateway", "jointflow-gateway", "-c", cfg, "--wait-readers", "3")
-    primary.wait_log(r"\[params\] joint=knee version=2", 60)
-    secondary.wait_log(r"\[params\] joint=knee version=2", 60)
+    primary.summary("params", 60, joint="knee", version=2)
+    secondary.summary("params", 60, joint="knee", version=2)
     # The kill falls anywhere in a boundary (the delay to the next boundary is part of the result).
     phase_s = random.uniform(0.0, CHECK_EVERY / RATE_HZ)
     time.sleep(2.0 + phase_s)
     # The fusion logs each change of the session it receives. Before the kill the primary must
     # own the joint (the secondary may come first while the primary is still being matched).
-    received = re.findall(r"\[received\] joint=knee session=([0-9a-f]{16})", fusion.text())
+    received = received_sessions(fusion, "knee")
     check(received and received[-1] == sess_p, f"before the kill the fusion received sessions {received}; "
                                                f"the last must be the primary's {sess_p} (exclusive ownership)")
     switches_before = len(received) - 1
@@ -89,8 +90,8 @@ def t_kill_primary(run):
     check(gateway.wait_exit(90) == 0, "gateway failed")
     check(fusion.wait_exit(30) == 0, "fusion failed")
     check(secondary.stop() == 0, "secondary fitter did not stop cleanly")
-    received = re.findall(r"\[received\] joint=knee session=([0-9a-f]{16})", fusion.text())
-    check(received[-1] == sess_s and received[-2] == sess_p, f"sessions received: {received}; "
+    received = received_sessions(fusion, "knee")
+    check(received[-2:] == [sess_p, sess_s], f"sessions received: {received}; "
                                                              "expected the primary's, then the secondary's")
     rows = read_angles(run.path("angles.csv"))[1:]
     check(len(rows) == 40 * RATE_HZ, f"expected {40 * RATE_HZ} angles, got {len(rows)}")
@@ -109,9 +110,10 @@ def t_kill_primary(run):
     n, adopted_at = int(lost.group(1)), int(m.group(2))
     first = math.ceil((n + 1) / CHECK_EVERY) * CHECK_EVERY
     to_first_ms = (first - n) * 1000.0 / RATE_HZ  # stream time from the detection to that boundary
-    rewrites = re.findall(r"\[takeover\] joint=knee version=\d+ boundary=(\d+) written again", secondary.text())
+    rewrites = [d["boundary"] for d in summary_lines(secondary.text(), "takeover") if d.get("joint") == "knee"]
     # Which of the standby's samples the fusion took first (one it wrote again, or its next boundary).
-    got = re.findall(rf"\[received\] joint=knee session={sess_s} version=\d+ boundary=(\d+)", fusion.text())
+    got = [d["boundary"] for d in summary_lines(fusion.text(), "received")
+           if d.get("joint") == "knee" and d.get("session") == sess_s]
     took = got[-1] if got else "none"
     standby_lines = [ln for ln in secondary.text().splitlines() if "another fitter's parameters writer lost" in ln]
     standby_ms = (log_time(standby_lines[0], day) - t_kill) * 1000.0 if standby_lines else float("nan")

@@ -17,7 +17,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from harness import BIN, DATA, check, main  # noqa: E402
 
-from jointflow_it import check_lockstep_joint  # noqa: E402
+from lockstep_fixture import check_lockstep_joint  # noqa: E402
 
 RECS = {"exo-A": os.path.join(DATA, "openaxes_circle-100.csv"), "exo-B": os.path.join(DATA, "openaxes_circle-150.csv")}
 TWO = r"TWO PUBLISHERS at once \(GUID prefixes ([0-9a-f.]+) and ([0-9a-f.]+)\)"

@@ -13,7 +13,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from harness import DATA, check, main, read_angles  # noqa: E402
+from harness import DATA, check, main, read_angles, summary_lines  # noqa: E402
 from imu_packets import free_udp_port, packet, reading  # noqa: E402
 
 REC = os.path.join(DATA, "openaxes_circle-100.csv")
@@ -99,24 +99,21 @@ def t_udp(run):
     time.sleep(2.0)  # let the pipeline drain
 
     check(gateway.stop(30) == 0, "gateway failed")
-    text = gateway.text()
-    g = gateway.wait_log(r"\[udp-stats\] datagrams=(\d+) readings=(\d+) malformed=(\d+) published=(\d+) "
-                         r"oversize=(\d+) eos_ignored=(\d+)")
-    check(int(g.group(3)) == 0, f"malformed={g.group(3)}, expected 0")
-    check(int(g.group(5)) == 1, f"oversize={g.group(5)}, expected 1")
-    check(int(g.group(6)) == 1, f"eos_ignored={g.group(6)}, expected 1")
-    check(int(g.group(4)) == 2 * n - 1, f"published={g.group(4)}, expected {2 * n - 1} (every clean reading once)")
+    g = gateway.summary("udp-stats")
+    got = {k: g[k] for k in ("malformed", "oversize", "eos_ignored", "published")}
+    want = dict(malformed=0, oversize=1, eos_ignored=1, published=2 * n - 1)  # every clean reading once
+    check(got == want, f"[udp-stats] {got}, expected {want}")
     want = {"thigh": dict(accepted=n - 1, empty=10, implausible=1, bad_time=0, clock_far=5, duplicate=5, resyncs=0),
             "shank": dict(accepted=n, empty=0, implausible=0, bad_time=2, clock_far=0, duplicate=5, resyncs=0)}
     for s, w in want.items():
-        m = gateway.wait_log(rf"\[udp-rejected\] sensor={s} " + " ".join(f"{k}=(\\d+)" for k in w), timeout=5)
-        got = {k: int(m.group(i + 1)) for i, k in enumerate(w)}
+        m = gateway.summary("udp-rejected", 5, sensor=s)
+        got = {k: m.get(k) for k in w}
         check(got == w, f"{s}: counts {got}, expected {w}")
-    check("end_of_stream datagram ignored" in text, "the gateway did not say it ignored the stray end_of_stream")
 
     # Fitting went on past the stray end_of_stream.
     time.sleep(0.5)
-    check("end of stream" not in fitter.text(), "the fitter ended at the stray end_of_stream")
+    check(not summary_lines(fitter.text(), "end-of-stream") and fitter.p.poll() is None,
+          "the fitter ended at the stray end_of_stream")
     check(fitter.stop(30) == 0 and fusion.stop(30) == 0, "fitter/fusion failed to stop cleanly")
     # read_angles leaves out the status rows (sensor_lost: the sender pauses over the hostile
     # datagrams and stops at the end, so the fusion rightly hears nothing for > 60 ms).

@@ -23,7 +23,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from harness import BIN, DATA, SRC, check, main  # noqa: E402
-from jointflow_it import check_lockstep_joint  # noqa: E402
+from lockstep_fixture import check_lockstep_joint  # noqa: E402
 
 REC = os.path.join(DATA, "openaxes_circle-100.csv")  # t with at most 3 decimals
 OURS = ["t"] + [f"{k}_{s}_{a}" for s in "ts" for k in ("gyr", "acc") for a in "xyz"]

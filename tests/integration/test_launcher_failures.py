@@ -122,7 +122,7 @@ def t_lockstep_stall(run):
     fitter.wait_log("ready")
     fusion.wait_log("ready")
     gateway = run.start("gateway", "jointflow-gateway", "-c", cfg)
-    fitter.wait_log(r"\[params\] joint=knee version=1 ", 60)
+    fitter.summary("params", 60, joint="knee", version=1)
     fitter.p.send_signal(signal.SIGSTOP)  # a hung fitter: matched, then silent
     try:
         g_rc = gateway.wait_exit(60)

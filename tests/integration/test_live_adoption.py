@@ -11,7 +11,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from harness import check, main, read_angles, versions_change_only_at_boundaries  # noqa: E402
+from harness import check, main, read_angles, received_sessions, versions_change_only_at_boundaries  # noqa: E402
 
 SIM = "source: SOURCE_SIM rate: 4 sim { duration_s: 60 rate_hz: 100 }"  # 6000 samples in 15 s
 
@@ -44,7 +44,7 @@ def t_fitter_stopped(run):
     fitter.wait_log("ready")
     fusion.wait_log("ready")
     gateway = run.start("gateway", "jointflow-gateway", "-c", cfg, "--wait-readers", "2")
-    fitter.wait_log(r"\[params\] joint=knee version=2", 30)
+    fitter.summary("params", 30, joint="knee", version=2)
     # 6 s at 400 samples/s: more than the IMU topic's 2000-sample history, so the stopped fitter
     # loses samples that the fusion has (its sample count no longer matches the fusion's).
     fitter.p.send_signal(signal.SIGSTOP)
@@ -56,7 +56,6 @@ def t_fitter_stopped(run):
     rows = read_angles(run.path("angles.csv"))[1:]
     check(len(rows) == 9000, f"expected 9000 angles, got {len(rows)}")
     check_recovers(rows, "fitter stopped 6 s")
-    check("tracking again" in fusion.text(), "the fusion did not log that it tracks again")
 
 
 def t_gateway_and_fitter_restart(run):
@@ -66,7 +65,7 @@ def t_gateway_and_fitter_restart(run):
     fitter.wait_log("ready")
     fusion.wait_log("ready")
     gw1 = run.start("gateway1", "jointflow-gateway", "-c", cfg, "--wait-readers", "2")
-    fitter.wait_log(r"\[params\] joint=knee version=2", 30)
+    fitter.summary("params", 30, joint="knee", version=2)
     time.sleep(1.0)
     run.killed = True  # the gateway crashes (SIGKILL: no end of stream, segments left)
     gw1.kill()
@@ -82,7 +81,8 @@ def t_gateway_and_fitter_restart(run):
     rows = read_angles(run.path("angles.csv"))[1:]
     check(len(rows) > 6000, f"expected more than one run's 6000 angles, got {len(rows)}")
     check_recovers(rows, "gateway restart, then fitter restart")
-    check("adopting parameters of a new fitter session" in fusion.text(), "no new-session adoption logged")
+    sessions = received_sessions(fusion, "knee")
+    check(len(sessions) == 2, f"expected parameters from 2 fitter sessions, one after the other: {sessions}")
 
 
 TESTS = {

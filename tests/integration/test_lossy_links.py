@@ -10,13 +10,12 @@ lossy_best_effort: live mode with dds.imu_best_effort over 10 % loss: samples ar
   one is counted: 2 x angles + unpaired + invalid + missing = what the gateway published.
 Env: JF_BIN_DIR (built executables), JF_SOURCE_DIR (repo)."""
 import os
-import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from harness import check, main, read_angles  # noqa: E402
 
-from jointflow_it import REC, lockstep_pipeline, check_lockstep_joint  # noqa: E402
+from lockstep_fixture import REC, lockstep_pipeline, check_lockstep_joint  # noqa: E402
 
 LOSS = "10"
 
@@ -53,15 +52,13 @@ def t_lossy_best_effort(run):
     gateway = run.start("gateway", "jointflow-gateway", "-c", cfg, "--wait-readers", "2")
     check(gateway.wait_exit(90) == 0, "gateway failed")
     check_lossy_transport(gateway, fitter, fusion)
-    g = re.search(r"published (\d+) samples \((\d+) write failures\)", gateway.text())
-    check(g and g.group(2) == "0", f"gateway: {g.group(0) if g else 'no published line'}")
-    published = int(g.group(1))
-    m = fusion.wait_log(r"joint knee: end of stream, (\d+) angles published \((\d+) unpaired, (\d+) invalid, "
-                        r"(\d+) missing", 30)
-    angles, unpaired, invalid, missing = map(int, m.groups())
-    f = fitter.wait_log(r"joint knee: end of stream after (\d+) samples, \d+ boundaries published \((\d+) unpaired, "
-                        r"(\d+) missing", 30)
-    f_pairs, f_unpaired, f_missing = map(int, f.groups())
+    g = gateway.summary("replay-stats")
+    check(g["write_failures"] == 0, f"gateway: {g}")
+    published = g["samples"]
+    fu = fusion.summary("end-of-stream", 30, joint="knee")
+    angles, unpaired, invalid, missing = fu["angles"], fu["unpaired"], fu["invalid"], fu["missing"]
+    fi = fitter.summary("end-of-stream", 30, joint="knee")
+    f_pairs, f_unpaired, f_missing = fi["samples"], fi["unpaired"], fi["missing"]
     check(fusion.stop(20) == 0 and fitter.stop(20) == 0, "fitter/fusion did not stop cleanly")
     rows = read_angles(run.path("angles.csv"))[1:]
     check(len(rows) == angles, f"fusion says {angles} angles, its CSV has {len(rows)}")

@@ -90,9 +90,8 @@ class CsvTail(threading.Thread):
 
 
 def end_counts(proc, what):
-    m = proc.wait_log(r"joint knee: end of stream, (\d+) angles published \((\d+) unpaired, (\d+) invalid, "
-                      r"(\d+) missing", 30)
-    return dict(zip(("angles", "unpaired", "invalid", "missing"), map(int, m.groups())), what=what)
+    c = proc.summary("end-of-stream", 30, joint="knee")
+    return dict(angles=c["angles"], unpaired=c["unpaired"], invalid=c["invalid"], missing=c["missing"], what=what)
 
 
 def lateness_ms(rows, before):
@@ -130,16 +129,15 @@ def overloaded_pipeline(run, duration_s, overload):
     check(gateway.wait_exit(60) == 0, "gateway failed")
     a, b = end_counts(fa, "fusion A"), end_counts(fb, "fusion B")
     check(fa.wait_exit(30) == 0 and fb.wait_exit(30) == 0, "a fusion did not exit cleanly")
-    f = fitter.wait_log(r"joint knee: end of stream after (\d+) samples, \d+ boundaries published \((\d+) unpaired, "
-                        r"(\d+) missing", 30)
-    fit = dict(angles=int(f.group(1)), unpaired=int(f.group(2)), invalid=0, missing=int(f.group(3)), what="fitter")
+    f = fitter.summary("end-of-stream", 30, joint="knee")
+    fit = dict(angles=f["samples"], unpaired=f["unpaired"], invalid=0, missing=f["missing"], what="fitter")
     check(fitter.stop(20) == 0, "fitter did not stop cleanly")
     for t in (ta, tb):
         t.stop.set()
         t.join(5)
-    g = re.search(r"published (\d+) samples \((\d+) write failures\)", gateway.text())
-    check(g and g.group(2) == "0", f"gateway: {g.group(0) if g else 'no published line'}")
-    published = int(g.group(1))
+    g = gateway.summary("replay-stats")
+    check(g["write_failures"] == 0, f"gateway: {g}")
+    published = g["samples"]
     check(published == 2 * RATE_HZ * duration_s, f"gateway published {published}, expected {2 * RATE_HZ * duration_s}")
 
     # Every sample accounted for, by every reader.

@@ -4,6 +4,7 @@ the fusion's answers, record -> lockstep replay of the applied command, jointflo
 --rezero-at, and the web view's POST /zero. One test per ctest entry:
     test_rezero.py <test>
 Env: JF_BIN_DIR (built executables), JF_SOURCE_DIR (repo). DDS domains 190-199."""
+import json
 import os
 import subprocess
 import sys
@@ -105,8 +106,8 @@ def t_rezero_lockstep(run):
     check(PAUSE[0] + 1.0 <= t_applied < PAUSE[0] + PAUSE[1], f"applied at t = {t_applied}, outside the still pose")
     for p in (gateway, fitter, fusion):
         check(p.wait_exit(120) == 0, f"{p.name} failed:\n{p.text()[-2000:]}")
-    check("[commands] received=6 applied=1 rejected=5" in fusion.text(),
-          f"fusion's command totals:\n{fusion.text()[-2000:]}")
+    totals = fusion.summary("commands")
+    check(totals == dict(received=6, applied=1, rejected=5), f"fusion's command totals: {totals}")
     time.sleep(1)
     check(rec.stop() == 0, "recorder exit")
 
@@ -200,14 +201,15 @@ def t_rezero_webview(run):
         time.sleep(0.2)
     status, text = post_zero(port, "joint=knee&deg=0", {**hdr, "Origin": f"http://127.0.0.1:{port}"})
     print(f"POST /zero joint=knee&deg=0: {status} {text}")
-    check(status == 200 and '"result":"applied"' in text, f"POST /zero: {status} {text}")
+    check(status == 200 and json.loads(text).get("result") == "applied", f"POST /zero: {status} {text}")
     time.sleep(1.0)
     gateway.stop()
     for p in (web, fusion, fitter):
         check(p.stop() == 0, f"{p.name} exit")
     rows = read_angles(angles)
     check(rows[-1][rows[0].index("zero")] == "command", f"last angle's zero state: {rows[-1]}")
-    check("[commands] received=2 applied=1 rejected=1" in fusion.text(), f"fusion totals:\n{fusion.text()[-1500:]}")
+    totals = fusion.summary("commands")
+    check(totals == dict(received=2, applied=1, rejected=1), f"fusion's command totals: {totals}")
 
 
 if __name__ == "__main__":

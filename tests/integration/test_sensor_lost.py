@@ -206,14 +206,14 @@ def t_udp_ids_ready(run):
     check(gateway.stop() == 0, "gateway failed")
     check(fusion.stop() == 0, "fusion failed")
     log = gateway.text()
-    m = re.search(r"\[udp-lost-before-ready\] readings=(\d+) shank=(\d+) thigh=(\d+)", log)
-    check(m is not None, "no [udp-lost-before-ready] line:\n" + log[-2000:])
-    lost_total, lost_shank, lost_thigh = int(m.group(1)), int(m.group(2)), int(m.group(3))
-    check(lost_thigh >= sent_before["thigh"] and lost_shank >= sent_before["shank"],
-          f"lost before ready: thigh {lost_thigh}, shank {lost_shank}; sent before any reader: {sent_before}")
-    check(lost_total == lost_thigh + lost_shank, "total != sum")
-    m = re.search(r"\[udp-stats\] datagrams=\d+ readings=(\d+) malformed=(\d+) published=(\d+)", log)
-    readings, malformed, published = int(m.group(1)), int(m.group(2)), int(m.group(3))
+    lost = gateway.summary("udp-lost-before-ready")
+    lost_total, lost_shank, lost_thigh = lost["readings"], lost.get("shank"), lost.get("thigh")
+    check(lost_thigh is not None and lost_shank is not None and lost_thigh >= sent_before["thigh"]
+          and lost_shank >= sent_before["shank"],
+          f"lost before ready: {lost}; sent before any reader: {sent_before}")
+    check(lost_total == lost_thigh + lost_shank, f"total != sum: {lost}")
+    st = gateway.summary("udp-stats")
+    readings, malformed, published = st["readings"], st["malformed"], st["published"]
     check(readings == board.seq["thigh"] + board.seq["shank"], f"gateway decoded {readings}, sent {board.seq}")
     check(published + lost_total == readings, f"published {published} + lost {lost_total} != {readings} readings")
     check(malformed == 25, f"malformed={malformed}, expected the 25 unknown-id datagrams")

@@ -15,7 +15,8 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from harness import check, main, shm_segments  # noqa: E402
-from jointflow_it import REC, LoopbackSniffer, ShmScanner, check_lockstep_joint  # noqa: E402
+from lockstep_fixture import REC, check_lockstep_joint  # noqa: E402
+from wire_capture import LoopbackSniffer, ShmScanner  # noqa: E402
 
 
 def lockstep_captured(run, profile):
