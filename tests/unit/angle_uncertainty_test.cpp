@@ -8,6 +8,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
+#include <string>
+#include <vector>
 
 #include "jointflow/angle_uncertainty.hpp"
 
@@ -24,7 +27,7 @@ struct Coverage {
 
 // Error = angle - truth - one offset (the constant of an uncalibrated zero, which sigma does not
 // cover), from 8 s on, pooled over the seeds.
-Coverage coverage(double wobble_deg, std::initializer_list<std::uint64_t> seeds) {
+Coverage coverage(double wobble_deg, const std::vector<std::uint64_t>& seeds) {
   Coverage c;
   std::size_t n = 0, n1 = 0, n2 = 0;
   for (std::uint64_t seed : seeds) {
@@ -63,29 +66,35 @@ Coverage coverage(double wobble_deg, std::initializer_list<std::uint64_t> seeds)
 }
 }  // namespace
 
-TEST(AngleUncertainty, CoversRigidGaitOnUntunedSeeds) {
-  const Coverage c = coverage(0.0, {9, 10, 11, 12});
+// One row per (gait, seeds) case: the share of samples within 1 sigma in [min, max] and within
+// 2 sigma at least min (%). The bounds as stated at the top of this file.
+struct CoverageCase {
+  const char* name;  // the test's name suffix
+  double wobble_deg;
+  std::vector<std::uint64_t> seeds;
+  double within_1_min, within_1_max, within_2_min;
+};
+
+// gtest prints the parameter into the ctest name: the case's name, not its bytes.
+void PrintTo(const CoverageCase& c, std::ostream* os) { *os << c.name; }
+
+class AngleUncertaintyCoverage : public ::testing::TestWithParam<CoverageCase> {};
+
+TEST_P(AngleUncertaintyCoverage, OneAndTwoSigmaCoverTheTruth) {
+  const CoverageCase& k = GetParam();
+  const Coverage c = coverage(k.wobble_deg, k.seeds);
   EXPECT_TRUE(c.all_finite);
-  EXPECT_GE(c.within_1, 60.3);
-  EXPECT_LE(c.within_1, 68.3);
-  EXPECT_GE(c.within_2, 91.2);
+  EXPECT_GE(c.within_1, k.within_1_min);
+  EXPECT_LE(c.within_1, k.within_1_max);
+  EXPECT_GE(c.within_2, k.within_2_min);
 }
 
-TEST(AngleUncertainty, CoversRigidGaitOnFurtherUntunedSeeds) {
-  const Coverage c = coverage(0.0, {13, 14, 15, 16});
-  EXPECT_TRUE(c.all_finite);
-  EXPECT_GE(c.within_1, 61.6);
-  EXPECT_LE(c.within_1, 69.6);
-  EXPECT_GE(c.within_2, 91.2);
-}
-
-TEST(AngleUncertainty, CoversWobblyGaitOnUntunedSeeds) {
-  const Coverage c = coverage(1.0, {9, 10, 11, 12});
-  EXPECT_TRUE(c.all_finite);
-  EXPECT_GE(c.within_1, 65.9);
-  EXPECT_LE(c.within_1, 73.9);
-  EXPECT_GE(c.within_2, 93.8);
-}
+INSTANTIATE_TEST_SUITE_P(
+    UntunedSeeds, AngleUncertaintyCoverage,
+    ::testing::Values(CoverageCase{"RigidGaitSeeds9to12", 0.0, {9, 10, 11, 12}, 60.3, 68.3, 91.2},
+                      CoverageCase{"RigidGaitSeeds13to16", 0.0, {13, 14, 15, 16}, 61.6, 69.6, 91.2},
+                      CoverageCase{"WobblyGaitSeeds9to12", 1.0, {9, 10, 11, 12}, 65.9, 73.9, 93.8}),
+    [](const ::testing::TestParamInfo<CoverageCase>& i) { return std::string(i.param.name); });
 
 // Sigma follows the data: wobble makes the angle ~20x worse, and sigma must say so.
 TEST(AngleUncertainty, SigmaGrowsWithWobble) {
