@@ -27,6 +27,12 @@ foreach(sub cli integration browser js mcap python foxglove fuzz formats)
   endif()
 endforeach()
 
+# DDS-free parts of services/common: waits, replay pacing (header-only) and the history rule of the config loader.
+foreach(name deadline_test replay_pacer_test history_rule_test)
+  if(TARGET ${name} AND TARGET jointflow_svc_base)
+    target_link_libraries(${name} PRIVATE jointflow_svc_base)
+  endif()
+endforeach()
 # Config tests need the services' loader (no DDS in it).
 if(TARGET config_ranges_test)
   if(TARGET jointflow_svc_base)

@@ -16,6 +16,7 @@
 #include "imu_packet.pb.h"
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/process.hpp"
+#include "jointflow/svc/replay_pacer.hpp"
 #include "jointflow/svc/sources.hpp"
 
 using namespace jointflow;
@@ -111,15 +112,11 @@ int main(int argc, char** argv) {
   const std::size_t n = tab.t.size();
   const std::size_t every = malformed ? std::max<std::size_t>(1, n / (malformed + 1)) : 0;
   unsigned sent_bad = 0;
-  const auto start = std::chrono::steady_clock::now();
+  ReplayPacer pacer(rate);
   spdlog::info("sending {} rows x {} sensors to udp://{}:{}, {} per datagram", n, tab.sensors.size(), address, port, batch);
   for (std::size_t r0 = 0; r0 < n && !shutdown_requested(); r0 += batch) {
     const std::size_t r1 = std::min(n, r0 + batch);
-    if (rate > 0) {
-      const auto due = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                   std::chrono::duration<double>((tab.t[r1 - 1] - tab.t[0]) / rate));
-      std::this_thread::sleep_until(due);
-    }
+    if (!pacer.wait_for(tab.t[r1 - 1] - tab.t[0])) break;  // a datagram goes when its last reading is due
     for (std::size_t s = 0; s < tab.sensors.size(); ++s) {
       wire::ImuPacket p;
       p.set_protocol_version(1);

@@ -22,7 +22,9 @@
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/consumer_gate.hpp"
 #include "jointflow/svc/dds.hpp"
+#include "jointflow/svc/deadline.hpp"
 #include "jointflow/svc/process.hpp"
+#include "jointflow/svc/replay_pacer.hpp"
 
 using namespace jointflow;
 
@@ -334,7 +336,6 @@ int replay(const Options& o) {
     auto* r = (*node)->reader(svc::TopicId::Progress);
     if (!r) return 1;
     gate = std::make_unique<svc::ConsumerGate>(r, *cfg);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg->consumers_wait_ms());
     spdlog::info("lockstep: waiting for fitter and fusion");
     // Their progress says they run, not that their IMU readers have matched this writer: a
     // VOLATILE reader the writer has not matched yet misses the first samples for good (seen: a
@@ -342,29 +343,26 @@ int replay(const Options& o) {
     // them, RELIABLE delivery covers the rest (as the gateway's lockstep start does).
     svc::dds::DataWriter* imu = pub.writer(svc::TopicId::Imu);
     const auto imu_matched = [&] { return imu == nullptr || svc::matched_readers(imu) >= 2; };
-    while (!svc::shutdown_requested() && !(gate->all_seen() && imu_matched())) {
-      if (std::chrono::steady_clock::now() > deadline) {
-        spdlog::error("lockstep: fitter/fusion did not report within {} ms (missing: {}; imu readers matched: {} of 2)",
-                      cfg->consumers_wait_ms(), gate->missing().empty() ? "none" : gate->missing(),
-                      imu ? svc::matched_readers(imu) : 0);
-        return 4;
-      }
-      gate->wait(50);
+    if (svc::wait_until(svc::Deadline::in_ms(cfg->consumers_wait_ms()), [&] { return gate->all_seen() && imu_matched(); },
+                        [&] { gate->wait(50); }) == svc::WaitResult::TimedOut) {
+      spdlog::error("lockstep: fitter/fusion did not report within {} ms (missing: {}; imu readers matched: {} of 2)",
+                    cfg->consumers_wait_ms(), gate->missing().empty() ? "none" : gate->missing(),
+                    imu ? svc::matched_readers(imu) : 0);
+      return 4;
     }
   }
   if (!tagged.empty() && !publish_tagged_commands(**node, *cfg, tagged)) return 4;
-  const double rate = o.fast ? 0.0 : o.rate;
+  svc::ReplayPacer pacer(o.fast ? 0.0 : o.rate);
   const std::uint64_t in_flight = cfg->max_in_flight();
   std::uint64_t published = 0, failed = 0;
   int pass = 0;
   do {
     const auto start = std::chrono::steady_clock::now();
+    pacer.start();
     const std::uint64_t t0 = samples->front().log_time;
     for (const auto& s : *samples) {
       if (svc::shutdown_requested()) break;
-      if (rate > 0) {
-        std::this_thread::sleep_until(start + std::chrono::nanoseconds(std::int64_t(double(s.log_time - t0) / rate)));
-      }
+      if (!pacer.wait_for(double(s.log_time - t0) * 1e-9)) break;
       if (gate && s.topic == svc::TopicId::Imu) {
         recording::ImuSample peek;
         peek.ParseFromArray(s.payload.data(), int(s.payload.size()));

@@ -17,9 +17,11 @@
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/consumer_gate.hpp"
 #include "jointflow/svc/dds.hpp"
+#include "jointflow/svc/deadline.hpp"
 #include "jointflow/svc/imu_frame_codec.hpp"
 #include "jointflow/svc/input_limits_config.hpp"
 #include "jointflow/svc/process.hpp"
+#include "jointflow/svc/replay_pacer.hpp"
 #include "jointflow/svc/sources.hpp"
 #include "jointflowPubSubTypes.h"
 #include "readiness_gate.hpp"
@@ -182,19 +184,16 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
     if (!r) return exit_code::kDds;
     gate = std::make_unique<ConsumerGate>(r, cfg);
     // Every consumer must be subscribed before the first sample: nothing may be lost.
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg.consumers_wait_ms());
     spdlog::info("lockstep: waiting for fitter and fusion (up to {} ms)", cfg.consumers_wait_ms());
-    while (!shutdown_requested()) {
-      gate->wait(50);
-      // The fitter and the fusion, and whoever else was asked for (--wait-readers: a recorder).
-      if (gate->all_seen() && matched_readers(w) >= std::max(2, wait_readers)) break;
-      if (std::chrono::steady_clock::now() > deadline) {
-        const std::string missing = gate->missing();
-        spdlog::error("lockstep: consumers did not appear within {} ms (missing: {}; imu readers matched: {} of {})",
-                      cfg.consumers_wait_ms(), missing.empty() ? "none" : missing, matched_readers(w),
-                      std::max(2, wait_readers));
-        return exit_code::kStalled;
-      }
+    // The fitter and the fusion, and whoever else was asked for (--wait-readers: a recorder).
+    const auto appeared = [&] { return gate->all_seen() && matched_readers(w) >= std::max(2, wait_readers); };
+    if (wait_until(Deadline::in_ms(cfg.consumers_wait_ms()), appeared, [&] { gate->wait(50); }) ==
+        WaitResult::TimedOut) {
+      const std::string missing = gate->missing();
+      spdlog::error("lockstep: consumers did not appear within {} ms (missing: {}; imu readers matched: {} of {})",
+                    cfg.consumers_wait_ms(), missing.empty() ? "none" : missing, matched_readers(w),
+                    std::max(2, wait_readers));
+      return exit_code::kStalled;
     }
     // The consumers showed (by their progress) that they run; a further reader (a recorder) is
     // seen only from the writer's side, and its own side of the match can lag (see above).
@@ -207,27 +206,21 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
   spdlog::info("replaying {} rows x {} sensors ({}), rate {}", n, tab.sensors.size(),
                lockstep ? "lockstep" : "live", rate > 0 ? std::to_string(rate) + "x" : std::string("max"));
   const auto start = std::chrono::steady_clock::now();
+  ReplayPacer pacer(rate);
   const std::uint64_t window = cfg.max_in_flight();
   for (std::size_t r = 0; r < n && !shutdown_requested(); ++r) {
-    if (rate > 0 && pub.tick_publishes()) {
-      const auto due = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                   std::chrono::duration<double>((tab.t[r] - tab.t[0]) / rate));
-      // In slices, so that SIGTERM is seen within 0.1 s even across a long gap at a slow rate.
-      while (!shutdown_requested() && std::chrono::steady_clock::now() < due)
-        std::this_thread::sleep_until(std::min(due, std::chrono::steady_clock::now() + std::chrono::milliseconds(100)));
-    }
+    if (pub.tick_publishes() && !pacer.wait_for(tab.t[r] - tab.t[0])) break;
     if (gate) {
       gate->poll();
       // A partial frame must go out before waiting: the consumers' progress may need it.
       if (r >= gate->min_processed() + window) pub.flush();
-      auto stall = std::chrono::steady_clock::now();
-      std::uint64_t seen = gate->min_processed();
-      while (r >= gate->min_processed() + window && !shutdown_requested()) {
-        gate->wait(20);
-        if (gate->min_processed() != seen) {
-          seen = gate->min_processed();
-          stall = std::chrono::steady_clock::now();
-        } else if (std::chrono::steady_clock::now() - stall > std::chrono::milliseconds(cfg.consumers_wait_ms())) {
+      // Stalled = no progress for consumers_wait_ms (each progress starts a new wait).
+      while (r >= gate->min_processed() + window) {
+        const std::uint64_t seen = gate->min_processed();
+        const WaitResult progress = wait_until(Deadline::in_ms(cfg.consumers_wait_ms()),
+                                               [&] { return gate->min_processed() != seen; }, [&] { gate->wait(20); });
+        if (progress == WaitResult::Stopped) break;
+        if (progress == WaitResult::TimedOut) {
           spdlog::error("lockstep: consumers made no progress for {} ms at row {}", cfg.consumers_wait_ms(), r);
           return exit_code::kStalled;
         }
@@ -258,9 +251,9 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
                pub.frames() ? fmt::format(", {} frames", pub.frames_published()) : std::string());
   if (gate) {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg.consumers_wait_ms());
-    while (!gate->all_finished() && !shutdown_requested() && std::chrono::steady_clock::now() < deadline) gate->wait(50);
-    if (!gate->all_finished()) spdlog::warn("lockstep: not every consumer reported the end of stream");
+    if (wait_until(Deadline::in_ms(cfg.consumers_wait_ms()), [&] { return gate->all_finished(); },
+                   [&] { gate->wait(50); }) != WaitResult::Met)
+      spdlog::warn("lockstep: not every consumer reported the end of stream");
   }
   w->wait_for_acknowledgments({5, 0});
   return 0;

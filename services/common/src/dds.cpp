@@ -24,6 +24,7 @@
 #include <csignal>
 
 #include "jointflowPubSubTypes.h"
+#include "jointflow/svc/deadline.hpp"
 #include "jointflow/svc/process.hpp"
 
 namespace jointflow::svc {
@@ -327,9 +328,9 @@ DdsNode::~DdsNode() {
     bool best_effort = false;
     for (auto* w : writers_) best_effort = best_effort || w->get_qos().reliability().kind == dds::BEST_EFFORT_RELIABILITY_QOS;
     if (best_effort) std::this_thread::sleep_for(kBestEffortGrace);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+    const Deadline deadline(std::chrono::seconds(3));
     for (auto* w : writers_) {
-      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - std::chrono::steady_clock::now());
+      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(deadline.left());
       if (left.count() > 0)
         w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<int32_t>(left.count() / 1000000000),
                                                                    static_cast<uint32_t>(left.count() % 1000000000)));
@@ -431,17 +432,13 @@ int matched_writers(dds::DataReader* r) {
   return st.current_count;
 }
 
-template <typename F>
-static bool wait_until(F ok, int timeout_ms) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
-  while (!ok()) {
-    if (shutdown_requested() || std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
-}
+// Matching is announced by no condition the callers wait on: look every 5 ms.
+constexpr int kMatchPollMs = 5;
+
 bool wait_for_readers(dds::DataWriter* w, int n, int timeout_ms) {
-  if (!wait_until([&] { return matched_readers(w) >= n; }, timeout_ms)) return false;
+  if (wait_until(Deadline::in_ms(timeout_ms), [&] { return matched_readers(w) >= n; }, sleep_step(kMatchPollMs)) !=
+      WaitResult::Met)
+    return false;
   // Matching is not symmetric: the writer may see a reader before that reader has matched the
   // writer, and a BEST_EFFORT reader drops what comes before (measured: the gateway's first sample
   // was lost in 1 of 7 runs on a loaded machine). A RELIABLE writer repairs that; a best-effort
@@ -470,7 +467,8 @@ bool write_flow_controlled(dds::DataWriter* w, void* sample, double* waited_s) {
   return ok;
 }
 bool wait_for_writers(dds::DataReader* r, int n, int timeout_ms) {
-  return wait_until([&] { return matched_writers(r) >= n; }, timeout_ms);
+  return wait_until(Deadline::in_ms(timeout_ms), [&] { return matched_writers(r) >= n; }, sleep_step(kMatchPollMs)) ==
+         WaitResult::Met;
 }
 
 }  // namespace jointflow::svc

@@ -6,10 +6,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <random>
 
 #include "jointflowPubSubTypes.h"
-#include "jointflow/svc/process.hpp"
+#include "jointflow/svc/deadline.hpp"
 
 namespace jointflow::svc {
 
@@ -22,14 +23,10 @@ ZeroClient::ZeroClient(DdsNode& node, std::string sender) : sender_(std::move(se
 
 ZeroAnswer ZeroClient::send(const std::string& joint, double angle_deg, double last_s, int timeout_ms) {
   std::lock_guard<std::mutex> lock(m_);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
-  const auto left_ms = [&] {
-    const auto d = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-    return static_cast<int>(std::max<std::int64_t>(0, d.count()));
-  };
+  const Deadline deadline = Deadline::in_ms(timeout_ms);
   ZeroAnswer none;
   // A fusion must read the command: it is VOLATILE, only matched readers get it.
-  if (!wait_for_readers(writer_, 1, left_ms())) {
+  if (!wait_for_readers(writer_, 1, deadline.left_ms())) {
     none.kind = ZeroAnswer::Kind::NoFusion;
     return none;
   }
@@ -48,15 +45,11 @@ ZeroAnswer ZeroClient::send(const std::string& joint, double angle_deg, double l
   constexpr int kResendMs = 500;
   auto next_send = std::chrono::steady_clock::now();
   ZeroAnswers answers;
-  msg::CommandResult r;
-  dds::SampleInfo info;
-  while (!shutdown_requested() && left_ms() > 0) {
-    if (std::chrono::steady_clock::now() >= next_send) {
-      if (!writer_->write(&c)) none.reason = "the command could not be written";
-      next_send = std::chrono::steady_clock::now() + std::chrono::milliseconds(kResendMs);
-    }
-    reader_->wait_for_unread_message({0, 50'000'000});
-    while (reader_->take_next_sample(&r, &info) == ReturnCode_t::RETCODE_OK) {
+  std::optional<ZeroAnswer> done;
+  const auto answered = [&] {
+    msg::CommandResult r;
+    dds::SampleInfo info;
+    while (!done && reader_->take_next_sample(&r, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || r.command_id() != c.command_id()) continue;
       ZeroAnswer a;
       a.kind = r.applied() ? ZeroAnswer::Kind::Applied : ZeroAnswer::Kind::Rejected;
@@ -65,9 +58,18 @@ ZeroAnswer ZeroClient::send(const std::string& joint, double angle_deg, double l
       a.t0 = r.t0();
       a.reason = r.reason();
       // The fusions are the writers of answers (a recorder also reads commands but never answers).
-      if (auto done = answers.add(a, std::max(1, matched_writers(reader_)))) return *done;
+      done = answers.add(a, std::max(1, matched_writers(reader_)));
     }
-  }
+    return done.has_value();
+  };
+  const auto send_and_wait = [&] {
+    if (std::chrono::steady_clock::now() >= next_send) {
+      if (!writer_->write(&c)) none.reason = "the command could not be written";
+      next_send = std::chrono::steady_clock::now() + std::chrono::milliseconds(kResendMs);
+    }
+    reader_->wait_for_unread_message({0, 50'000'000});
+  };
+  if (wait_until(deadline, answered, send_and_wait) == WaitResult::Met) return *done;
   return none;
 }
 
