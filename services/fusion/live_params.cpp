@@ -2,11 +2,11 @@
 
 #include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
 
 #include <string>
 
+#include "joint_params_take.hpp"
 #include "jointflow/svc/convert.hpp"
 
 namespace jointflow::svc {
@@ -36,22 +36,15 @@ void LiveParams::report_liveliness_changes() {
 
 void LiveParams::poll() {
   if (failover_) report_liveliness_changes();
-  msg::JointParameters m;
-  dds::SampleInfo info;
-  while (reader_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data) continue;
-    if (fitters_) fitters_->observe(m.joint_id(), info);
-    for (std::size_t k = 0; k < joints_.size(); ++k) {
-      if (cfg_.joints[k].id != m.joint_id()) continue;
-      LiveParamsState& live = joints_[k]->live;
-      if (live.last_received_session != m.session())
-        spdlog::info("[received] joint={} session={:016x} version={} boundary={} status={} has_params={}",
-                     m.joint_id(), m.session(), m.version(), m.boundary_index(),
-                     to_string(static_cast<FitStatus>(m.status())), m.has_params() ? 1 : 0);
-      live.last_received_session = m.session();
-      live.adoption.receive({m.session(), m.boundary_timestamp_ns(), from_msg(m)});
-    }
-  }
+  take_joint_params(reader_, cfg_, fitters_, [&](std::size_t k, const msg::JointParameters& m) {
+    LiveParamsState& live = joints_[k]->live;
+    if (live.last_received_session != m.session())
+      spdlog::info("[received] joint={} session={:016x} version={} boundary={} status={} has_params={}",
+                   m.joint_id(), m.session(), m.version(), m.boundary_index(),
+                   to_string(static_cast<FitStatus>(m.status())), m.has_params() ? 1 : 0);
+    live.last_received_session = m.session();
+    live.adoption.receive({m.session(), m.boundary_timestamp_ns(), from_msg(m)});
+  });
 }
 
 void LiveParams::adopt_at_boundary(std::size_t k, std::uint64_t b) {

@@ -1,13 +1,11 @@
 #include "lockstep_boundaries.hpp"
 
 #include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
 
-#include <chrono>
-
+#include "joint_params_take.hpp"
 #include "jointflow/svc/convert.hpp"
-#include "jointflow/svc/process.hpp"
+#include "jointflow/svc/deadline.hpp"
 
 namespace jointflow::svc {
 
@@ -22,22 +20,15 @@ LockstepBoundaries::LockstepBoundaries(dds::DataReader* reader, const LoadedConf
     : reader_(reader), cfg_(cfg), joints_(joints), fitters_(fitters) {}
 
 void LockstepBoundaries::take_received() {
-  msg::JointParameters m;
-  dds::SampleInfo info;
-  while (reader_->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data) continue;
-    if (fitters_) fitters_->observe(m.joint_id(), info);
-    for (std::size_t k = 0; k < joints_.size(); ++k) {
-      if (cfg_.joints[k].id != m.joint_id()) continue;
-      LockstepParamsState& ls = joints_[k]->lockstep;
-      if (m.end_of_stream()) {
-        ls.end_of_stream = true;
-      } else {
-        ls.fitter_first_seq = m.first_seq();
-        ls.boundaries.push(from_msg(m));
-      }
+  take_joint_params(reader_, cfg_, fitters_, [&](std::size_t k, const msg::JointParameters& m) {
+    LockstepParamsState& ls = joints_[k]->lockstep;
+    if (m.end_of_stream()) {
+      ls.end_of_stream = true;
+    } else {
+      ls.fitter_first_seq = m.first_seq();
+      ls.boundaries.push(from_msg(m));
     }
-  }
+  });
 }
 
 void LockstepBoundaries::drop_before(std::size_t k, std::uint64_t b) {
@@ -53,41 +44,43 @@ std::optional<ParamsUpdate> LockstepBoundaries::wait_for(std::size_t k, std::uin
   FusionJoint& j = *joints_[k];
   const auto& id = cfg_.joints[k].id;
   PendingUpdates& q = j.lockstep.boundaries;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg_.params_wait_ms());
-  while (true) {
+  // Met when an update (this boundary's, or a wrong one) or the fitter's end of stream is in.
+  const auto arrived = [&] {
     take_received();
     drop_before(k, b);
-    if (!q.empty()) {
-      if (q.front().boundary_sample != b) {
-        spdlog::error("joint {}: expected boundary at sample {}, got {}", id, b, q.front().boundary_sample);
-        return std::nullopt;
-      }
-      if (j.lockstep.fitter_first_seq != j.first_seq)
-        spdlog::error("joint {}: fitter started at seq {}, fusion at {}: lockstep needs both from the start", id,
-                      j.lockstep.fitter_first_seq, j.first_seq);
-      ParamsUpdate u = q.front();
-      q.pop_front();
-      return u;
-    }
-    if (j.lockstep.end_of_stream || shutdown_requested()) return std::nullopt;
-    if (std::chrono::steady_clock::now() > deadline) {
-      spdlog::error("joint {}: no parameters for the boundary at sample {} within {} ms; going on without "
-                    "them (exit code 4 at the end)", id, b, cfg_.params_wait_ms());
-      ++stalled_;
+    return !q.empty() || j.lockstep.end_of_stream;
+  };
+  const WaitResult w =
+      wait_until(Deadline::in_ms(cfg_.params_wait_ms()), arrived, [&] { reader_->wait_for_unread_message(kPollWait); });
+  if (!q.empty()) {
+    if (q.front().boundary_sample != b) {
+      spdlog::error("joint {}: expected boundary at sample {}, got {}", id, b, q.front().boundary_sample);
       return std::nullopt;
     }
-    reader_->wait_for_unread_message(kPollWait);
+    if (j.lockstep.fitter_first_seq != j.first_seq)
+      spdlog::error("joint {}: fitter started at seq {}, fusion at {}: lockstep needs both from the start", id,
+                    j.lockstep.fitter_first_seq, j.first_seq);
+    ParamsUpdate u = q.front();
+    q.pop_front();
+    return u;
   }
+  if (w == WaitResult::TimedOut) {
+    spdlog::error("joint {}: no parameters for the boundary at sample {} within {} ms; going on without "
+                  "them (exit code 4 at the end)", id, b, cfg_.params_wait_ms());
+    ++stalled_;
+  }
+  return std::nullopt;  // also at the fitter's end of stream and at shutdown
 }
 
 void LockstepBoundaries::wait_end_of_stream(std::size_t k) {
   const LockstepParamsState& ls = joints_[k]->lockstep;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg_.params_wait_ms());
-  while (!ls.end_of_stream && !shutdown_requested() && std::chrono::steady_clock::now() < deadline) {
+  const auto eos = [&] { return ls.end_of_stream; };
+  const auto take = [&] {
     reader_->wait_for_unread_message(kPollWait);
     take_received();
-  }
-  if (!ls.end_of_stream) spdlog::error("joint {}: no end-of-stream from the fitter", cfg_.joints[k].id);
+  };
+  if (wait_until(Deadline::in_ms(cfg_.params_wait_ms()), eos, take) != WaitResult::Met)
+    spdlog::error("joint {}: no end-of-stream from the fitter", cfg_.joints[k].id);
 }
 
 }  // namespace jointflow::svc
