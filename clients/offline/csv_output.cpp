@@ -136,9 +136,4 @@ void append_params_row(std::string& out, const ParamsUpdate& u) {
   append_text(out, u.note);
 }
 
-void append_angle_row(std::string& out, const AngleOutput& a) {
-  io::append_angle_csv_row(out, a.t, a.angle, a.angle_gyro, a.angle_acc, a.params_version,
-                           to_string(a.status), to_string(a.zero_source), a.sigma);
-}
-
 }  // namespace jointflow::offline

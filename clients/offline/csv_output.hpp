@@ -47,7 +47,4 @@ bool is_slip_refit(const ParamsUpdate& u, std::uint64_t previous_version);
 bool params_row_wanted(const ParamsUpdate& u, std::uint64_t previous_version);
 void append_params_row(std::string& out, const ParamsUpdate& u);
 
-// One angle row as io::append_angle_csv_row formats it.
-void append_angle_row(std::string& out, const AngleOutput& a);
-
 }  // namespace jointflow::offline

@@ -157,7 +157,7 @@ int run(int argc, char** argv) {
         mot_rows.push_back({a.t, deg});
       return;
     }
-    append_angle_row(out.buffer(), a);
+    io::append_angle_csv_row(out.buffer(), a);
     out.row_done();
   };
   std::uint64_t last_version = 0;

@@ -1,6 +1,7 @@
 // Tests of the interchange CSV reader/writer: every rejection names file, line and field; the
 // recovery policy (repair, gaps); unit conversion and unit plausibility checks; bit-exact
 // write -> read; speed on the bundled recordings.
+#include "jointflow/fusion.hpp"
 #include "jointflow/io/interchange_csv.hpp"
 
 #include <gtest/gtest.h>
@@ -736,13 +737,31 @@ TEST(AngleCsv, MatchesPrintf17g) {
 
 TEST(AngleCsv, Row) {
   std::string row;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  append_angle_csv_row(row, 0.025, nan, nan, nan, 0, "initialising", "uncalibrated", nan);
+  jointflow::AngleOutput a;  // initialising: angles and sigma NaN
+  a.t = 0.025;
+  append_angle_csv_row(row, a);
   EXPECT_EQ(row, "0.025000000000000001,nan,nan,nan,0,initialising,uncalibrated,nan");
   row.clear();
-  append_angle_csv_row(row, 1.0, M_PI / 2, M_PI, -M_PI / 4, 3, "tracking", "standing", M_PI / 180);
+  a.t = 1.0;
+  a.angle = M_PI / 2;
+  a.angle_gyro = M_PI;
+  a.angle_acc = -M_PI / 4;
+  a.params_version = 3;
+  a.status = jointflow::AngleStatus::Tracking;
+  a.zero_source = jointflow::ZeroSource::Standing;
+  a.sigma = M_PI / 180;
+  append_angle_csv_row(row, a);
   EXPECT_EQ(row, "1,90,180,-45,3,tracking,standing,1");
   EXPECT_EQ(rad_to_deg(M_PI), 180.0);
+  // A status sample names the sensors not heard (status_label), with the CSV's separators replaced.
+  row.clear();
+  jointflow::AngleOutput lost;
+  lost.t = 2.5;
+  lost.status = jointflow::AngleStatus::SensorLost;
+  lost.lost_sensors = "thigh,1+shank";
+  lost.zero_source = jointflow::ZeroSource::Command;
+  append_angle_csv_row(row, lost);
+  EXPECT_EQ(row, "2.5,nan,nan,nan,0,sensor_lost:thigh_1+shank,command,nan");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -371,9 +371,7 @@ TEST_F(OfflineCli, OutputIsExactlyThePipelinesOutput) {
   const jointflow::PipelineRun run_ref = jointflow::run_pipeline({}, rec->samples);
   std::string expected = std::string(jointflow::io::kAngleCsvHeader) + "\n";
   for (const jointflow::AngleOutput& a : run_ref.angles) {
-    jointflow::io::append_angle_csv_row(expected, a.t, a.angle, a.angle_gyro, a.angle_acc,
-                                        a.params_version, jointflow::to_string(a.status),
-                                        jointflow::to_string(a.zero_source), a.sigma);
+    jointflow::io::append_angle_csv_row(expected, a);
     expected += '\n';
   }
   RunResult r = run("'" + kRing + "' -q");

@@ -161,12 +161,21 @@ int write_angles(const std::string& path, std::vector<recording::JointAngle> row
   std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.index() < b.index(); });
   std::string out = std::string(io::kAngleCsvHeader) + "\n";
   for (const auto& a : rows) {
-    AngleOutput o;  // for the status label only (sensor_lost names its sensors)
+    AngleOutput o;
+    o.t = a.time_s();
+    o.angle = a.angle();
+    o.angle_gyro = a.angle_gyro();
+    o.angle_acc = a.angle_acc();
+    o.params_version = a.params_version();
     o.status = AngleStatus(a.status());
     o.lost_sensors = a.lost_sensors();
-    io::append_angle_csv_row(out, a.time_s(), a.angle(), a.angle_gyro(), a.angle_acc(), a.params_version(),
-                             status_label(o).c_str(), zero_source_name(static_cast<int>(a.zero_source())),
-                             a.has_angle_sigma() ? a.angle_sigma() : std::numeric_limits<double>::quiet_NaN());
+    // A code that names no zero source (a hostile or newer recording) is written "unknown",
+    // whatever its size (a plain cast to the 8-bit enum would wrap 256 to "uncalibrated").
+    o.zero_source = zero_source_name(static_cast<int>(a.zero_source()), nullptr)
+                        ? static_cast<ZeroSource>(a.zero_source())
+                        : static_cast<ZeroSource>(std::numeric_limits<std::uint8_t>::max());
+    if (a.has_angle_sigma()) o.sigma = a.angle_sigma();  // else NaN (older recordings)
+    io::append_angle_csv_row(out, o);
     out += '\n';
   }
   std::ofstream f(path, std::ios::binary | std::ios::trunc);

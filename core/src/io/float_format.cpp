@@ -1,4 +1,5 @@
-// Number formatting shared by the interchange writer, the angle CSV and the reader's messages.
+// Number formatting shared by the interchange writer, the angle CSV (angle_csv_row.cpp) and the
+// reader's messages.
 // std::to_chars is locale-independent (printf would write "1,5" under a German locale) and, with
 // precision 17, prints exactly what %.17g prints, which the bit-for-bit comparisons rely on.
 #include <charconv>
@@ -35,26 +36,6 @@ void append_double_17g(std::string& out, double v) {
 
 void append_double_shortest(std::string& out, double v) {
   append_with(out, v, [](char* b, char* e, double x) { return std::to_chars(b, e, x); });
-}
-
-void append_angle_csv_row(std::string& out, double t, double angle_rad, double angle_gyro_rad,
-                          double angle_acc_rad, std::uint64_t params_version, const char* status,
-                          const char* zero, double sigma_rad) {
-  append_double_17g(out, t);
-  out += ',';
-  append_double_17g(out, rad_to_deg(angle_rad));
-  out += ',';
-  append_double_17g(out, rad_to_deg(angle_gyro_rad));
-  out += ',';
-  append_double_17g(out, rad_to_deg(angle_acc_rad));
-  out += ',';
-  out += std::to_string(params_version);
-  out += ',';
-  out += status;
-  out += ',';
-  out += zero;
-  out += ',';
-  append_double_17g(out, rad_to_deg(sigma_rad));
 }
 
 namespace detail {

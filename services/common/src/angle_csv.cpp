@@ -27,8 +27,7 @@ void AngleCsvFiles::write(const std::string& joint, const AngleOutput& a) {
   auto it = files_.find(joint);
   if (it == files_.end()) return;
   line_.clear();
-  io::append_angle_csv_row(line_, a.t, a.angle, a.angle_gyro, a.angle_acc, a.params_version,
-                           status_label(a).c_str(), to_string(a.zero_source), a.sigma);
+  io::append_angle_csv_row(line_, a);
   line_ += '\n';
   std::fwrite(line_.data(), 1, line_.size(), it->second);
 }

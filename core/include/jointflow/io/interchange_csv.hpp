@@ -80,6 +80,10 @@
 #include "jointflow/status.hpp"
 #include "jointflow/types.hpp"
 
+namespace jointflow {
+struct AngleOutput;  // fusion.hpp
+}  // namespace jointflow
+
 namespace jointflow::io {
 
 enum class GyroUnit { RadPerSec, DegPerSec };
@@ -174,9 +178,10 @@ double rad_to_deg(double rad);
 void append_double_17g(std::string& out, double v);
 // Appends the shortest text that reads back to exactly v ("nan" for every NaN).
 void append_double_shortest(std::string& out, double v);
-// Appends one angle row (without the newline); angles in radians, converted with rad_to_deg.
-void append_angle_csv_row(std::string& out, double t, double angle_rad, double angle_gyro_rad,
-                          double angle_acc_rad, std::uint64_t params_version, const char* status,
-                          const char* zero, double sigma_rad);
+// Appends the angle row of `a` (without the newline): t, its angles converted with rad_to_deg,
+// params_version, status_label(a) (so a sensor_lost row names its sensors), to_string(zero_source)
+// and the sigma in degrees. The one formatting of an angle row: jointflow-offline, the fusion
+// service's --angles-out and `jointflow-record export --angles-out` all call it.
+void append_angle_csv_row(std::string& out, const AngleOutput& a);
 
 }  // namespace jointflow::io
