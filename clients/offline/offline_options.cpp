@@ -75,6 +75,13 @@ int parse_command_line(int argc, char** argv, OfflineOptions& opt) {
   app.add_option("--order", opt.order, "EKF iterations per window (>= 1)")->capture_default_str();
   app.add_option("--hop", opt.hop, "Samples between scheduled fits (0 = window)")
       ->capture_default_str();
+  app.add_option("--history", opt.history,
+                 "Samples the fusion keeps for slip re-anchoring and the zero reference, [64, 500000]; "
+                 "must be >= --window when the window is in samples (a shorter one is refused). "
+                 "Default: max(2048, --window), or --history-s");
+  app.add_option("--history-s", opt.history_s,
+                 "Seconds the fusion keeps when --history is not given, [1, 600]; must be >= --window-s "
+                 "when the window is in seconds. Default: 20 s, raised to --window-s");
   app.add_option("--acc-smoothing", opt.acc_smoothing_s,
                  "Seconds of accelerometer data averaged (gyro-compensated) for each accelerometer "
                  "angle the filter uses; 0 = single samples, as in the paper")
@@ -225,14 +232,8 @@ Status build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::Csv
     f.standing = *z;
     pipeline.fusion.standing = *z;
   }
-  // The fusion keeps a history for slip re-anchoring and the zero reference that must cover a
-  // window; only grown when needed so default runs match the services' default configuration.
-  // A window given in samples keeps the former fixed history (2048, or the window if longer); a
-  // window in seconds lets the fusion size its history at the data's rate, at least the window.
-  if (opt.window > 0)
-    pipeline.fusion.history = std::max(2048, opt.window);
-  else
-    pipeline.fusion.history_s = std::max(pipeline.fusion.history_s, opt.window_s);
+  pipeline.fusion.history = opt.history;
+  if (opt.history_s != 0.0) pipeline.fusion.history_s = opt.history_s;
   pipeline.fusion.acc_smoothing_s = opt.acc_smoothing_s;
   // Whatever the estimator itself refuses (each field's range, core/src/fitter.cpp), with its own
   // explanation; first, so that an out-of-range --window is named as such and not as the history
@@ -241,7 +242,16 @@ Status build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::Csv
     return Status::invalid("invalid parameters: " + s.message());
   }
   if (Status s = validate(pipeline.fusion); !s) {
-    return Status::invalid("invalid parameters: --acc-smoothing: " + s.message());
+    const std::string& m = s.message();
+    const char* option = m.rfind("history_s", 0) == 0 ? "--history-s" : m.rfind("history", 0) == 0 ? "--history"
+                                                                                                    : "--acc-smoothing";
+    return Status::invalid(std::string("invalid parameters: ") + option + ": " + m);
+  }
+  // The fusion's history holds a whole window: derived when not given, a shorter one refused (the
+  // services' config loader applies the same rule).
+  if (Status s = fit_history_to_window(pipeline, opt.history_s != 0.0); !s) {
+    return Status::invalid(std::string("invalid parameters: ") + (opt.history > 0 ? "--history" : "--history-s") +
+                           ": " + s.message());
   }
   if (!opt.output.empty() && opt.output != "-" && opt.output == opt.input) {
     return Status::invalid("-o/--output is the input file; refusing to overwrite the recording");

@@ -37,6 +37,10 @@ struct OfflineOptions {
   int order = 6;
   int hop = 0;
   double acc_smoothing_s = 0.3;  // s, FusionParams::acc_smoothing_s
+  // The fusion's history (FusionParams::history / history_s), as the config's fusion.history /
+  // history_s: 0 = not given, derived from the window (core fit_history_to_window).
+  int history = 0;         // samples, [64, 500000]
+  double history_s = 0.0;  // s, [1, 600]
   std::string zero_at;  // empty: no zero reference
   std::string zero_standing;     // empty: off; else DEG, the angle while standing
   double zero_still_s = 1.0;     // s, StandingZero::min_still_s

@@ -175,12 +175,9 @@ PipelineParams pipeline_params(const EstimateOptions& opt) {
     f.zero = z;
     p.fusion.zero = z;
   }
-  // As jointflow-offline: a window in samples keeps the former fixed history (2048, or the window
-  // if longer); a window in seconds lets the fusion size its history at the data's rate.
-  if (opt.window > 0)
-    p.fusion.history = std::max(2048, opt.window);
-  else
-    p.fusion.history_s = std::max(p.fusion.history_s, opt.window_s);
+  // As jointflow-offline: the history is derived from the window (core fit_history_to_window;
+  // the module has no history option, so nothing can be refused).
+  if (Status s = fit_history_to_window(p, false); !s) throw py::value_error("history: " + s.message());
   if (!std::isfinite(opt.acc_smoothing))
     throw py::value_error("acc_smoothing must be finite (seconds)");
   p.fusion.acc_smoothing_s = opt.acc_smoothing;

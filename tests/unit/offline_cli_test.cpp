@@ -166,6 +166,35 @@ TEST_F(OfflineCli, BadOptionValuesAreRejectedWithAMessage) {
   }
 }
 
+// The fusion's history holds a whole window: one rule with the services' config loader (core
+// fit_history_to_window; the loader's side: history_rule_test.cpp). A history given shorter than
+// the window is refused, naming the option; one long enough, or not given, runs.
+TEST_F(OfflineCli, HistoryShorterThanTheWindowIsRefused) {
+  struct Case {
+    std::string args;
+    std::string message;
+  };
+  const std::vector<Case> refused = {
+      {"--window 3000 --history 1000",
+       "invalid parameters: --history: history must be >= fitter.window: 1000 < 3000 samples"},
+      {"--window-s 30 --history-s 10",
+       "invalid parameters: --history-s: history_s must be >= fitter.window_s: 10 < 30 s"},
+      {"--history 63", "invalid parameters: --history: history must be in [64, 500000] samples (got 63)"},
+      {"--history-s 700", "invalid parameters: --history-s: history_s must be in [1, 600] s"},
+  };
+  for (const Case& c : refused) {
+    RunResult r = run("'" + kRing + "' -o '" + path("o.csv") + "' " + c.args);
+    EXPECT_EQ(r.rc, 2) << c.args << "\n" << r.err;
+    EXPECT_TRUE(has(r.err, c.message)) << c.args << "\nstderr: " << r.err;
+    EXPECT_FALSE(fs::exists(path("o.csv"))) << c.args;
+  }
+  for (const std::string args : {"--window 500 --history 500", "--window-s 30 --history-s 30", "--window-s 30",
+                                 "--window 500 --history-s 5"}) {
+    RunResult r = run("'" + kRing + "' -q -o '" + path("ok.csv") + "' " + args);
+    EXPECT_EQ(r.rc, 0) << args << "\n" << r.err;
+  }
+}
+
 TEST_F(OfflineCli, OutputMustNotOverwriteTheInput) {
   const std::string in = write_small("in.csv");
   RunResult r = run("'" + in + "' -o '" + in + "'");

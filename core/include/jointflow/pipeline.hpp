@@ -9,6 +9,7 @@
 #include "jointflow/fusion.hpp"
 #include "jointflow/input_guard.hpp"
 #include "jointflow/pending_updates.hpp"
+#include "jointflow/status.hpp"
 
 namespace jointflow {
 
@@ -17,6 +18,23 @@ struct PipelineParams {
   FusionParams fusion;
   InputGuardParams input;  // plausibility of the samples pushed (jointflow/input_guard.hpp)
 };
+
+// The fusion's history must hold a whole fitting window: slip re-anchoring and the zero reference
+// look back over the window's samples. One rule, applied by jointflow-offline, the Python module
+// and the services' config loader alike (README, "The fusion's history"):
+//  - a history not given (`history` 0 and `history_s_given` false) is derived from the window: a
+//    window in samples keeps max(2048, window) samples (the former fixed default), a window in
+//    seconds raises history_s to at least window_s;
+//  - a history given in the window's unit (history with window, history_s with window_s) that is
+//    shorter than the window is refused, not raised: the message names both fields and the
+//    values, so an operator who sized it learns that it was too short instead of getting another
+//    history than the one asked for;
+//  - a history given in the other unit (history in samples with window_s, history_s with window
+//    in samples) is kept as given: the window's length in samples is known only at the data's
+//    rate, so it cannot be compared before the stream starts.
+// `history_s_given`: FusionParams::history_s was set by the caller (a `history` > 0 always was:
+// its range starts at 64). Call after both parameter sets passed validate().
+Status fit_history_to_window(PipelineParams& p, bool history_s_given);
 
 class Pipeline {
  public:

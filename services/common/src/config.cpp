@@ -319,15 +319,19 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
       return Status::invalid((own ? loc.at(t, j, "fusion") : loc.at(&tree, c, "fusion")) + ": " +
                              (own ? jn + ".fusion." : std::string("fusion.")) + fs.message());
     }
-    // As jointflow-offline: a window in samples keeps at least 2048 samples (or the window) of
-    // history unless the history is given; a window in seconds at least that many seconds.
-    FusionParams& fu = spec.params.fusion;
-    const FitterParams& fi = spec.params.fitter;
-    if (fu.history == 0 && fi.window > 0) fu.history = std::max(2048, fi.window);
-    if (fu.history == 0 && fi.window == 0) fu.history_s = std::max(fu.history_s, fi.window_s);
-    if (fu.history > 0 && fi.window > 0 && fu.history < fi.window)
-      return Status::invalid(loc.at(&tree, c, "fusion") + ": fusion.history: must be >= window (" +
-                             std::to_string(fi.window) + ")");
+    // The history holds a whole window: one rule with jointflow-offline (core
+    // fit_history_to_window): derived when not given, refused when given shorter than the window.
+    const bool history_s_given = c.fusion().has_history_s() || (j.has_fusion() && j.fusion().has_history_s());
+    if (const Status h = fit_history_to_window(spec.params, history_s_given); !h) {
+      // Named where the history that is too short was given: the joint's own fusion, or the top level's.
+      const char* field = spec.params.fusion.history > 0 ? "history" : "history_s";
+      const pb::FieldDescriptor* fd = config::FusionConfig::descriptor()->FindFieldByName(field);
+      const bool own = j.has_fusion() && j.fusion().GetReflection()->HasField(j.fusion(), fd);
+      const auto* ft = own ? (t ? t->GetTreeForNested(j.GetDescriptor()->FindFieldByName("fusion"), -1) : nullptr)
+                           : tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("fusion"), -1);
+      return Status::invalid(loc.at(ft, own ? j.fusion() : c.fusion(), field) + ": " +
+                             (own ? jn + ".fusion." : std::string("fusion.")) + h.message());
+    }
     out.joints.push_back(spec);
   }
   if (c.dds().imu_best_effort() && c.mode() == config::Config::LOCKSTEP) {
