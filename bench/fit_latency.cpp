@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", st.message().c_str());
     return 2;
   }
-  jointflow::ParameterFitter f(p);
+  jointflow::ParameterFitter f(p, {});
   double worst = 0.0, total = 0.0;
   std::size_t at = 0;
   for (std::size_t i = 0; i < rec->samples.size(); ++i) {

@@ -91,7 +91,7 @@ int run(int argc, char** argv) {
   RejectCounts rejected = rec->rejected;
 
   const std::vector<ImuPairSample>& samples = rec->samples;
-  const ZeroReference& z = params.fitter.zero;
+  const ZeroReference& z = params.zero.at;
   if (z.enabled && (z.t1 < samples.front().t || z.t0 > samples.back().t)) {
     char buf[256];
     std::snprintf(buf, sizeof buf,

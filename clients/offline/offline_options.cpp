@@ -223,14 +223,12 @@ Status build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::Csv
   if (!opt.zero_at.empty()) {
     const auto z = parse_zero_spec(opt.zero_at);
     if (!z) return z.status();
-    f.zero = *z;
-    pipeline.fusion.zero = *z;
+    pipeline.zero.at = *z;
   }
   if (!opt.zero_standing.empty()) {
     const auto z = parse_standing_spec(opt.zero_standing, opt.zero_still_s);
     if (!z) return z.status();
-    f.standing = *z;
-    pipeline.fusion.standing = *z;
+    pipeline.zero.standing = *z;
   }
   pipeline.fusion.history = opt.history;
   if (opt.history_s != 0.0) pipeline.fusion.history_s = opt.history_s;
@@ -239,6 +237,9 @@ Status build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::Csv
   // explanation; first, so that an out-of-range --window is named as such and not as the history
   // it sizes.
   if (Status s = validate(f); !s) {
+    return Status::invalid("invalid parameters: " + s.message());
+  }
+  if (Status s = validate(pipeline.zero); !s) {
     return Status::invalid("invalid parameters: " + s.message());
   }
   if (Status s = validate(pipeline.fusion); !s) {

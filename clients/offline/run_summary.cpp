@@ -42,9 +42,9 @@ std::string zero_summary(const FusionState& s, const PipelineParams& p) {
   char buf[320];
   if (s.zero_source == ZeroSource::Uncalibrated) {
     const char* why = "the angle is right up to a constant; give --zero-standing or --zero-at for an absolute angle";
-    if (p.fusion.standing.enabled && !s.standing.found())
+    if (p.zero.standing.enabled && !s.standing.found())
       why = "--zero-standing: no span with both sensors still was found";
-    else if (p.fusion.zero.enabled || p.fusion.standing.enabled)
+    else if (p.zero.at.enabled || p.zero.standing.enabled)
       why = "the zero span had no parameters or samples to settle on";
     std::snprintf(buf, sizeof buf, "zero: uncalibrated (%s)", why);
   } else {

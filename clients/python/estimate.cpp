@@ -171,10 +171,7 @@ PipelineParams pipeline_params(const EstimateOptions& opt) {
   f.hop = opt.hop;
   f.flexion_sign = flexion_sign(opt.flexion_sign);
   const ZeroReference z = zero_reference(opt.zero_at);
-  if (z.enabled) {
-    f.zero = z;
-    p.fusion.zero = z;
-  }
+  if (z.enabled) p.zero.at = z;
   // As jointflow-offline: the history is derived from the window (core fit_history_to_window;
   // the module has no history option, so nothing can be refused).
   if (Status s = fit_history_to_window(p, false); !s) throw py::value_error("history: " + s.message());
@@ -183,6 +180,7 @@ PipelineParams pipeline_params(const EstimateOptions& opt) {
   p.fusion.acc_smoothing_s = opt.acc_smoothing;
   if (Status s = validate(p.fusion); !s) throw py::value_error("acc_smoothing: " + s.message());
   if (Status s = validate(f); !s) throw py::value_error("invalid parameters: " + s.message());
+  if (Status s = validate(p.zero); !s) throw py::value_error("zero_at: " + s.message());
   return p;
 }
 
@@ -190,7 +188,7 @@ py::dict estimate(const py::handle& t, const py::handle& gyr_t, const py::handle
                   const py::handle& gyr_s, const py::handle& acc_s, const EstimateOptions& opt) {
   const PipelineParams params = pipeline_params(opt);
   const std::vector<ImuPairSample> samples = samples_from_arrays(t, gyr_t, acc_t, gyr_s, acc_s);
-  const ZeroReference& z = params.fitter.zero;
+  const ZeroReference& z = params.zero.at;
   if (z.enabled && (z.t1 < samples.front().t || z.t0 > samples.back().t)) {
     char buf[256];
     std::snprintf(buf, sizeof buf, "zero_at %.6g:%.6g lies outside the recording (t = %.6g .. %.6g s)",

@@ -44,15 +44,6 @@ const std::vector<ParamRange>& fitter_param_ranges() {
   return t;
 }
 
-const std::vector<ParamRange>& zero_reference_ranges() {
-  static const std::vector<ParamRange> t = {
-      {"t0", -1e10, 1e10, "s"},
-      {"t1", -1e10, 1e10, "s"},
-      {"angle_deg", -360, 360, "deg"},
-  };
-  return t;
-}
-
 namespace {
 Status check_ranges(const std::vector<ParamRange>& table,
                     std::initializer_list<std::pair<const char*, double>> values, const char* prefix) {
@@ -96,11 +87,6 @@ Status validate(const FitterParams& p) {
     if (Status st = check_ranges(fitter_param_ranges(), {{"window", p.window}}, ""); !st) return st;
   if (p.check_every != 0)
     if (Status st = check_ranges(fitter_param_ranges(), {{"check_every", p.check_every}}, ""); !st) return st;
-  if (p.zero.enabled)
-    if (Status st = check_ranges(zero_reference_ranges(),
-                                 {{"t0", p.zero.t0}, {"t1", p.zero.t1}, {"angle_deg", p.zero.angle_deg}}, "zero.");
-        !st)
-      return st;
   if (p.window != 0 && p.window < 10)
     return Status::invalid("window must be >= 10 samples, or 0 for window_s at the data's rate (got " +
                            std::to_string(p.window) + ")");
@@ -128,8 +114,6 @@ Status validate(const FitterParams& p) {
     return Status::invalid("slip_min_refit_s must be in (0, 60] s");
   if (!(p.fast_start_s >= 0.0 && p.fast_start_s <= 120.0)) return Status::invalid("fast_start_s must be in [0, 120] s");
   if (!(p.fast_start_min_info >= 0.0)) return Status::invalid("fast_start_min_info must be >= 0");
-  if (p.zero.enabled && !(p.zero.t1 > p.zero.t0)) return Status::invalid("zero reference needs t0 < t1");
-  if (const Status z = validate(p.standing); !z) return z;
   if (p.warm_start.enabled) {
     const JointParams& w = p.warm_start.params;
     if (!(std::abs(w.j_t.norm() - 1.0) < 1e-9 && std::abs(w.j_s.norm() - 1.0) < 1e-9 && w.o_t.allFinite() &&
@@ -190,8 +174,9 @@ bool finite(const JointParams& p) {
 }
 }  // namespace
 
-ParameterFitter::ParameterFitter(const FitterParams& params) : given_(params), p_(params), s_(1) {
-  if (!p_.zero.enabled) s_.standing = StillSpanDetector(p_.standing);
+ParameterFitter::ParameterFitter(const FitterParams& params, const JointZero& zero)
+    : given_(params), p_(params), zero_(zero), s_(1) {
+  if (!zero_.at.enabled) s_.standing = StillSpanDetector(zero_.standing);
   // Warm start: the seed is the estimate in use from the first boundary on, as if fitted with
   // RMS e_j = cost_j, so the slip check (and the regular refits) judge it like any fit.
   if (p_.warm_start.enabled) {
@@ -244,7 +229,7 @@ std::vector<ParamsUpdate> ParameterFitter::finish() {
 
 std::optional<ParamsUpdate> ParameterFitter::on_sample(const DerivedSample& d) {
   s_.window.append(d);
-  if (p_.zero.enabled && d.s.t >= p_.zero.t0 && d.s.t <= p_.zero.t1 && s_.zero_samples.size() < 20000)
+  if (zero_.at.enabled && d.s.t >= zero_.at.t0 && d.s.t <= zero_.at.t1 && s_.zero_samples.size() < 20000)
     s_.zero_samples.push_back(d);
   // The standing pose stands in for the neutral pose of the flexion sign (the same span the fusion
   // calibrates on: both detect it on the same samples).

@@ -82,14 +82,6 @@ Status validate(const FusionParams& p) {
   // history 0 = history_s at the data's rate (checked below).
   if (p.history != 0)
     if (Status st = check_range(*find_range(fusion_param_ranges(), "history"), double(p.history)); !st) return st;
-  if (p.zero.enabled) {
-    for (const auto& [name, v] : {std::pair<const char*, double>{"t0", p.zero.t0}, {"t1", p.zero.t1},
-                                  {"angle_deg", p.zero.angle_deg}}) {
-      if (Status st = check_range(*find_range(zero_reference_ranges(), name), v); !st)
-        return Status::invalid("zero." + st.message());
-    }
-    if (!(p.zero.t1 > p.zero.t0)) return Status::invalid("zero reference needs t0 < t1");
-  }
   if (!(p.ckf_q > 0 && p.ckf_r > 0 && p.ckf_p0 > 0)) return Status::invalid("complementary filter q, r, p0 must be > 0");
   if (!(p.ckf_dt_ref_s >= 0)) return Status::invalid("ckf_dt_ref_s must be >= 0 s");
   if (!(p.min_in_plane_acc > 0)) return Status::invalid("min_in_plane_acc must be > 0 m/s^2");
@@ -99,7 +91,6 @@ Status validate(const FusionParams& p) {
   if (p.history != 0 && p.history < 64) return Status::invalid("history must be >= 64 samples, or 0 for history_s");
   if (p.history == 0 && !(p.history_s >= 1.0 && p.history_s <= 600.0))
     return Status::invalid("history_s must be in [1, 600] s (got " + std::to_string(p.history_s) + ")");
-  if (const Status z = validate(p.standing); !z) return z;
   return Status::ok();
 }
 
@@ -107,11 +98,12 @@ namespace {
 constexpr int kMinAutoHistory = 2048;  // samples, the former fixed default
 }  // namespace
 
-AngleFusion::AngleFusion(const FusionParams& params)
+AngleFusion::AngleFusion(const FusionParams& params, const JointZero& zero)
     : p_(params),
+      zero_(zero),
       s_(static_cast<std::size_t>(params.history > 0 ? std::max(params.history, 64) : kMinAutoHistory), params.ckf_q,
          params.ckf_r, params.ckf_p0) {
-  s_.standing = StillSpanDetector(p_.standing);
+  s_.standing = StillSpanDetector(zero_.standing);
 }
 
 // history == 0: once the rate is known, grow the rings to history_s (never below 2048). Only the
@@ -188,7 +180,7 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
   s_.last_index = d.index;
   s_.any_output = true;
   // Standing detection runs from the first sample on, so a stand before the first fit counts.
-  if (p_.standing.enabled && !s_.standing_done) s_.standing.push(d);
+  if (zero_.standing.enabled && !s_.standing_done) s_.standing.push(d);
   if (!s_.has_params) {
     s_.out_angle[d.index % s_.out_angle.size()] = std::numeric_limits<double>::quiet_NaN();
     apply_pending_commands(d.index, d.s.t);  // refused: there is no angle to zero yet
@@ -388,7 +380,7 @@ void AngleFusion::adopt(const ParamsUpdate& u) {
     const std::vector<DerivedSample>& kept = s_.standing.samples();
     double sum = 0.0;
     for (const DerivedSample& d : kept) sum += unwrap_near(accel_angle(d) + s_.acc_offset, s_.acc_angle);
-    s_.zero_offset = p_.standing.angle_deg * M_PI / 180.0 - sum / static_cast<double>(kept.size());
+    s_.zero_offset = zero_.standing.angle_deg * M_PI / 180.0 - sum / static_cast<double>(kept.size());
   }
 }
 
@@ -593,30 +585,30 @@ void AngleFusion::set_zero(double angle_deg, double mean, ZeroSource source, dou
 }
 
 void AngleFusion::try_settle_zero(double t_now) {
-  if (!p_.zero.enabled || s_.zero_settled || t_now < p_.zero.t1) return;
+  if (!zero_.at.enabled || s_.zero_settled || t_now < zero_.at.t1) return;
   // Mean angle over [t0, t1]: the fused output where it existed, otherwise the accelerometer
   // angle recomputed with the current parameters from the buffered samples.
   std::vector<const DerivedSample*> span;
   for (std::uint64_t k = s_.history.first_available(); k <= s_.last_index; ++k) {
     const DerivedSample& d = s_.history.at(k);
-    if (d.s.t < p_.zero.t0 || d.s.t > p_.zero.t1) continue;
+    if (d.s.t < zero_.at.t0 || d.s.t > zero_.at.t1) continue;
     span.push_back(&d);
   }
   s_.zero_settled = true;
   if (span.empty()) return;  // the interval is gone (or had no samples): nothing to settle on
-  set_zero(p_.zero.angle_deg, span_mean_angle(span), ZeroSource::ZeroAt, p_.zero.t0, p_.zero.t1);
+  set_zero(zero_.at.angle_deg, span_mean_angle(span), ZeroSource::ZeroAt, zero_.at.t0, zero_.at.t1);
 }
 
 // The first still span, once parameters exist: its samples were kept, so a stand before the
 // first fit (or longer ago than the history) still counts.
 void AngleFusion::try_settle_standing() {
-  if (!p_.standing.enabled || s_.standing_done || !s_.standing.found()) return;
+  if (!zero_.standing.enabled || s_.standing_done || !s_.standing.found()) return;
   s_.standing_done = true;
   const std::vector<DerivedSample>& kept = s_.standing.samples();
   std::vector<const DerivedSample*> span;
   span.reserve(kept.size());
   for (const DerivedSample& d : kept) span.push_back(&d);
-  set_zero(p_.standing.angle_deg, span_mean_angle(span), ZeroSource::Standing, kept.front().s.t, kept.back().s.t);
+  set_zero(zero_.standing.angle_deg, span_mean_angle(span), ZeroSource::Standing, kept.front().s.t, kept.back().s.t);
 }
 
 void AngleFusion::apply_pending_commands(std::uint64_t index, double t_now) {

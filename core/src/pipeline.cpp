@@ -40,7 +40,7 @@ Status fit_history_to_window(PipelineParams& p, bool history_s_given) {
 }
 
 Pipeline::Pipeline(const PipelineParams& p, AngleSink on_angle, ParamsSink on_params)
-    : guard_(p.input), fitter_(p.fitter), fusion_(p.fusion), on_angle_(std::move(on_angle)),
+    : guard_(p.input), fitter_(p.fitter, p.zero), fusion_(p.fusion, p.zero), on_angle_(std::move(on_angle)),
       on_params_(std::move(on_params)) {}
 
 void Pipeline::deliver(const ParamsUpdate& u) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 namespace jointflow {
 
@@ -26,6 +27,27 @@ const char* zero_source_name(int code, const char* none) {
 }
 
 int zero_precedence(ZeroSource s) { return static_cast<int>(s); }
+
+const std::vector<ParamRange>& zero_reference_ranges() {
+  static const std::vector<ParamRange> t = {
+      {"t0", -1e10, 1e10, "s"},
+      {"t1", -1e10, 1e10, "s"},
+      {"angle_deg", -360, 360, "deg"},
+  };
+  return t;
+}
+
+Status validate(const JointZero& z) {
+  if (z.at.enabled) {
+    for (const auto& [name, v] : {std::pair<const char*, double>{"t0", z.at.t0}, {"t1", z.at.t1},
+                                  {"angle_deg", z.at.angle_deg}}) {
+      if (Status st = check_range(*find_range(zero_reference_ranges(), name), v); !st)
+        return Status::invalid("zero." + st.message());
+    }
+    if (!(z.at.t1 > z.at.t0)) return Status::invalid("zero reference needs t0 < t1");
+  }
+  return validate(z.standing);
+}
 
 Status validate(const StandingZero& p) {
   if (!p.enabled) return Status::ok();

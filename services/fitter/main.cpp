@@ -25,7 +25,7 @@ using namespace jointflow::svc;
 namespace {
 
 struct FitJoint {
-  explicit FitJoint(const FitterParams& p) : fitter(p) {}
+  FitJoint(const FitterParams& p, const JointZero& zero) : fitter(p, zero) {}
   ParameterFitter fitter;
   std::uint64_t first_seq = 0;
   bool started = false;
@@ -299,7 +299,7 @@ int main(int argc, char** argv) {
   std::vector<FitJoint> fits;
   std::vector<InputGuard> guards;  // per joint: an implausible pair never reaches the fitter
   for (const auto& j : cfg->joints) {
-    fits.emplace_back(j.params.fitter);
+    fits.emplace_back(j.params.fitter, j.params.zero);
     guards.emplace_back(j.params.input);
   }
   ProgressReporter progress(out->progress, "fitter", cfg->progress_every());

@@ -35,7 +35,7 @@ OutputOrigin OutputOrigins::take(std::uint64_t index) {
 }
 
 FusionJoint::FusionJoint(const JointSpec& spec, const LoadedConfig& cfg)
-    : fusion(spec.params.fusion),
+    : fusion(spec.params.fusion, spec.params.zero),
       live(live_adoption_params(cfg)),
       fusion_params_(spec.params.fusion),
       fitter_params_(spec.params.fitter) {}

@@ -76,8 +76,8 @@ TEST(BoundaryGrid, FitterAndFusionDeriveTheSameGridFromTheirOwnRate) {
   ASSERT_TRUE(sim.is_ok()) << sim.status().message();
   const auto& samples = sim.value().samples;
   const jf::FitterParams given;
-  jf::ParameterFitter fitter(given);
-  jf::AngleFusion fusion{jf::FusionParams{}};
+  jf::ParameterFitter fitter(given, {});
+  jf::AngleFusion fusion{jf::FusionParams{}, {}};
   EXPECT_FALSE(fitter.grid().has_value());  // durations: not before the rate is measured
   std::optional<jf::BoundaryGrid> fusion_grid;
   std::vector<jf::ParamsUpdate> updates;

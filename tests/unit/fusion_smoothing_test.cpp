@@ -18,7 +18,7 @@ struct FusionRun {
 
 // Runs AngleFusion over the simulation with the true parameters adopted at sample 499.
 FusionRun run_with_truth(const jf::sim::SimResult& s, const jf::FusionParams& fp) {
-  jf::AngleFusion f(fp);
+  jf::AngleFusion f(fp, {});
   FusionRun out;
   bool adopted = false;
   auto take = [&](const jf::AngleOutput& o) {

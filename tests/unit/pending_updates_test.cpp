@@ -56,8 +56,8 @@ TEST(PendingUpdates, DeliversOnlyTheUpdatesWhoseBoundaryHasBeenOutput) {
 TEST(FinishFusion, EachUpdateRightAfterTheOutputOfItsBoundary) {
   const auto samples = gait(25 * 40 + 1);
   ASSERT_EQ(samples.size(), 1001u);
-  jf::ParameterFitter fitter{jf::FitterParams{}};
-  jf::AngleFusion fusion{jf::FusionParams{}};
+  jf::ParameterFitter fitter{jf::FitterParams{}, {}};
+  jf::AngleFusion fusion{jf::FusionParams{}, {}};
   std::vector<std::string> events;
   for (const auto& s : samples) {
     if (auto out = fusion.push(s)) events.push_back("out " + std::to_string(out->index));
@@ -104,7 +104,7 @@ TEST(FinishFusion, EachUpdateRightAfterTheOutputOfItsBoundary) {
 // adopted, after the last output, so the parameters the run ends with are the fitter's last.
 TEST(FinishFusion, UpdatesBeyondTheLastOutputAreAdoptedAtTheEnd) {
   const auto samples = gait(300);
-  jf::AngleFusion fusion{jf::FusionParams{}};
+  jf::AngleFusion fusion{jf::FusionParams{}, {}};
   for (const auto& s : samples) (void)fusion.push(s);
   jf::PendingUpdates pending;
   pending.push(update_at(5000, 7));
@@ -118,7 +118,7 @@ TEST(FinishFusion, UpdatesBeyondTheLastOutputAreAdoptedAtTheEnd) {
 // A re-zero whose sample never comes is answered (rejected) at the end of the stream.
 TEST(FinishFusion, RejectsTheRezerosNeverReached) {
   const auto samples = gait(300);
-  jf::AngleFusion fusion{jf::FusionParams{}};
+  jf::AngleFusion fusion{jf::FusionParams{}, {}};
   for (const auto& s : samples) (void)fusion.push(s);
   jf::ZeroCommand c;
   c.apply_index = 100000;

@@ -130,8 +130,7 @@ TEST(Pipeline, ZeroReferenceGivesAbsoluteAngle) {
     sp.acc_noise = 0.05;
     const auto s = simulate_or_die(sp);
     jf::PipelineParams pp;
-    pp.fitter.zero = {true, 0.5, 3.5, sp.knee_standing_deg};
-    pp.fusion.zero = pp.fitter.zero;
+    pp.zero.at = {true, 0.5, 3.5, sp.knee_standing_deg};
     const auto run = jf::run_pipeline(pp, s.samples);
     EXPECT_LT(rmse_deg(run, s, 8.0, 90.0, nullptr, /*remove_offset=*/false), 1.5) << "seed " << seed;
   }

@@ -120,9 +120,8 @@ TEST(StandingZero, GivesAbsoluteAngleOnUntunedSeeds) {
     const jf::sim::SimParams sp = standing_gait(seed, 4.0);
     const auto s = simulate_or_die(sp);
     jf::PipelineParams pp;
-    pp.fusion.standing.enabled = true;
-    pp.fusion.standing.angle_deg = sp.knee_standing_deg;
-    pp.fitter.standing = pp.fusion.standing;
+    pp.zero.standing.enabled = true;
+    pp.zero.standing.angle_deg = sp.knee_standing_deg;
     const auto run = jf::run_pipeline(pp, s.samples);
     const AbsError e = abs_error(run, s, 8.0, 40.0);
     std::printf("seed %llu: absolute RMSE %.3f deg, mean %.3f, max %.3f\n",
@@ -149,9 +148,8 @@ TEST(StandingZero, StandOutsideTheHistoryStillCounts) {
   const jf::sim::SimParams sp = standing_gait(11, 2.0);
   const auto s = simulate_or_die(sp);
   jf::PipelineParams pp;
-  pp.fusion.standing.enabled = true;
-  pp.fusion.standing.angle_deg = sp.knee_standing_deg;
-  pp.fitter.standing = pp.fusion.standing;
+  pp.zero.standing.enabled = true;
+  pp.zero.standing.angle_deg = sp.knee_standing_deg;
   pp.fusion.history = 256;
   const auto run = jf::run_pipeline(pp, s.samples);
   const AbsError e = abs_error(run, s, 10.0, 40.0);
@@ -166,8 +164,7 @@ TEST(StandingZero, NoStillSpanLeavesTheOutputUntouched) {
   const auto s = simulate_or_die(sp);
   jf::PipelineParams plain;
   jf::PipelineParams pp;
-  pp.fusion.standing.enabled = true;
-  pp.fitter.standing = pp.fusion.standing;
+  pp.zero.standing.enabled = true;
   const auto a = jf::run_pipeline(plain, s.samples);
   const auto b = jf::run_pipeline(pp, s.samples);
   ASSERT_EQ(a.angles.size(), b.angles.size());
@@ -183,11 +180,9 @@ TEST(StandingZero, ZeroAtTakesPrecedenceOnceSettled) {
   sp.pauses.push_back({20.0, 4.0});  // standing again 20..24 s
   const auto s = simulate_or_die(sp);
   jf::PipelineParams pp;
-  pp.fusion.standing.enabled = true;
-  pp.fusion.standing.angle_deg = 0.0;  // deliberately 2 deg off the truth (2 deg)
-  pp.fitter.standing = pp.fusion.standing;
-  pp.fusion.zero = {true, 20.5, 23.5, sp.knee_standing_deg};
-  pp.fitter.zero = pp.fusion.zero;
+  pp.zero.standing.enabled = true;
+  pp.zero.standing.angle_deg = 0.0;  // deliberately 2 deg off the truth (2 deg)
+  pp.zero.at = {true, 20.5, 23.5, sp.knee_standing_deg};
   const auto run = jf::run_pipeline(pp, s.samples);
   bool saw_standing = false;
   for (std::size_t i = 0; i < run.angles.size(); ++i) {
@@ -247,7 +242,7 @@ TEST(ZeroCommand, AppliesAtItsSampleFromTheLastSeconds) {
   for (std::uint64_t k = at - 99; k <= at; ++k) m += plain.angles[k].angle;
   EXPECT_NEAR((m / 100.0 + o) * 180.0 / M_PI, 10.0, 1e-9);
   // Invalid commands are refused.
-  jf::AngleFusion f{jf::FusionParams{}};
+  jf::AngleFusion f{jf::FusionParams{}, {}};
   EXPECT_FALSE(f.request_zero({0, std::nan(""), 1.0}));
   EXPECT_FALSE(f.request_zero({0, 0.0, 0.0}));
   EXPECT_FALSE(f.request_zero({0, 0.0, 61.0}));
@@ -376,4 +371,26 @@ TEST(WarmStart, WrongSeedIsReplacedByTheSlipCheck) {
   }
   std::printf("after the replacement: RMSE over 10..30 s %.3f deg\n", std::sqrt(se / n));
   EXPECT_LT(std::sqrt(se / n), WARM_WRONG_AFTER_RMS_BOUND);
+}
+
+// The joint's zero is one struct (PipelineParams::zero) handed to both estimators; its rules are
+// checked once, by validate(JointZero), where the fitter's and the fusion's validate() each used
+// to check their own copy.
+TEST(JointZero, ValidateChecksEachEnabledPartOnce) {
+  jf::JointZero z;
+  EXPECT_TRUE(jf::validate(z).is_ok());
+  z.at = {false, 5.0, 1.0, 1000.0};  // disabled: not looked at
+  EXPECT_TRUE(jf::validate(z).is_ok());
+  z.at = {true, 1.0, 3.0, 10.0};
+  EXPECT_TRUE(jf::validate(z).is_ok());
+  z.at.t1 = 1.0;
+  EXPECT_EQ(jf::validate(z).message(), "zero reference needs t0 < t1");
+  z.at = {true, 1.0, 3.0, 400.0};
+  EXPECT_EQ(jf::validate(z).message().rfind("zero.angle_deg must be in [-360, 360] deg", 0), 0u)
+      << jf::validate(z).message();
+  z.at.angle_deg = 0.0;
+  z.standing.enabled = true;
+  z.standing.min_still_s = 0.0;
+  EXPECT_EQ(jf::validate(z).message().rfind("auto_standing.min_still_s must be in (0, 60] s", 0), 0u)
+      << jf::validate(z).message();
 }

@@ -27,13 +27,6 @@
 
 namespace jointflow {
 
-struct ZeroReference {
-  bool enabled = false;
-  double t0 = 0.0;          // s
-  double t1 = 0.0;          // s
-  double angle_deg = 0.0;   // deg, the joint angle during [t0, t1]
-};
-
 struct FitterParams {
   // --- Paper parameters (Algorithm 2/3) ---
   // s_w, samples per window (paper: 500). 0 = `window_s` at the data's rate (sample_rate.hpp),
@@ -109,8 +102,6 @@ struct FitterParams {
   // 7e-8..6e-5, which therefore wait for a full window as before.
   double fast_start_min_info = 0.05;
   int flexion_sign = 0;          // 0 = auto, +1 / -1 forces the sign convention
-  ZeroReference zero;            // used by the auto flexion sign when a neutral pose is known
-  StandingZero standing;         // without `zero`, its first still span is the neutral pose
   WarmStart warm_start;          // seed parameters of an earlier run (warm_start.hpp); off by default
 
   // Valid once the sample counts are known (resolved_for_rate, or all given in samples).
@@ -125,8 +116,6 @@ Status validate(const FitterParams& p);
 // takes 3 s of CPU, not hours (deploy/README.md, "Config ranges"), and every product
 // of two fields stays far from int overflow.
 const std::vector<ParamRange>& fitter_param_ranges();
-// Ranges of ZeroReference's fields (checked when it is enabled).
-const std::vector<ParamRange>& zero_reference_ranges();
 
 // True when some sample count is a duration to be turned into samples at the data's rate.
 bool needs_rate(const FitterParams& p);
@@ -147,7 +136,9 @@ std::string window_duration_advice(int window, double rate_hz);
 
 class ParameterFitter {
  public:
-  explicit ParameterFitter(const FitterParams& params);
+  // `zero`: the joint's zero (PipelineParams::zero), for the auto flexion sign's neutral pose:
+  // the explicit interval when given, else the first standing span (when enabled).
+  ParameterFitter(const FitterParams& params, const JointZero& zero);
 
   // Pushes sample k (k = number of samples pushed before). Returns the update of the boundary that
   // ended at sample k-2, if there is one.
@@ -224,6 +215,7 @@ class ParameterFitter {
 
   FitterParams given_;    // as constructed (durations not yet in samples)
   FitterParams p_;        // in use; sample counts filled in once the grid is known
+  JointZero zero_;
   std::optional<BoundaryGrid> grid_;  // none until the rate is known
   FitterState s_;
 };

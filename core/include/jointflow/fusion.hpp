@@ -49,12 +49,10 @@ struct FusionParams {
   // recordings within +-0.02 deg. 0 = one sample (the paper). The angle_acc output stays the
   // single-sample angle.
   double acc_smoothing_s = 0.3;
-  ZeroReference zero;    // optional neutral pose making the output absolute
   // Samples kept for slip re-anchoring and the zero reference (>= window). 0 = `history_s` at the
   // data's rate (sample_rate.hpp), at least 2048 (the former fixed default: 20 s at 100 Hz).
   int history = 0;
   double history_s = 20.0;  // s, the history when `history` is 0
-  StandingZero standing; // optional automatic standing calibration (zero_calibration.hpp)
 };
 
 // Checks a parameter set (every numeric field against fusion_param_ranges()); the CLIs and the
@@ -101,7 +99,9 @@ std::string status_label(const AngleOutput& a);
 
 class AngleFusion {
  public:
-  explicit AngleFusion(const FusionParams& params);
+  // `zero`: the joint's zero (PipelineParams::zero): an explicit neutral pose and/or the
+  // automatic standing calibration that make the output absolute (zero_calibration.hpp).
+  AngleFusion(const FusionParams& params, const JointZero& zero);
 
   std::optional<AngleOutput> push(const ImuPairSample& s);
   std::vector<AngleOutput> finish();
@@ -165,6 +165,7 @@ class AngleFusion {
   void smooth_recompute();
 
   FusionParams p_;
+  JointZero zero_;
   FusionState s_;
 };
 

@@ -16,6 +16,7 @@ namespace jointflow {
 struct PipelineParams {
   FitterParams fitter;
   FusionParams fusion;
+  JointZero zero;          // the joint's zero, handed to both (zero_calibration.hpp)
   InputGuardParams input;  // plausibility of the samples pushed (jointflow/input_guard.hpp)
 };
 

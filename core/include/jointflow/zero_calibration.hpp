@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "jointflow/gyro_derivative.hpp"
+#include "jointflow/param_range.hpp"
 #include "jointflow/status.hpp"
 
 namespace jointflow {
@@ -39,6 +40,29 @@ struct StandingZero {
   double max_acc_dev = 1.0;     // m/s^2, each sensor's | |acc| - 9.81 | below which it is still
 };
 Status validate(const StandingZero& p);
+
+// An explicit neutral pose: the joint is at angle_deg during [t0, t1] (--zero-at, config
+// joint { zero { t0 t1 angle_deg } }).
+struct ZeroReference {
+  bool enabled = false;
+  double t0 = 0.0;          // s
+  double t1 = 0.0;          // s
+  double angle_deg = 0.0;   // deg, the joint angle during [t0, t1]
+};
+// Ranges of ZeroReference's fields (checked when it is enabled).
+const std::vector<ParamRange>& zero_reference_ranges();
+
+// How one joint's angle gets its zero, given once per joint (PipelineParams::zero, from
+// --zero-at / --zero-standing or the config's joint { zero }) and handed to both estimators:
+// the fitter takes the flexion sign's neutral pose from it, the fusion the angle's offset. One
+// owner, so the two can never be given different zeros.
+struct JointZero {
+  ZeroReference at;       // explicit interval; once reached it takes precedence over `standing`
+  StandingZero standing;  // automatic standing calibration (off by default)
+};
+// Each enabled part: ZeroReference's ranges ("zero.t0 must be in ...") and t0 < t1, then the
+// StandingZero rules.
+Status validate(const JointZero& z);
 
 // A run-time re-zero: at the output of sample `apply_index` (the fusion's sample index), the mean
 // output angle over the last `last_s` seconds (those samples included) becomes `angle_deg`. It

@@ -276,9 +276,7 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
       const config::ZeroReferenceConfig& zc = j.zero();
       // t0 = t1 = 0 with auto_standing = no explicit interval (both proto3 defaults).
       if (!zc.has_auto_standing() || zc.t0() != 0.0 || zc.t1() != 0.0) {
-        ZeroReference z{true, zc.t0(), zc.t1(), zc.angle_deg()};
-        spec.params.fitter.zero = z;
-        spec.params.fusion.zero = z;
+        spec.params.zero.at = ZeroReference{true, zc.t0(), zc.t1(), zc.angle_deg()};
       }
       if (zc.has_auto_standing()) {
         const config::StandingZeroConfig& sc = zc.auto_standing();
@@ -292,10 +290,11 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
           const auto* zt = t ? t->GetTreeForNested(j.GetDescriptor()->FindFieldByName("zero"), -1) : nullptr;
           return Status::invalid(loc.at(zt, zc, "auto_standing") + ": " + jn + ".zero." + zs.message());
         }
-        spec.params.fitter.standing = st;
-        spec.params.fusion.standing = st;
+        spec.params.zero.standing = st;
       }
     }
+    if (const Status zv = validate(spec.params.zero); !zv)
+      return Status::invalid(loc.at(t, j, "zero") + ": " + jn + "." + zv.message());
     if (!j.initial_params_file().empty()) {
       const std::string path = out.resolve(j.initial_params_file());
       Result<WarmStart> w = read_params_file(path);
