@@ -91,7 +91,7 @@ int run(int argc, char** argv) {
   RejectCounts rejected = rec->rejected;
 
   const std::vector<ImuPairSample>& samples = rec->samples;
-  const ZeroReference& z = params.fitter.zero;
+  const ZeroReference& z = params.zero.at;
   if (z.enabled && (z.t1 < samples.front().t || z.t0 > samples.back().t)) {
     char buf[256];
     std::snprintf(buf, sizeof buf,
@@ -157,7 +157,7 @@ int run(int argc, char** argv) {
         mot_rows.push_back({a.t, deg});
       return;
     }
-    append_angle_row(out.buffer(), a);
+    io::append_angle_csv_row(out.buffer(), a);
     out.row_done();
   };
   std::uint64_t last_version = 0;

@@ -276,9 +276,7 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
       const config::ZeroReferenceConfig& zc = j.zero();
       // t0 = t1 = 0 with auto_standing = no explicit interval (both proto3 defaults).
       if (!zc.has_auto_standing() || zc.t0() != 0.0 || zc.t1() != 0.0) {
-        ZeroReference z{true, zc.t0(), zc.t1(), zc.angle_deg()};
-        spec.params.fitter.zero = z;
-        spec.params.fusion.zero = z;
+        spec.params.zero.at = ZeroReference{true, zc.t0(), zc.t1(), zc.angle_deg()};
       }
       if (zc.has_auto_standing()) {
         const config::StandingZeroConfig& sc = zc.auto_standing();
@@ -292,10 +290,11 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
           const auto* zt = t ? t->GetTreeForNested(j.GetDescriptor()->FindFieldByName("zero"), -1) : nullptr;
           return Status::invalid(loc.at(zt, zc, "auto_standing") + ": " + jn + ".zero." + zs.message());
         }
-        spec.params.fitter.standing = st;
-        spec.params.fusion.standing = st;
+        spec.params.zero.standing = st;
       }
     }
+    if (const Status zv = validate(spec.params.zero); !zv)
+      return Status::invalid(loc.at(t, j, "zero") + ": " + jn + "." + zv.message());
     if (!j.initial_params_file().empty()) {
       const std::string path = out.resolve(j.initial_params_file());
       Result<WarmStart> w = read_params_file(path);
@@ -319,15 +318,19 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
       return Status::invalid((own ? loc.at(t, j, "fusion") : loc.at(&tree, c, "fusion")) + ": " +
                              (own ? jn + ".fusion." : std::string("fusion.")) + fs.message());
     }
-    // As jointflow-offline: a window in samples keeps at least 2048 samples (or the window) of
-    // history unless the history is given; a window in seconds at least that many seconds.
-    FusionParams& fu = spec.params.fusion;
-    const FitterParams& fi = spec.params.fitter;
-    if (fu.history == 0 && fi.window > 0) fu.history = std::max(2048, fi.window);
-    if (fu.history == 0 && fi.window == 0) fu.history_s = std::max(fu.history_s, fi.window_s);
-    if (fu.history > 0 && fi.window > 0 && fu.history < fi.window)
-      return Status::invalid(loc.at(&tree, c, "fusion") + ": fusion.history: must be >= window (" +
-                             std::to_string(fi.window) + ")");
+    // The history holds a whole window: one rule with jointflow-offline (core
+    // fit_history_to_window): derived when not given, refused when given shorter than the window.
+    const bool history_s_given = c.fusion().has_history_s() || (j.has_fusion() && j.fusion().has_history_s());
+    if (const Status h = fit_history_to_window(spec.params, history_s_given); !h) {
+      // Named where the history that is too short was given: the joint's own fusion, or the top level's.
+      const char* field = spec.params.fusion.history > 0 ? "history" : "history_s";
+      const pb::FieldDescriptor* fd = config::FusionConfig::descriptor()->FindFieldByName(field);
+      const bool own = j.has_fusion() && j.fusion().GetReflection()->HasField(j.fusion(), fd);
+      const auto* ft = own ? (t ? t->GetTreeForNested(j.GetDescriptor()->FindFieldByName("fusion"), -1) : nullptr)
+                           : tree.GetTreeForNested(c.GetDescriptor()->FindFieldByName("fusion"), -1);
+      return Status::invalid(loc.at(ft, own ? j.fusion() : c.fusion(), field) + ": " +
+                             (own ? jn + ".fusion." : std::string("fusion.")) + h.message());
+    }
     out.joints.push_back(spec);
   }
   if (c.dds().imu_best_effort() && c.mode() == config::Config::LOCKSTEP) {
