@@ -27,8 +27,9 @@
 #include <utility>
 #include <vector>
 
-#include "jointflow/fusion.hpp"          // angle_status_name
+#include "jointflow/angle_status.hpp"    // AngleStatus, angle_status_name
 #include "jointflow/params_update.hpp"   // fit_status_name
+#include "jointflow/zero_calibration.hpp"  // zero_source_name
 
 namespace jointflow::webview {
 
@@ -360,7 +361,7 @@ struct FeedOptions {
 
 class Feed {
  public:
-  static constexpr int kSensorLostStatus = 5;  // ANGLE_SENSOR_LOST (jointflow::AngleStatus::SensorLost)
+  static constexpr int kSensorLostStatus = static_cast<int>(AngleStatus::SensorLost);  // ANGLE_SENSOR_LOST
   explicit Feed(FeedOptions o) : o_(o) {}
 
   // Declares a joint (from the config) so that it is shown before its first sample.

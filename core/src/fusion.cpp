@@ -24,31 +24,7 @@ namespace {
 constexpr double kGravity = 9.81;  // m/s^2
 }  // namespace
 
-const char* angle_status_name(int code, const char* none) {
-  return code >= 0 && code <= static_cast<int>(AngleStatus::SensorLost) ? to_string(static_cast<AngleStatus>(code)) : none;
-}
-
-const char* to_string(AngleStatus s) {
-  switch (s) {
-    case AngleStatus::Initialising: return "initialising";
-    case AngleStatus::Tracking: return "tracking";
-    case AngleStatus::Held: return "held";
-    case AngleStatus::SlipRecovery: return "slip_recovery";
-    case AngleStatus::Stale: return "stale";
-    case AngleStatus::SensorLost: return "sensor_lost";
-  }
-  return "unknown";
-}
-
-std::string status_label(const AngleOutput& a) {
-  if (a.status == AngleStatus::SensorLost) {
-    std::string s = "sensor_lost:" + a.lost_sensors;
-    for (char& c : s)
-      if (c == ',' || c == '"' || c == '\n' || c == '\r') c = '_';
-    return s;
-  }
-  return to_string(a.status);
-}
+std::string status_label(const AngleOutput& a) { return angle_status_label(a.status, a.lost_sensors); }
 
 const std::vector<ParamRange>& fusion_param_ranges() {
   static const std::vector<ParamRange> t = {
@@ -192,6 +168,7 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
   if (!s_.has_params) {
     s_.out_angle[d.index % s_.out_angle.size()] = std::numeric_limits<double>::quiet_NaN();
     apply_pending_commands(d.index, d.s.t);  // refused: there is no angle to zero yet
+    o.status = decide_angle_status(status_inputs());  // initialising
     return o;
   }
   SampleAngles a = sample_angles(d);
@@ -317,12 +294,15 @@ void AngleFusion::fill_output(AngleOutput& o, double fused) const {
   o.params_version = s_.version;
   o.zero_settled = s_.zero_settled;
   o.zero_source = s_.zero_source;
-  switch (s_.fit_status) {
-    case FitStatus::Held: o.status = AngleStatus::Held; break;
-    case FitStatus::SlipRefit: o.status = AngleStatus::SlipRecovery; break;
-    default: o.status = AngleStatus::Tracking; break;
-  }
-  if (s_.stale) o.status = AngleStatus::Stale;
+  o.status = decide_angle_status(status_inputs());
+}
+
+AngleStatusInputs AngleFusion::status_inputs() const {
+  AngleStatusInputs in;
+  in.has_params = s_.has_params;
+  in.fit_status = s_.fit_status;
+  in.freshness = s_.params_freshness;
+  return in;
 }
 
 void AngleFusion::adopt(const ParamsUpdate& u) {

@@ -58,7 +58,7 @@ AdoptionDecision LiveAdoption::at_boundary(std::uint64_t b) {
   for (auto& p : pending_) waiting_ahead = waiting_ahead || ++p.boundaries_waited <= p_.stale_after_boundaries;
   while (!pending_.empty() && pending_.front().boundaries_waited > p_.stale_after_boundaries) pending_.pop_front();
   if (!current_) {
-    d.stale = !waiting_ahead;
+    d.freshness = waiting_ahead ? ParamsFreshness::Current : ParamsFreshness::Stale;
     return d;
   }
   const FitterUpdate& m = *current_;
@@ -93,7 +93,8 @@ AdoptionDecision LiveAdoption::at_boundary(std::uint64_t b) {
   }
   // Stale: the fitter's newest boundary is old, or the parameters in use come from a fitter
   // that has gone (its successor has no parameters yet).
-  d.stale = !fresh || (any_adopted_ && m.session != adopted_session_);
+  const bool stale = !fresh || (any_adopted_ && m.session != adopted_session_);
+  d.freshness = stale ? ParamsFreshness::Stale : ParamsFreshness::Current;
   return d;
 }
 

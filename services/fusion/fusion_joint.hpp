@@ -38,10 +38,10 @@ class OutputOrigins {
 // Live: what the fusion keeps about the fitter's parameters besides the core's decision.
 struct LiveParamsState {
   explicit LiveParamsState(const LiveAdoptionParams& p) : adoption(p) {}
-  LiveAdoption adoption;              // which parameters to adopt, and staleness (core)
+  LiveAdoption adoption;              // which parameters to adopt, and their freshness (core)
   std::uint64_t pushed = 0;           // pairs pushed: the local index of the next one
   std::optional<std::uint64_t> last_received_session;  // (logged when it changes)
-  bool stale = false;                 // as last marked (logged on change)
+  ParamsFreshness freshness = ParamsFreshness::Current;  // as last set (logged on change)
   bool ever_fresh = false;            // has been tracking with parameters since start
 };
 

@@ -161,7 +161,7 @@ void FusionService::report_lost_sensors() {
       spdlog::warn("[sensor-lost] joint={} sensors={}: no sample for {} ms; status sensor_lost until heard again", id,
                    lost_[k].lost_names(), cfg_.sensor_lost_ms());
     OutputOrigin origin;
-    const AngleOutput o = lost_[k].status_sample(input_, &origin.timestamp_ns);
+    const AngleOutput o = lost_[k].status_sample(input_, joints_[k]->fusion.status_inputs(), &origin.timestamp_ns);
     write_angle(k, o, origin, 0);
   }
 }

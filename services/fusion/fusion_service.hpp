@@ -1,14 +1,14 @@
 #pragma once
 // jointflow-fusion's service: paired IMU samples in, one JointAngle per pair out, per joint.
 // Parameters change only at the boundaries of the fitter's grid:
-// - live: at each boundary adopt the newest JointParameters received (never wait); angles are
-//   marked Stale when the fitter has gone quiet or was restarted and has no parameters yet
-//   (live_params.hpp, core LiveAdoption);
+// - live: at each boundary adopt the newest JointParameters received (never wait); the parameters
+//   in use are Stale (ParamsFreshness) when the fitter has gone quiet or was restarted and has no
+//   parameters yet (live_params.hpp, core LiveAdoption);
 // - lockstep: at each boundary wait (bounded) for that boundary's update on jointflow/boundary,
 //   exactly as core::Pipeline wires fitter and fusion, so the output equals jointflow-offline
 //   (lockstep_boundaries.hpp; the end of the stream is core finish_fusion, as Pipeline's).
-// The estimation is the core's (AngleFusion, InputGuard, SensorLiveness); this class converts
-// messages and calls it.
+// The estimation is the core's (AngleFusion, InputGuard, SensorLiveness), and so is each angle's
+// status (decide_angle_status, angle_status.hpp); this class converts messages and calls it.
 #include <cstdint>
 #include <memory>
 #include <string>

@@ -65,15 +65,15 @@ void LiveParams::adopt_at_boundary(std::size_t k, std::uint64_t b) {
     j.fusion.adopt(*d.adopt);
   }
   log_staleness_change(k, b, d);
-  j.live.ever_fresh = j.live.ever_fresh || (!d.stale && j.live.adoption.any_adopted());
-  j.live.stale = d.stale;
-  j.fusion.mark_stale(d.stale);
+  j.live.ever_fresh = j.live.ever_fresh || (d.freshness == ParamsFreshness::Current && j.live.adoption.any_adopted());
+  j.live.freshness = d.freshness;
+  j.fusion.set_params_freshness(d.freshness);
 }
 
 void LiveParams::log_staleness_change(std::size_t k, std::uint64_t b, const AdoptionDecision& d) {
   const LiveParamsState& live = joints_[k]->live;
-  if (d.stale == live.stale || !live.adoption.any_adopted()) return;
-  if (d.stale)
+  if (d.freshness == live.freshness || !live.adoption.any_adopted()) return;
+  if (d.freshness == ParamsFreshness::Stale)
     spdlog::warn("joint {}: angles stale from sample {} (no recent parameters from a fitter)", cfg_.joints[k].id, b + 1);
   else
     spdlog::info("joint {}: tracking {}from sample {} (fitter's boundary {} samples back)", cfg_.joints[k].id,

@@ -24,7 +24,8 @@ class LiveParams {
   // Takes every JointParameters received (and, with fail-over, the liveliness changes).
   void poll();
   // At joint k's boundary that ended with its sample b (right after that output): takes what
-  // arrived, adopts what LiveAdoption decides and marks the angles stale or not.
+  // arrived, adopts what LiveAdoption decides and hands the fusion its verdict on the freshness
+  // of the parameters in use (AngleFusion::set_params_freshness).
   void adopt_at_boundary(std::size_t k, std::uint64_t b);
 
  private:

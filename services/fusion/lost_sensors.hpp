@@ -1,9 +1,10 @@
 #pragma once
 // The fusion's side of sensor_lost (live mode): feeds core::SensorLiveness with the times at
 // which each of a joint's two sensors was last taken from jointflow/imu, and builds the status
-// samples (AngleStatus::SensorLost, angles NaN) that the fusion publishes while one is lost: one
-// as soon as the loss is seen, then one every repeat_ns, so that a viewer that joins late, the
-// angle CSV and a recording show it for as long as it lasts. The decision is the core's.
+// samples (angles NaN) that the fusion publishes while one is lost: one as soon as the loss is
+// seen, then one every repeat_ns, so that a viewer that joins late, the angle CSV and a recording
+// show it for as long as it lasts. Which sensor is lost and the sample's status (SensorLost) are
+// the core's decisions (SensorLiveness, decide_angle_status).
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -49,13 +50,16 @@ class LostSensorWatch {
   void note_output(const AngleOutput& o) { last_out_ = o; }
   // A status sample at the newest time heard from the joint's sensors (its gateway timestamp in
   // *timestamp_ns). index = that of the newest angle published (a status sample adds no index).
-  AngleOutput status_sample(const ImuInput& in, std::int64_t* timestamp_ns) const {
+  // Its status is the status model's for `fusion` (the joint's AngleFusion::status_inputs())
+  // with a sensor lost: SensorLost, which outranks the rest (angle_status.hpp).
+  AngleOutput status_sample(const ImuInput& in, AngleStatusInputs fusion, std::int64_t* timestamp_ns) const {
     AngleOutput o;
     o.index = last_out_.index;
     o.params_version = last_out_.params_version;
     o.zero_source = last_out_.zero_source;
     o.zero_settled = last_out_.zero_settled;
-    o.status = AngleStatus::SensorLost;
+    fusion.sensor_lost = liveness_.any_lost();
+    o.status = decide_angle_status(fusion);
     o.lost_sensors = liveness_.lost_names();
     *timestamp_ns = 0;
     o.t = last_out_.t;

@@ -45,7 +45,7 @@ TEST(LiveAdoption, NoFitterIsStale) {
   LiveAdoption a(params());
   push(a, 0, 25, 0);
   const auto d = a.at_boundary(24);
-  EXPECT_TRUE(d.stale);
+  EXPECT_EQ(d.freshness, ParamsFreshness::Stale);
   EXPECT_FALSE(d.adopt);
 }
 
@@ -58,7 +58,7 @@ TEST(LiveAdoption, MapsByIdentityWhenTheFitterLostSamples) {
   ASSERT_TRUE(d.adopt);
   EXPECT_TRUE(d.mapped);
   EXPECT_EQ(d.lag_samples, 25);
-  EXPECT_FALSE(d.stale);
+  EXPECT_EQ(d.freshness, ParamsFreshness::Current);
   EXPECT_EQ(d.adopt->boundary_sample, 624u);
   EXPECT_EQ(d.adopt->fit_last_sample, 599u);
   EXPECT_EQ(d.adopt->fit_first_sample, 550u);
@@ -69,15 +69,15 @@ TEST(LiveAdoption, StaleWhenTheNewestUpdateIsOlderThanTheLimit) {
   LiveAdoption a(params());
   push(a, 0, 102, 0);
   a.receive(update(7, 3, 99, 99 * kDt, 1));
-  EXPECT_FALSE(a.at_boundary(99).stale);
+  EXPECT_EQ(a.at_boundary(99).freshness, ParamsFreshness::Current);
   // No further update: fresh while the lag is <= 8 boundaries (200 samples), stale after.
   push(a, 102, 402, 102 * kDt);
-  EXPECT_FALSE(a.at_boundary(299).stale);
-  EXPECT_TRUE(a.at_boundary(324).stale);
+  EXPECT_EQ(a.at_boundary(299).freshness, ParamsFreshness::Current);
+  EXPECT_EQ(a.at_boundary(324).freshness, ParamsFreshness::Stale);
   // A new update brings it back at once.
   a.receive(update(7, 13, 324, 324 * kDt, 2));
   const auto d = a.at_boundary(349);
-  EXPECT_FALSE(d.stale);
+  EXPECT_EQ(d.freshness, ParamsFreshness::Current);
   ASSERT_TRUE(d.adopt);
   EXPECT_EQ(d.adopt->version, 2u);
 }
@@ -87,7 +87,7 @@ TEST(LiveAdoption, GatewayRestartThenFitterRestartTracksAgain) {
   LiveAdoption a(params());
   push(a, 0, 1000, 0);
   a.receive(update(1, 39, 974, 974 * kDt, 5));
-  EXPECT_FALSE(a.at_boundary(974).stale);
+  EXPECT_EQ(a.at_boundary(974).freshness, ParamsFreshness::Current);
   push(a, 1000, 1300, 0);
   // The restarted fitter's sample 99 is run 2's sample 99 (stamped 99 * kDt), i.e. local 1099;
   // run 1 had the same stamp at local 99, which is not the one meant.
@@ -95,7 +95,7 @@ TEST(LiveAdoption, GatewayRestartThenFitterRestartTracksAgain) {
   const auto d = a.at_boundary(1124);
   ASSERT_TRUE(d.adopt);
   EXPECT_EQ(d.lag_samples, 25);
-  EXPECT_FALSE(d.stale);
+  EXPECT_EQ(d.freshness, ParamsFreshness::Current);
   EXPECT_TRUE(d.new_session);
   EXPECT_GT(d.adopt->version, 5u) << "versions never go back across sessions";
 }
@@ -110,11 +110,11 @@ TEST(LiveAdoption, NewSessionWithoutParametersIsStaleAndVersionsStayMonotonic) {
   a.receive(update(2, 0, 24, 124 * kDt, 0, false));  // restarted fitter, no parameters yet
   const auto d1 = a.at_boundary(124);
   EXPECT_FALSE(d1.adopt);
-  EXPECT_TRUE(d1.stale) << "parameters in use come from a fitter that has gone";
+  EXPECT_EQ(d1.freshness, ParamsFreshness::Stale) << "parameters in use come from a fitter that has gone";
   a.receive(update(2, 1, 49, 149 * kDt, 1));
   const auto d2 = a.at_boundary(149);
   ASSERT_TRUE(d2.adopt);
-  EXPECT_FALSE(d2.stale);
+  EXPECT_EQ(d2.freshness, ParamsFreshness::Current);
   EXPECT_EQ(d2.adopt->version, 4u);  // 3 (last in use) + the new session's 1
   a.receive(update(1, 6, 174, 174 * kDt, 4));  // back to the first session (fail-back)
   const auto d3 = a.at_boundary(174);
@@ -131,7 +131,7 @@ TEST(LiveAdoption, FitterAheadIsFreshAndAdoptedOnceTheSampleArrives) {
   push(a, 100, 127, 100 * kDt);
   const auto d = a.at_boundary(124);
   EXPECT_FALSE(d.adopt) << "cannot be placed before its boundary sample arrives";
-  EXPECT_FALSE(d.stale);
+  EXPECT_EQ(d.freshness, ParamsFreshness::Current);
   push(a, 127, 152, 127 * kDt);
   const auto d2 = a.at_boundary(149);
   ASSERT_TRUE(d2.adopt);
@@ -150,7 +150,7 @@ TEST(LiveAdoption, AnUpdateThatNeverArrivesHereDoesNotKeepItFresh) {
   for (int k = 0; k < 20 && !stale; ++k) {
     push(a, n, n + 25, static_cast<std::int64_t>(n) * kDt);
     n += 25;
-    stale = a.at_boundary(n - 1).stale;
+    stale = a.at_boundary(n - 1).freshness == ParamsFreshness::Stale;
   }
   EXPECT_TRUE(stale);
 }
@@ -164,6 +164,6 @@ TEST(LiveAdoption, ParametersFromBeforeThisFusionAreAdoptedButStale) {
   const auto d = a.at_boundary(24);
   ASSERT_TRUE(d.adopt);
   EXPECT_FALSE(d.mapped);
-  EXPECT_TRUE(d.stale);
+  EXPECT_EQ(d.freshness, ParamsFreshness::Stale);
   EXPECT_EQ(d.adopt->version, 6u);
 }

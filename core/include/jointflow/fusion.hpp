@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "jointflow/angle_status.hpp"
 #include "jointflow/complementary_filter.hpp"
 #include "jointflow/fitter.hpp"
 #include "jointflow/fusion_state.hpp"
@@ -64,21 +65,6 @@ Status validate(const FusionParams& p);
 // joint's fusion: 500000 samples are about 0.2 GB).
 const std::vector<ParamRange>& fusion_param_ranges();
 
-enum class AngleStatus : std::uint8_t {
-  Initialising = 0,  // no parameters yet: angle fields are NaN
-  Tracking = 1,      // parameters from a fitted window in use
-  Held = 2,          // the last window was held (low excitation); older parameters in use
-  SlipRecovery = 3,  // parameters from a post-slip refit in use
-  Stale = 4,         // (services) the fitter has not answered for a while; last parameters in use
-  // A status sample, not an angle (angle fields NaN): a sensor of the joint has stopped sending,
-  // so no pair and no angle can be made. AngleOutput.lost_sensors names it; SensorLiveness
-  // (sensor_liveness.hpp) decides. Angles resume with their own status once it is heard again.
-  SensorLost = 5,
-};
-const char* to_string(AngleStatus s);
-// Name of a wire code of AngleStatus (JointAngle.status), or `none` when it is not one.
-const char* angle_status_name(int code, const char* none = "unknown");
-
 struct AngleOutput {
   std::uint64_t index = 0;     // sample index in the stream
   double t = 0.0;              // s
@@ -89,14 +75,12 @@ struct AngleOutput {
   // error; not the arbitrary constant of an uncalibrated zero. NaN while initialising.
   double sigma = std::numeric_limits<double>::quiet_NaN();
   std::uint64_t params_version = 0;
-  AngleStatus status = AngleStatus::Initialising;
+  AngleStatus status = AngleStatus::Initialising;  // decide_angle_status() (angle_status.hpp)
   bool zero_settled = false;   // the zero reference offset is applied
   ZeroSource zero_source = ZeroSource::Uncalibrated;  // what made the zero in use
   std::string lost_sensors;    // SensorLost: the sensors not heard, joined by '+' (else empty)
 };
-// The status as written in the angle CSV: to_string(status), and for SensorLost
-// "sensor_lost:<lost_sensors>" (e.g. "sensor_lost:thigh+shank"), so the row names the sensor
-// (a ',', '"' or line break of a sensor id becomes '_': the CSV has no quoting).
+// The status as written in the angle CSV: angle_status_label(a.status, a.lost_sensors).
 std::string status_label(const AngleOutput& a);
 
 class AngleFusion {
@@ -109,7 +93,13 @@ class AngleFusion {
   std::optional<AngleOutput> finish_next();
   // Install the update of the boundary that ended at the last sample output.
   void adopt(const ParamsUpdate& u);
-  void mark_stale(bool stale) { s_.stale = stale; }
+  // Whether the parameters in use are the fitter's current ones (an input of the status model,
+  // angle_status.hpp): live, core::LiveAdoption decides it at each boundary; offline and in
+  // lockstep it is never called (Current). Takes effect from the next output.
+  void set_params_freshness(ParamsFreshness f) { s_.params_freshness = f; }
+  // What the next output's status is decided from (decide_angle_status), sensor_lost false: the
+  // fusion only sees the pairs its caller makes, so a lost sensor is the caller's to add.
+  AngleStatusInputs status_inputs() const;
   // Queues a run-time re-zero; it applies at the output of sample c.apply_index (or the next output
   // if that has passed). Invalid commands are refused with the reason.
   Status request_zero(const ZeroCommand& c);

@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include "jointflow/angle_status.hpp"
 #include "jointflow/angle_uncertainty.hpp"
 #include "jointflow/complementary_filter.hpp"
 #include "jointflow/gyro_derivative.hpp"
@@ -39,7 +40,9 @@ struct FusionState {
   PlaneBasis basis_t, basis_s;      // accelerometer-angle planes, carried across refits
   std::uint64_t version = 0;
   FitStatus fit_status = FitStatus::Initialising;
-  bool stale = false;               // set by the services when the fitter has gone quiet
+  // Live: LiveAdoption's verdict on the parameters in use (AngleFusion::set_params_freshness);
+  // offline and in lockstep always Current. An input of the status model (angle_status.hpp).
+  ParamsFreshness params_freshness = ParamsFreshness::Current;
 
   // --- Filter ---
   ComplementaryFilter ckf;          // error state dAlpha and its variance

@@ -1,7 +1,8 @@
 #pragma once
 // Live adoption of a fitter's parameters by a fusion that runs on its own (jointflow-fusion in
 // live mode): which update to adopt at a local boundary, mapped onto the fusion's own sample
-// indices, and whether the angles are stale. DDS-free so it can be tested without processes.
+// indices, and whether the parameters in use are current (ParamsFreshness, angle_status.hpp).
+// DDS-free so it can be tested without processes.
 //
 // The fitter and the fusion count samples independently: a fitter that was stopped (SIGSTOP)
 // loses samples the fusion has, a restarted fitter starts from 0, a restarted gateway restarts
@@ -15,6 +16,7 @@
 #include <deque>
 #include <optional>
 
+#include "jointflow/angle_status.hpp"
 #include "jointflow/params_update.hpp"
 
 namespace jointflow {
@@ -28,14 +30,16 @@ struct FitterUpdate {
 
 struct LiveAdoptionParams {
   std::uint64_t check_every = 25;           // samples per boundary of the fusion's grid (>= 1)
-  std::uint64_t stale_after_boundaries = 8; // stale when the newest update is older than this many
+  std::uint64_t stale_after_boundaries = 8; // Stale when the newest update is older than this many
   std::size_t identity_window = 2048;       // samples whose identity is remembered (>= the stale
                                             // limit; the fusion history is a good value)
 };
 
 struct AdoptionDecision {
   std::optional<ParamsUpdate> adopt;  // mapped onto local indices, version monotonic; or nothing new
-  bool stale = true;                  // the angles from here on are marked Stale
+  // Whether the parameters in use are current, for the angles from here on (an input of the
+  // status model, angle_status.hpp: Stale makes them AngleStatus::Stale).
+  ParamsFreshness freshness = ParamsFreshness::Stale;
   bool new_session = false;           // `adopt` comes from another fitter session than the last
   bool mapped = false;                // the boundary sample of the newest update was found locally
   std::int64_t lag_samples = 0;       // local boundary - local index of that sample (if mapped)
