@@ -51,7 +51,7 @@ struct FitJoint {
 
 // Warm start (config joint { save_params_file }): the parameters in use at a clean shutdown,
 // with the RMS e_j of the fit that made them (the slip check's reference when they seed a run).
-void save_last_params(const JointSpec& spec, const ParameterFitter& fitter) {
+void save_last_params(const JointConfig& spec, const ParameterFitter& fitter) {
   if (spec.save_params_file.empty()) return;
   const FitterState& st = fitter.state();
   if (!st.has_params) {

@@ -34,7 +34,7 @@ OutputOrigin OutputOrigins::take(std::uint64_t index) {
   return o;
 }
 
-FusionJoint::FusionJoint(const JointSpec& spec, const LoadedConfig& cfg)
+FusionJoint::FusionJoint(const JointConfig& spec, const LoadedConfig& cfg)
     : fusion(spec.params.fusion),
       live(live_adoption_params(cfg)),
       fusion_params_(spec.params.fusion),

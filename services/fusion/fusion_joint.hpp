@@ -53,7 +53,7 @@ struct LockstepParamsState {
 };
 
 struct FusionJoint {
-  FusionJoint(const JointSpec& spec, const LoadedConfig& cfg);
+  FusionJoint(const JointConfig& spec, const LoadedConfig& cfg);
 
   // Whether the boundary of the fitter's grid ends with output `index`. False while the grid is
   // not known (it needs the stream's rate: no boundary falls before it is).

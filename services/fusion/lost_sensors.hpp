@@ -21,7 +21,7 @@ class LostSensorWatch {
   enum class Event { None, Lost, StillLost, Found };
   static constexpr std::int64_t kRepeatNs = 100'000'000;  // a status sample every 100 ms while lost
 
-  LostSensorWatch(const JointSpec& j, SensorLivenessParams p)
+  LostSensorWatch(const JointConfig& j, SensorLivenessParams p)
       : proximal_(j.proximal), distal_(j.distal), liveness_({j.proximal, j.distal}, p) {}
 
   // Call after each take from the reader. Lost: a sensor was lost (or another one joined the

@@ -264,7 +264,7 @@ Result<LoadedConfig> parse_config(const std::string& text, const std::string& na
     }
     if (j.proximal() == j.distal())
       return Status::invalid(loc.at(t, j, "distal") + ": " + jn + ".distal: same sensor as proximal");
-    JointSpec spec;
+    JointConfig spec;
     spec.id = j.id();
     spec.proximal = j.proximal();
     spec.distal = j.distal();

@@ -11,7 +11,8 @@
 
 namespace jointflow::svc {
 
-struct JointSpec {
+// One joint of the config, resolved (defaults and top-level sections applied, paths resolved).
+struct JointConfig {
   std::string id;
   std::string proximal;  // sensor id (T)
   std::string distal;    // sensor id (S)
@@ -23,7 +24,7 @@ struct LoadedConfig {
   config::Config pb;
   std::string path;            // as given
   std::string dir;             // directory of the file, for relative paths
-  std::vector<JointSpec> joints;
+  std::vector<JointConfig> joints;
   std::string profiles_file;   // resolved, "" = none
   // dds.security with every path resolved; enabled = configured (then every file exists).
   struct Security {

@@ -21,7 +21,7 @@
 namespace jointflow::svc {
 
 struct JointInput {
-  JointSpec spec;
+  JointConfig spec;
   JointPairer pairer;
   std::uint64_t invalid = 0;  // readings without valid gyro+accel, not used
 };
