@@ -219,15 +219,15 @@ void feed_joint(std::size_t k, ImuInput& input, FitJoint& f, InputGuard& guard, 
     f.remember(p->timestamp_ns);
     if (guard.accept(p->s))
       if (auto u = f.fitter.push(p->s)) pub.publish(k, *u);
-    progress.processed(in.spec.id, p->seq);
+    progress.processed(in.config.id, p->seq);
   }
   if (f.finished || !in.pairer.finished()) return;
   f.finished = true;
   for (const auto& u : f.fitter.finish()) pub.publish(k, u);
   pub.end_of_stream(k);
-  progress.publish(in.spec.id, f.started ? f.last_seq + 1 : 0, true);
+  progress.publish(in.config.id, f.started ? f.last_seq + 1 : 0, true);
   spdlog::info("joint {}: end of stream after {} samples, {} boundaries published ({} unpaired, {} missing), "
-               "last version {}", in.spec.id, f.fitter.samples_pushed(), f.updates, in.pairer.dropped(),
+               "last version {}", in.config.id, f.fitter.samples_pushed(), f.updates, in.pairer.dropped(),
                input.missing(in), f.last_version);
 }
 

@@ -89,7 +89,7 @@ void FusionService::poll_commands() {
 
 bool FusionService::push_pair(std::size_t k, const PairedSample& p) {
   auto& j = *joints_[k];
-  const auto& id = input_.joints()[k].spec.id;
+  const auto& id = input_.joints()[k].config.id;
   if (!j.started) {
     j.started = true;
     j.first_seq = p.seq;

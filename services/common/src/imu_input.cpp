@@ -143,7 +143,7 @@ void ImuInput::handle(std::size_t sensor, const StampedReading& rd, std::uint16_
       if (route.proximal) j.pairer.end_proximal();
       else j.pairer.end_distal();
       // The old per-reading code ended both sides of a joint whose sides name one sensor.
-      if (j.spec.proximal == j.spec.distal) j.pairer.end_distal();
+      if (j.config.proximal == j.config.distal) j.pairer.end_distal();
     } else if (!valid) {
       ++j.invalid;
     } else if (route.proximal) {

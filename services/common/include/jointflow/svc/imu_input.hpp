@@ -20,8 +20,9 @@
 
 namespace jointflow::svc {
 
-struct JointInput {
-  JointConfig spec;
+// One joint as the IMU input serves it: its config and the pairer of its two sensors.
+struct JointPairing {
+  JointConfig config;  // the joint it pairs for
   JointPairer pairer;
   std::uint64_t invalid = 0;  // readings without valid gyro+accel, not used
 };
@@ -50,13 +51,13 @@ class ImuInput {
   int take(dds::DataReader* r);
   int take_frames(dds::DataReader* r);
   const FrameRejects& frame_rejects() const { return decoder_.rejects(); }
-  std::vector<JointInput>& joints() { return joints_; }
+  std::vector<JointPairing>& joints() { return joints_; }
   // IMU samples never received of this joint's two sensors: sequence gaps, plus, once a sensor's
   // end-of-stream marker says how many samples its stream had (replays), the ones before the
   // first and after the last received (a lossy best-effort link loses those too).
-  std::uint64_t missing(const JointInput& j) const {
-    return gaps_.missing(j.spec.proximal) + gaps_.missing(j.spec.distal) + at(unseen_at_end_, j.spec.proximal) +
-           at(unseen_at_end_, j.spec.distal);
+  std::uint64_t missing(const JointPairing& j) const {
+    return gaps_.missing(j.config.proximal) + gaps_.missing(j.config.distal) + at(unseen_at_end_, j.config.proximal) +
+           at(unseen_at_end_, j.config.distal);
   }
   // The sensor's newest sample, or nullptr if none was taken yet (SensorLiveness is fed by it).
   const HeardSample* heard(const std::string& sensor) const {
@@ -72,7 +73,7 @@ class ImuInput {
     std::size_t joint;
     bool proximal;
   };
-  std::vector<JointInput> joints_;
+  std::vector<JointPairing> joints_;
   SensorTable table_;
   std::vector<std::vector<Route>> routes_;  // per sensor index
   ImuFrameDecoder decoder_;
