@@ -24,8 +24,9 @@ using namespace jointflow::svc;
 
 namespace {
 
-struct FitJoint {
-  explicit FitJoint(const FitterParams& p) : fitter(p) {}
+// One joint's fitting state in the fitter: its ParameterFitter and the bookkeeping of its stream.
+struct JointFitState {
+  explicit JointFitState(const FitterParams& p) : fitter(p) {}
   ParameterFitter fitter;
   std::uint64_t first_seq = 0;
   bool started = false;
@@ -96,11 +97,11 @@ std::optional<Endpoints> open_endpoints(DdsNode& node, bool lockstep, bool failo
 // parameters again. Logs what an operator follows (new versions, window outcomes, advice).
 class ParamsPublisher {
  public:
-  ParamsPublisher(const LoadedConfig& cfg, const Endpoints& out, std::uint64_t session, std::vector<FitJoint>& fits)
+  ParamsPublisher(const LoadedConfig& cfg, const Endpoints& out, std::uint64_t session, std::vector<JointFitState>& fits)
       : cfg_(cfg), out_(out), session_(session), fits_(fits), latest_(fits.size()), takeover_(fits.size()) {}
 
   void publish(std::size_t k, const ParamsUpdate& u) {
-    FitJoint& f = fits_[k];
+    JointFitState& f = fits_[k];
     to_msg(u, m_);
     m_.joint_id(cfg_.joints[k].id);
     m_.session(session_);
@@ -196,7 +197,7 @@ class ParamsPublisher {
   const LoadedConfig& cfg_;
   Endpoints out_;
   std::uint64_t session_;
-  std::vector<FitJoint>& fits_;
+  std::vector<JointFitState>& fits_;
   msg::JointParameters m_;
   std::vector<msg::JointParameters> latest_;  // what a takeover writes again
   TakeoverRepublish takeover_;
@@ -205,7 +206,7 @@ class ParamsPublisher {
 // Feeds joint k's queued pairs to its fitter; at the end of its stream, its last boundaries and
 // the end-of-stream marker. Shutdown is checked per sample: a burst of queued samples, each a fit
 // when hop is small, must not keep SIGTERM waiting for longer than one fit.
-void feed_joint(std::size_t k, ImuInput& input, FitJoint& f, InputGuard& guard, ParamsPublisher& pub,
+void feed_joint(std::size_t k, ImuInput& input, JointFitState& f, InputGuard& guard, ParamsPublisher& pub,
                 ProgressReporter& progress) {
   auto& in = input.joints()[k];
   while (!shutdown_requested()) {
@@ -296,7 +297,7 @@ int main(int argc, char** argv) {
 
   // A new session id per start lets the fusion tell a restarted fitter from an old one.
   const std::uint64_t session = std::random_device{}() | (std::uint64_t(std::random_device{}()) << 32);
-  std::vector<FitJoint> fits;
+  std::vector<JointFitState> fits;
   std::vector<InputGuard> guards;  // per joint: an implausible pair never reaches the fitter
   for (const auto& j : cfg->joints) {
     fits.emplace_back(j.params.fitter);
