@@ -7,7 +7,7 @@
 namespace jointflow::svc {
 
 namespace {
-// The grid is given to LiveAdoption once the fusion knows it (FusionJoint::is_boundary).
+// The grid is given to LiveAdoption once the fusion knows it (JointFusionState::is_boundary).
 LiveAdoptionParams live_adoption_params(const LoadedConfig& cfg) {
   LiveAdoptionParams p;
   p.stale_after_boundaries = cfg.stale_after_boundaries();
@@ -34,13 +34,13 @@ OutputOrigin OutputOrigins::take(std::uint64_t index) {
   return o;
 }
 
-FusionJoint::FusionJoint(const JointConfig& spec, const LoadedConfig& cfg)
+JointFusionState::JointFusionState(const JointConfig& spec, const LoadedConfig& cfg)
     : fusion(spec.params.fusion),
       live(live_adoption_params(cfg)),
       fusion_params_(spec.params.fusion),
       fitter_params_(spec.params.fitter) {}
 
-bool FusionJoint::is_boundary(std::uint64_t index) {
+bool JointFusionState::is_boundary(std::uint64_t index) {
   if (!grid_) {
     grid_ = BoundaryGrid::once_known(fitter_params_,
                                      fusion.rate_known() ? std::optional<double>(fusion.rate_hz()) : std::nullopt);

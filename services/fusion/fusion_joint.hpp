@@ -52,8 +52,9 @@ struct LockstepParamsState {
   std::uint64_t fitter_first_seq = 0; // the seq the fitter's stream started at (newest update)
 };
 
-struct FusionJoint {
-  FusionJoint(const JointConfig& spec, const LoadedConfig& cfg);
+// One joint's fusion state in jointflow-fusion: its AngleFusion and what the service keeps beside it.
+struct JointFusionState {
+  JointFusionState(const JointConfig& spec, const LoadedConfig& cfg);
 
   // Whether the boundary of the fitter's grid ends with output `index`. False while the grid is
   // not known (it needs the stream's rate: no boundary falls before it is).

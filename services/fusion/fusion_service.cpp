@@ -23,7 +23,7 @@ FusionService::FusionService(const LoadedConfig& cfg, DdsNode& node, AngleCsvFil
     params_ = node.reader(TopicId::Params);
   }
   fitters_ = watch_publishers(lockstep_mode_ ? boundary_ : params_, "joint", cfg.pb.dds().system_id());
-  for (const auto& j : cfg.joints) joints_.push_back(std::make_unique<FusionJoint>(j, cfg));
+  for (const auto& j : cfg.joints) joints_.push_back(std::make_unique<JointFusionState>(j, cfg));
   for (const auto& j : cfg.joints) guards_.emplace_back(j.params.input);
   if (lockstep_mode_ && boundary_)
     lockstep_ = std::make_unique<LockstepBoundaries>(boundary_, cfg, joints_, fitters_.get());

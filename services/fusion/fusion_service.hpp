@@ -71,7 +71,7 @@ class FusionService {
   std::unique_ptr<ProgressReporter> progress_;
   std::unique_ptr<PublisherWatch> fitters_;   // a second fitter for one of our joints (not fail-over)
   std::unique_ptr<CommandHandler> commands_;
-  std::vector<std::unique_ptr<FusionJoint>> joints_;
+  std::vector<std::unique_ptr<JointFusionState>> joints_;
   std::unique_ptr<LockstepBoundaries> lockstep_;  // lockstep only
   std::unique_ptr<LiveParams> live_;              // live only
   msg::JointAngle angle_msg_;

@@ -12,7 +12,7 @@
 namespace jointflow::svc {
 
 LiveParams::LiveParams(dds::DataReader* reader, bool failover, const LoadedConfig& cfg,
-                       const std::vector<std::unique_ptr<FusionJoint>>& joints, PublisherWatch* fitters)
+                       const std::vector<std::unique_ptr<JointFusionState>>& joints, PublisherWatch* fitters)
     : reader_(reader), failover_(failover), cfg_(cfg), joints_(joints), fitters_(fitters) {}
 
 void LiveParams::report_liveliness_changes() {
@@ -55,7 +55,7 @@ void LiveParams::poll() {
 }
 
 void LiveParams::adopt_at_boundary(std::size_t k, std::uint64_t b) {
-  FusionJoint& j = *joints_[k];
+  JointFusionState& j = *joints_[k];
   poll();
   const AdoptionDecision d = j.live.adoption.at_boundary(b);
   if (d.adopt) {

@@ -19,7 +19,7 @@ class LiveParams {
  public:
   // `failover`: live.fitter_failover (the reader is EXCLUSIVE with a liveliness lease).
   LiveParams(dds::DataReader* reader, bool failover, const LoadedConfig& cfg,
-             const std::vector<std::unique_ptr<FusionJoint>>& joints, PublisherWatch* fitters);
+             const std::vector<std::unique_ptr<JointFusionState>>& joints, PublisherWatch* fitters);
 
   // Takes every JointParameters received (and, with fail-over, the liveliness changes).
   void poll();
@@ -36,7 +36,7 @@ class LiveParams {
   bool failover_;
   bool lost_seen_ = false;  // a fitter's writer lost its liveliness once (then regains are logged)
   const LoadedConfig& cfg_;
-  const std::vector<std::unique_ptr<FusionJoint>>& joints_;
+  const std::vector<std::unique_ptr<JointFusionState>>& joints_;
   PublisherWatch* fitters_;
 };
 

@@ -17,7 +17,7 @@ const ::eprosima::fastrtps::Duration_t kPollWait{0, 20'000'000};
 }  // namespace
 
 LockstepBoundaries::LockstepBoundaries(dds::DataReader* reader, const LoadedConfig& cfg,
-                                       const std::vector<std::unique_ptr<FusionJoint>>& joints,
+                                       const std::vector<std::unique_ptr<JointFusionState>>& joints,
                                        PublisherWatch* fitters)
     : reader_(reader), cfg_(cfg), joints_(joints), fitters_(fitters) {}
 
@@ -50,7 +50,7 @@ void LockstepBoundaries::drop_before(std::size_t k, std::uint64_t b) {
 }
 
 std::optional<ParamsUpdate> LockstepBoundaries::wait_for(std::size_t k, std::uint64_t b) {
-  FusionJoint& j = *joints_[k];
+  JointFusionState& j = *joints_[k];
   const auto& id = cfg_.joints[k].id;
   PendingUpdates& q = j.lockstep.boundaries;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(cfg_.params_wait_ms());

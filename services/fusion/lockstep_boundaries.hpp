@@ -1,6 +1,6 @@
 #pragma once
 // Lockstep: the fitter's update of each boundary on jointflow/boundary, taken into each joint's
-// queue (FusionJoint::lockstep), and the bounded waits for one boundary's update and for the
+// queue (JointFusionState::lockstep), and the bounded waits for one boundary's update and for the
 // fitter's end of stream. Waiting at every boundary, as core::Pipeline wires fitter and fusion,
 // is what makes the fusion's output equal jointflow-offline's.
 #include <cstdint>
@@ -20,7 +20,7 @@ class LockstepBoundaries {
  public:
   // `joints` in config order; `fitters` (may be null) is told each sample's writer.
   LockstepBoundaries(dds::DataReader* reader, const LoadedConfig& cfg,
-                     const std::vector<std::unique_ptr<FusionJoint>>& joints, PublisherWatch* fitters);
+                     const std::vector<std::unique_ptr<JointFusionState>>& joints, PublisherWatch* fitters);
 
   // The update of the boundary that ended with joint k's sample b, waited for up to dds
   // params_wait_ms. None when it did not come in time (counted: stalled()), when the fitter's
@@ -40,7 +40,7 @@ class LockstepBoundaries {
 
   dds::DataReader* reader_;
   const LoadedConfig& cfg_;
-  const std::vector<std::unique_ptr<FusionJoint>>& joints_;
+  const std::vector<std::unique_ptr<JointFusionState>>& joints_;
   PublisherWatch* fitters_;
   std::uint64_t stalled_ = 0;
 };
