@@ -42,7 +42,7 @@ endforeach()
 # The fusion's per-joint state (DDS-free part of services/fusion).
 if(TARGET fusion_output_origins_test)
   if(TARGET jointflow_svc_base)
-    target_sources(fusion_output_origins_test PRIVATE ${CMAKE_SOURCE_DIR}/services/fusion/fusion_joint.cpp)
+    target_sources(fusion_output_origins_test PRIVATE ${CMAKE_SOURCE_DIR}/services/fusion/joint_fusion_state.cpp)
     target_include_directories(fusion_output_origins_test PRIVATE ${CMAKE_SOURCE_DIR}/services/fusion)
     target_link_libraries(fusion_output_origins_test PRIVATE jointflow_svc_base)
   endif()

@@ -1,5 +1,5 @@
 if(JOINTFLOW_BUILD_DDS)
-  add_executable(jointflow-fusion main.cpp fusion_service.cpp fusion_joint.cpp lockstep_boundaries.cpp live_params.cpp
+  add_executable(jointflow-fusion main.cpp fusion_service.cpp joint_fusion_state.cpp lockstep_boundaries.cpp live_params.cpp
                                 command_handler.cpp)
   target_include_directories(jointflow-fusion PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(jointflow-fusion PRIVATE jointflow_svc_dds)

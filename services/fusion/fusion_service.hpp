@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "command_handler.hpp"
-#include "fusion_joint.hpp"
+#include "joint_fusion_state.hpp"
 #include "jointflow/input_guard.hpp"
 #include "jointflow/svc/angle_csv.hpp"
 #include "jointflow/svc/config.hpp"

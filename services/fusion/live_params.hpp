@@ -8,7 +8,7 @@
 #include <memory>
 #include <vector>
 
-#include "fusion_joint.hpp"
+#include "joint_fusion_state.hpp"
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/dds.hpp"
 #include "jointflow/svc/publisher_watch.hpp"

@@ -8,7 +8,7 @@
 #include <optional>
 #include <vector>
 
-#include "fusion_joint.hpp"
+#include "joint_fusion_state.hpp"
 #include "jointflow/params_update.hpp"
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/dds.hpp"

@@ -1,9 +1,9 @@
 // jointflow-fusion's per-joint bookkeeping of where each output came from
-// (services/fusion/fusion_joint.hpp, OutputOrigins): the JointAngle of output i carries the seq
+// (services/fusion/joint_fusion_state.hpp, OutputOrigins): the JointAngle of output i carries the seq
 // and stamps of the i-th pair pushed, whatever the fusion's delay.
 #include <gtest/gtest.h>
 
-#include "fusion_joint.hpp"
+#include "joint_fusion_state.hpp"
 
 using jointflow::svc::OutputOrigin;
 using jointflow::svc::OutputOrigins;

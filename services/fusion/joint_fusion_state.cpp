@@ -1,4 +1,4 @@
-#include "fusion_joint.hpp"
+#include "joint_fusion_state.hpp"
 
 #include <algorithm>
 
