@@ -244,7 +244,7 @@ std::vector<ParamsUpdate> ParameterFitter::finish() {
 
 std::optional<ParamsUpdate> ParameterFitter::on_sample(const DerivedSample& d) {
   s_.window.append(d);
-  if (p_.zero.enabled && d.s.t >= p_.zero.t0 && d.s.t <= p_.zero.t1 && s_.zero_samples.size() < 20000)
+  if (p_.zero.enabled && d.pair.t >= p_.zero.t0 && d.pair.t <= p_.zero.t1 && s_.zero_samples.size() < 20000)
     s_.zero_samples.push_back(d);
   // The standing pose stands in for the neutral pose of the flexion sign (the same span the fusion
   // calibrates on: both detect it on the same samples).
@@ -407,7 +407,7 @@ std::optional<ParamsUpdate> ParameterFitter::fast_start(std::uint64_t b, const P
   const std::uint64_t first = n >= window ? n - window : 0;
   if (!s_.has_params) {
     const double dt = b > s_.window.first_available()
-                          ? (s_.window.at(b).s.t - s_.window.at(s_.window.first_available()).s.t) /
+                          ? (s_.window.at(b).pair.t - s_.window.at(s_.window.first_available()).pair.t) /
                                 static_cast<double>(b - s_.window.first_available())
                           : 0.0;
     if (!(dt > 0.0) || static_cast<double>(n) * dt < p_.fast_start_s) return std::nullopt;
@@ -478,7 +478,7 @@ void ParameterFitter::monitor_slip(std::uint64_t b) {
     s_.slip.start = s_.slip.elevated_first;
     // Skip the slip motion itself: slip_settle_s, and at least the first elevated block.
     const std::uint64_t e0 = static_cast<std::uint64_t>(s_.slip.elevated_first);
-    const double dt = b > e0 ? (s_.window.at(b).s.t - s_.window.at(e0).s.t) / static_cast<double>(b - e0) : 0.0;
+    const double dt = b > e0 ? (s_.window.at(b).pair.t - s_.window.at(e0).pair.t) / static_cast<double>(b - e0) : 0.0;
     std::int64_t skip = static_cast<std::int64_t>(ce);
     if (dt > 0.0) skip = std::max(skip, static_cast<std::int64_t>(std::lround(p_.slip_settle_s / dt)));
     s_.slip.fit_first = s_.slip.elevated_first + skip;
@@ -546,8 +546,8 @@ bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode
 void ParameterFitter::describe_span(const SampleSpan& w, ParamsUpdate& u) const {
   u.fit_first_sample = w.front()->index;
   u.fit_last_sample = w.back()->index;
-  u.t_begin = w.front()->s.t;
-  u.t_end = w.back()->s.t;
+  u.t_begin = w.front()->pair.t;
+  u.t_end = w.back()->pair.t;
   if (s_.has_params) u.cost_j = axis_rms(w, s_.current.j_t, s_.current.j_s);
 }
 

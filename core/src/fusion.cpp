@@ -160,14 +160,14 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
   s_.history.append(d);
   AngleOutput o;
   o.index = d.index;
-  o.t = d.s.t;
+  o.t = d.pair.t;
   s_.last_index = d.index;
   s_.any_output = true;
   // Standing detection runs from the first sample on, so a stand before the first fit counts.
   if (p_.standing.enabled && !s_.standing_done) s_.standing.push(d);
   if (!s_.has_params) {
     s_.out_angle[d.index % s_.out_angle.size()] = std::numeric_limits<double>::quiet_NaN();
-    apply_pending_commands(d.index, d.s.t);  // refused: there is no angle to zero yet
+    apply_pending_commands(d.index, d.pair.t);  // refused: there is no angle to zero yet
     o.status = decide_angle_status(status_inputs());  // initialising
     return o;
   }
@@ -179,21 +179,21 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
   s_.out_angle[d.index % s_.out_angle.size()] = fused;
   // The plane bases' coordinates of one vector differ by the raw accelerometer angle, which the
   // fused angle tracks up to acc_offset.
-  s_.uncertainty.across_axis(s_.basis_t.project(d.s.gyr_t), s_.basis_s.project(d.s.gyr_s), fused - s_.acc_offset,
+  s_.uncertainty.across_axis(s_.basis_t.project(d.pair.gyr_t), s_.basis_s.project(d.pair.gyr_s), fused - s_.acc_offset,
                              step_dt);
   // Lowest precedence first, so a higher zero settling at the same sample has the last word.
   try_settle_standing();
-  try_settle_zero(d.s.t);
-  apply_pending_commands(d.index, d.s.t);
+  try_settle_zero(d.pair.t);
+  apply_pending_commands(d.index, d.pair.t);
   fill_output(o, fused);
   return o;
 }
 
 AngleFusion::SampleAngles AngleFusion::sample_angles(const DerivedSample& d) const {
   SampleAngles a;
-  a.rate = relative_rate(d.s, s_.current);
-  a.at = joint_centre_acceleration(d.s.acc_t, d.s.gyr_t, d.dgyr_t, s_.current.o_t);
-  a.as = joint_centre_acceleration(d.s.acc_s, d.s.gyr_s, d.dgyr_s, s_.current.o_s);
+  a.rate = relative_rate(d.pair, s_.current);
+  a.at = joint_centre_acceleration(d.pair.acc_t, d.pair.gyr_t, d.dgyr_t, s_.current.o_t);
+  a.as = joint_centre_acceleration(d.pair.acc_s, d.pair.gyr_s, d.dgyr_s, s_.current.o_s);
   const Eigen::Vector2d ut = s_.basis_t.project(a.at), us = s_.basis_s.project(a.as);
   a.in_plane = std::min(ut.norm(), us.norm());
   a.raw = signed_plane_angle(ut, us);
@@ -204,7 +204,7 @@ AngleFusion::SampleAngles AngleFusion::sample_angles(const DerivedSample& d) con
 // step (s, 0 at the first sample with parameters).
 double AngleFusion::advance_angles(const DerivedSample& d, const SampleAngles& a) {
   if (s_.have_prev) {
-    s_.gyro_angle += trapezoid_step(a.rate, s_.prev_rate, d.s.t - s_.prev_t);
+    s_.gyro_angle += trapezoid_step(a.rate, s_.prev_rate, d.pair.t - s_.prev_t);
     // Unwrap next to the current estimate, not next to the previous accelerometer angle: when the
     // in-plane acceleration passes near zero the raw angle spins, and following it would leave
     // the accelerometer angle a full turn off.
@@ -219,9 +219,9 @@ double AngleFusion::advance_angles(const DerivedSample& d, const SampleAngles& a
     s_.ckf.set_estimate(s_.acc_angle - s_.gyro_angle);
     s_.uncertainty.restart(s_.ckf.variance());
   }
-  const double step_dt = s_.have_prev ? d.s.t - s_.prev_t : 0.0;
+  const double step_dt = s_.have_prev ? d.pair.t - s_.prev_t : 0.0;
   s_.prev_rate = a.rate;
-  s_.prev_t = d.s.t;
+  s_.prev_t = d.pair.t;
   return step_dt;
 }
 
@@ -264,13 +264,13 @@ double AngleFusion::measurement_noise(const DerivedSample& d, const FilterMeasur
   double r = p_.ckf_r * scale * scale;
   const double innov = m.z_acc - m.z_gyro - s_.ckf.estimate();
   if (p_.adaptive_r_tau_s > 0.0 && s_.have_innov) {
-    const double a = std::min(1.0, (d.s.t - s_.last_innov_t) / p_.adaptive_r_tau_s);
+    const double a = std::min(1.0, (d.pair.t - s_.last_innov_t) / p_.adaptive_r_tau_s);
     s_.innov_var += a * (innov * innov - s_.innov_var);
   } else if (!s_.have_innov) {
     s_.innov_var = 0.0;
     s_.have_innov = true;
   }
-  s_.last_innov_t = d.s.t;
+  s_.last_innov_t = d.pair.t;
   if (p_.adaptive_r_tau_s > 0.0) r = std::max(r, s_.innov_var);
   return r;
 }
@@ -394,22 +394,22 @@ void AngleFusion::reanchor_after_slip(std::int64_t slip_sample, std::uint64_t fi
   if (!std::isfinite(a0)) return;
   const bool smooth = s_.smooth_len > 1;
   double g = a0;
-  double prev_rate = relative_rate(s_.history.at(ks - 1).s, s_.current);
-  double prev_t = s_.history.at(ks - 1).s.t;
+  double prev_rate = relative_rate(s_.history.at(ks - 1).pair, s_.current);
+  double prev_t = s_.history.at(ks - 1).pair.t;
   std::complex<double> mean_diff(0.0, 0.0);  // of accelerometer angle - gyro angle
   double raw_last = 0.0;
   if (smooth) s_.smooth_count = 0;  // smooth_push resets the span's frames and sums
   for (std::uint64_t k = ks; k <= s_.last_index; ++k) {
     const DerivedSample& d = s_.history.at(k);
-    const double rate = relative_rate(d.s, s_.current);
-    const double dt = d.s.t - prev_t;
+    const double rate = relative_rate(d.pair, s_.current);
+    const double dt = d.pair.t - prev_t;
     g += trapezoid_step(rate, prev_rate, dt);
     prev_rate = rate;
-    prev_t = d.s.t;
+    prev_t = d.pair.t;
     raw_last = accel_angle(d);
     if (smooth) {
-      smooth_push(d, joint_centre_acceleration(d.s.acc_t, d.s.gyr_t, d.dgyr_t, s_.current.o_t),
-                  joint_centre_acceleration(d.s.acc_s, d.s.gyr_s, d.dgyr_s, s_.current.o_s), g, dt);
+      smooth_push(d, joint_centre_acceleration(d.pair.acc_t, d.pair.gyr_t, d.dgyr_t, s_.current.o_t),
+                  joint_centre_acceleration(d.pair.acc_s, d.pair.gyr_s, d.dgyr_s, s_.current.o_s), g, dt);
       double z_raw = 0.0, z_gyro = 0.0;
       if (smoothed_raw(&z_raw, &z_gyro, fit_first)) mean_diff += std::polar(1.0, z_raw + s_.acc_offset - z_gyro);
     } else if (k >= fit_first) {
@@ -447,16 +447,16 @@ void AngleFusion::smooth_push(const DerivedSample& d, const Vec3& at, const Vec3
                               double dt) {
   const std::size_t len = s_.smooth_len;
   if (s_.smooth_count > 0) {
-    s_.qt = (s_.qt * rotation_increment(0.5 * (d.s.gyr_t + s_.prev_gyr_t) * dt)).normalized();
-    s_.qs = (s_.qs * rotation_increment(0.5 * (d.s.gyr_s + s_.prev_gyr_s) * dt)).normalized();
+    s_.qt = (s_.qt * rotation_increment(0.5 * (d.pair.gyr_t + s_.prev_gyr_t) * dt)).normalized();
+    s_.qs = (s_.qs * rotation_increment(0.5 * (d.pair.gyr_s + s_.prev_gyr_s) * dt)).normalized();
   } else {
     s_.qt.setIdentity();
     s_.qs.setIdentity();
     s_.sum_at.setZero();
     s_.sum_as.setZero();
   }
-  s_.prev_gyr_t = d.s.gyr_t;
-  s_.prev_gyr_s = d.s.gyr_s;
+  s_.prev_gyr_t = d.pair.gyr_t;
+  s_.prev_gyr_s = d.pair.gyr_s;
   FusionState::SmoothEntry& slot = s_.smooth_ring[s_.smooth_count % len];
   if (s_.smooth_count >= len) {
     s_.sum_at -= slot.at;
@@ -501,13 +501,13 @@ void AngleFusion::smooth_prefill() {
   double g = 0.0, prev_rate = 0.0, prev_t = 0.0;
   for (std::uint64_t k = first; k <= s_.last_index; ++k) {
     const DerivedSample& d = s_.history.at(k);
-    const double rate = relative_rate(d.s, s_.current);
-    const double dt = k > first ? d.s.t - prev_t : 0.0;
+    const double rate = relative_rate(d.pair, s_.current);
+    const double dt = k > first ? d.pair.t - prev_t : 0.0;
     if (k > first) g += trapezoid_step(rate, prev_rate, dt);
     prev_rate = rate;
-    prev_t = d.s.t;
-    smooth_push(d, joint_centre_acceleration(d.s.acc_t, d.s.gyr_t, d.dgyr_t, s_.current.o_t),
-                joint_centre_acceleration(d.s.acc_s, d.s.gyr_s, d.dgyr_s, s_.current.o_s), g, dt);
+    prev_t = d.pair.t;
+    smooth_push(d, joint_centre_acceleration(d.pair.acc_t, d.pair.gyr_t, d.dgyr_t, s_.current.o_t),
+                joint_centre_acceleration(d.pair.acc_s, d.pair.gyr_s, d.dgyr_s, s_.current.o_s), g, dt);
   }
   if (s_.smooth_count == 0) return;
   // Continue the gyro angle from the prefilled samples.
@@ -530,8 +530,8 @@ void AngleFusion::smooth_recompute() {
     FusionState::SmoothEntry& e = s_.smooth_ring[i];
     if (e.index < s_.history.first_available()) continue;
     const DerivedSample& d = s_.history.at(e.index);
-    e.at = e.qt * joint_centre_acceleration(d.s.acc_t, d.s.gyr_t, d.dgyr_t, s_.current.o_t);
-    e.as = e.qs * joint_centre_acceleration(d.s.acc_s, d.s.gyr_s, d.dgyr_s, s_.current.o_s);
+    e.at = e.qt * joint_centre_acceleration(d.pair.acc_t, d.pair.gyr_t, d.dgyr_t, s_.current.o_t);
+    e.as = e.qs * joint_centre_acceleration(d.pair.acc_s, d.pair.gyr_s, d.dgyr_s, s_.current.o_s);
     s_.sum_at += e.at;
     s_.sum_as += e.as;
   }
@@ -543,7 +543,7 @@ std::size_t AngleFusion::smoothing_length() const {
   if (!(p_.acc_smoothing_s > 0.0) || !s_.any_output) return 1;
   const std::uint64_t first = s_.history.first_available();
   if (s_.last_index <= first) return 1;
-  const double dt = (s_.history.at(s_.last_index).s.t - s_.history.at(first).s.t) /
+  const double dt = (s_.history.at(s_.last_index).pair.t - s_.history.at(first).pair.t) /
                     static_cast<double>(s_.last_index - first);
   if (!(dt > 0.0)) return 1;
   const auto half = static_cast<std::size_t>(std::lround(0.5 * p_.acc_smoothing_s / dt));
@@ -579,7 +579,7 @@ void AngleFusion::try_settle_zero(double t_now) {
   std::vector<const DerivedSample*> span;
   for (std::uint64_t k = s_.history.first_available(); k <= s_.last_index; ++k) {
     const DerivedSample& d = s_.history.at(k);
-    if (d.s.t < p_.zero.t0 || d.s.t > p_.zero.t1) continue;
+    if (d.pair.t < p_.zero.t0 || d.pair.t > p_.zero.t1) continue;
     span.push_back(&d);
   }
   s_.zero_settled = true;
@@ -596,7 +596,7 @@ void AngleFusion::try_settle_standing() {
   std::vector<const DerivedSample*> span;
   span.reserve(kept.size());
   for (const DerivedSample& d : kept) span.push_back(&d);
-  set_zero(p_.standing.angle_deg, span_mean_angle(span), ZeroSource::Standing, kept.front().s.t, kept.back().s.t);
+  set_zero(p_.standing.angle_deg, span_mean_angle(span), ZeroSource::Standing, kept.front().pair.t, kept.back().pair.t);
 }
 
 void AngleFusion::apply_pending_commands(std::uint64_t index, double t_now) {
@@ -609,11 +609,11 @@ void AngleFusion::apply_pending_commands(std::uint64_t index, double t_now) {
     bool ok = s_.has_params;
     for (std::uint64_t k = s_.last_index + 1; ok && k-- > s_.history.first_available();) {
       const DerivedSample& d = s_.history.at(k);
-      if (!(d.s.t > t_now - c.last_s)) break;
+      if (!(d.pair.t > t_now - c.last_s)) break;
       const double a = s_.out_angle[k % s_.out_angle.size()];
       if (!std::isfinite(a)) ok = false;
       sum += a;
-      t_first = d.s.t;
+      t_first = d.pair.t;
       ++n;
     }
     ZeroCommandOutcome out{c.id, false, index, t_first, t_now, c.angle_deg, c.last_s, {}};

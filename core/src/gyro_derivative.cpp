@@ -18,7 +18,7 @@ Vec3 two_point(const Vec3& a, const Vec3& b, double ta, double tb) { return (b -
 DerivedSample DerivativeDelayLine::make(std::uint64_t k) const {
   DerivedSample d;
   d.index = k;
-  d.s = at(k);
+  d.pair = at(k);
   const std::uint64_t n = pushed_;  // samples known so far: 0 .. n-1
   const bool has_m2 = k >= 2, has_p2 = k + 2 < n;
   const bool has_m1 = k >= 1, has_p1 = k + 1 < n;
@@ -32,12 +32,12 @@ DerivedSample DerivativeDelayLine::make(std::uint64_t k) const {
     d.dgyr_s = two_point(m1.gyr_s, p1.gyr_s, m1.t, p1.t);
   } else if (has_p1) {  // forward (first sample)
     const auto& p1 = at(k + 1);
-    d.dgyr_t = two_point(d.s.gyr_t, p1.gyr_t, d.s.t, p1.t);
-    d.dgyr_s = two_point(d.s.gyr_s, p1.gyr_s, d.s.t, p1.t);
+    d.dgyr_t = two_point(d.pair.gyr_t, p1.gyr_t, d.pair.t, p1.t);
+    d.dgyr_s = two_point(d.pair.gyr_s, p1.gyr_s, d.pair.t, p1.t);
   } else if (has_m1) {  // backward (last sample)
     const auto& m1 = at(k - 1);
-    d.dgyr_t = two_point(m1.gyr_t, d.s.gyr_t, m1.t, d.s.t);
-    d.dgyr_s = two_point(m1.gyr_s, d.s.gyr_s, m1.t, d.s.t);
+    d.dgyr_t = two_point(m1.gyr_t, d.pair.gyr_t, m1.t, d.pair.t);
+    d.dgyr_s = two_point(m1.gyr_s, d.pair.gyr_s, m1.t, d.pair.t);
   }  // a single-sample stream has zero derivative
   const std::uint64_t lo = k >= 2 ? k - 2 : 0, hi = std::min<std::uint64_t>(k + 2, n - 1);
   Vec3 st = Vec3::Zero(), ss = Vec3::Zero();

@@ -29,8 +29,8 @@ RelativeSignEvidence resolve_relative_sign(const SampleSpan& w, const JointParam
       circular_variance_of_difference(angle_series(w, minus, bt, PlaneBasis::initial(minus.j_s)));
   double num_p = 0.0, num_m = 0.0, den = 0.0;
   for (const DerivedSample* d : w) {
-    const double at = joint_centre_acceleration(d->s.acc_t, d->s.gyr_t, d->dgyr_t, p.o_t).dot(p.j_t);
-    const double as = joint_centre_acceleration(d->s.acc_s, d->s.gyr_s, d->dgyr_s, p.o_s).dot(p.j_s);
+    const double at = joint_centre_acceleration(d->pair.acc_t, d->pair.gyr_t, d->dgyr_t, p.o_t).dot(p.j_t);
+    const double as = joint_centre_acceleration(d->pair.acc_s, d->pair.gyr_s, d->dgyr_s, p.o_s).dot(p.j_s);
     num_p += (at - as) * (at - as);
     num_m += (at + as) * (at + as);
     den += at * at + as * as;

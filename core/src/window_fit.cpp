@@ -31,8 +31,8 @@ NormalEquations<4> axis_normal_equations(const SampleSpan& w, const Eigen::Vecto
     const double sum_sq = ne.sum_sq;
     const int rows = ne.rows;
     for (const DerivedSample* d : w) {
-      const Vec3 at = joint_centre_acceleration(d->s.acc_t, d->s.gyr_t, d->dgyr_t, *o_t);
-      const Vec3 as = joint_centre_acceleration(d->s.acc_s, d->s.gyr_s, d->dgyr_s, *o_s);
+      const Vec3 at = joint_centre_acceleration(d->pair.acc_t, d->pair.gyr_t, d->dgyr_t, *o_t);
+      const Vec3 as = joint_centre_acceleration(d->pair.acc_s, d->pair.gyr_s, d->dgyr_s, *o_s);
       const double e = axial_residual_and_jacobian(at, as, axial_weight, axes, &h);
       ne.add(h, e);
     }
@@ -69,13 +69,13 @@ void smooth_gyros(std::vector<DerivedSample>& d, double half_width_s) {
   if (n == 0) return;
   int l = 0;
   if (half_width_s > 0.0 && n > 1) {
-    const double dt = (d.back().s.t - d.front().s.t) / static_cast<double>(n - 1);
+    const double dt = (d.back().pair.t - d.front().pair.t) / static_cast<double>(n - 1);
     if (dt > 0.0) l = static_cast<int>(std::lround(half_width_s / dt));
   }
   if (l <= 0) {
     for (DerivedSample& x : d) {
-      x.sgyr_t = x.s.gyr_t;
-      x.sgyr_s = x.s.gyr_s;
+      x.sgyr_t = x.pair.gyr_t;
+      x.sgyr_s = x.pair.gyr_s;
     }
     return;
   }
@@ -85,7 +85,7 @@ void smooth_gyros(std::vector<DerivedSample>& d, double half_width_s) {
   std::vector<Six> c(n + 1, Six::Zero());
   for (std::size_t i = 0; i < n; ++i) {
     Six v;
-    v << d[i].s.gyr_t, d[i].s.gyr_s, d[i].s.acc_t, d[i].s.acc_s, d[i].dgyr_t, d[i].dgyr_s;
+    v << d[i].pair.gyr_t, d[i].pair.gyr_s, d[i].pair.acc_t, d[i].pair.acc_s, d[i].dgyr_t, d[i].dgyr_s;
     c[i + 1] = c[i] + v;
   }
   const std::size_t ul = static_cast<std::size_t>(l);
@@ -94,20 +94,20 @@ void smooth_gyros(std::vector<DerivedSample>& d, double half_width_s) {
     const Six m = (c[hi + 1] - c[lo]) / static_cast<double>(hi - lo + 1);
     d[i].sgyr_t = m.segment<3>(0);
     d[i].sgyr_s = m.segment<3>(3);
-    d[i].s.acc_t = m.segment<3>(6);
-    d[i].s.acc_s = m.segment<3>(9);
+    d[i].pair.acc_t = m.segment<3>(6);
+    d[i].pair.acc_s = m.segment<3>(9);
     d[i].dgyr_t = m.segment<3>(12);
     d[i].dgyr_s = m.segment<3>(15);
-    d[i].s.gyr_t = d[i].sgyr_t;
-    d[i].s.gyr_s = d[i].sgyr_s;
+    d[i].pair.gyr_t = d[i].sgyr_t;
+    d[i].pair.gyr_s = d[i].sgyr_s;
   }
 }
 
 void gyro_rms(const SampleSpan& w, double* rms_t, double* rms_s) {
   double st = 0.0, ss = 0.0;
   for (const DerivedSample* d : w) {
-    st += d->s.gyr_t.squaredNorm();
-    ss += d->s.gyr_s.squaredNorm();
+    st += d->pair.gyr_t.squaredNorm();
+    ss += d->pair.gyr_s.squaredNorm();
   }
   const double n = std::max<double>(1.0, static_cast<double>(w.size()));
   *rms_t = std::sqrt(st / n);
@@ -214,8 +214,8 @@ NormalEquations<6> position_normal_equations(const SampleSpan& w, const Vec3& o_
   NormalEquations<6> ne;
   Eigen::Matrix<double, 1, 6> h;
   for (const DerivedSample* d : w) {
-    const double e = position_residual_and_jacobian(d->s.acc_t, d->s.gyr_t, d->dgyr_t, o_t,
-                                                    d->s.acc_s, d->s.gyr_s, d->dgyr_s, o_s, &h);
+    const double e = position_residual_and_jacobian(d->pair.acc_t, d->pair.gyr_t, d->dgyr_t, o_t,
+                                                    d->pair.acc_s, d->pair.gyr_s, d->dgyr_s, o_s, &h);
     ne.add(h, e);
   }
   return ne;

@@ -51,7 +51,7 @@ bool StillSpanDetector::is_still(const DerivedSample& d, const StandingZero& p) 
   const auto still = [&](const Vec3& g, const Vec3& a) {
     return g.allFinite() && a.allFinite() && g.norm() < p.max_gyro && std::abs(a.norm() - kGravity) < p.max_acc_dev;
   };
-  return still(d.s.gyr_t, d.s.acc_t) && still(d.s.gyr_s, d.s.acc_s);
+  return still(d.pair.gyr_t, d.pair.acc_t) && still(d.pair.gyr_s, d.pair.acc_s);
 }
 
 bool StillSpanDetector::push(const DerivedSample& d) {
@@ -61,7 +61,7 @@ bool StillSpanDetector::push(const DerivedSample& d) {
     return false;
   }
   run_.push_back(d);
-  if (d.s.t - run_.front().s.t >= p_.min_still_s || run_.size() >= kMaxSpanSamples) {
+  if (d.pair.t - run_.front().pair.t >= p_.min_still_s || run_.size() >= kMaxSpanSamples) {
     found_ = true;
     return true;
   }

@@ -218,8 +218,8 @@ void feed_joint(std::size_t k, ImuInput& input, JointFitState& f, InputGuard& gu
     }
     f.last_seq = p->seq;
     f.remember(p->timestamp_ns);
-    if (guard.accept(p->s))
-      if (auto u = f.fitter.push(p->s)) pub.publish(k, *u);
+    if (guard.accept(p->pair))
+      if (auto u = f.fitter.push(p->pair)) pub.publish(k, *u);
     progress.processed(in.config.id, p->seq);
   }
   if (f.finished || !in.pairer.finished()) return;

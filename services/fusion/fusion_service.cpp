@@ -95,14 +95,14 @@ bool FusionService::push_pair(std::size_t k, const PairedSample& p) {
     j.first_seq = p.seq;
   }
   j.last_seq = p.seq;
-  if (!guards_[k].accept(p.s)) {  // an implausible pair never reaches the fusion
+  if (!guards_[k].accept(p.pair)) {  // an implausible pair never reaches the fusion
     progress_->processed(id, p.seq);
     return false;
   }
   j.origins.push({p.seq, p.timestamp_ns, p.publish_ns});
   j.input_publish_ns = p.publish_ns;
   if (!lockstep_mode_) j.live.adoption.sample(j.live.pushed++, p.timestamp_ns);
-  if (auto out = j.fusion.push(p.s)) after_output(k, *out);
+  if (auto out = j.fusion.push(p.pair)) after_output(k, *out);
   progress_->processed(id, p.seq);
   return true;
 }

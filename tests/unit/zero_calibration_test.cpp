@@ -69,11 +69,11 @@ AbsError abs_error(const jf::PipelineRun& run, const jf::sim::SimResult& s, doub
 jf::DerivedSample still_sample(std::uint64_t k, double rate, double gyro) {
   jf::DerivedSample d;
   d.index = k;
-  d.s.t = static_cast<double>(k) / rate;
-  d.s.gyr_t = jf::Vec3(gyro, 0, 0);
-  d.s.gyr_s = jf::Vec3(0, gyro, 0);
-  d.s.acc_t = jf::Vec3(0, 0, 9.81);
-  d.s.acc_s = jf::Vec3(0, 9.81, 0);
+  d.pair.t = static_cast<double>(k) / rate;
+  d.pair.gyr_t = jf::Vec3(gyro, 0, 0);
+  d.pair.gyr_s = jf::Vec3(0, gyro, 0);
+  d.pair.acc_t = jf::Vec3(0, 0, 9.81);
+  d.pair.acc_s = jf::Vec3(0, 9.81, 0);
   return d;
 }
 }  // namespace
@@ -100,9 +100,9 @@ TEST(StillSpan, RejectsAccelerationAwayFromGravityAndBadConfig) {
   p.enabled = true;
   jf::DerivedSample d = still_sample(0, 100.0, 0.0);
   EXPECT_TRUE(jf::StillSpanDetector::is_still(d, p));
-  d.s.acc_t = jf::Vec3(0, 0, 12.0);  // accelerating: not a pose
+  d.pair.acc_t = jf::Vec3(0, 0, 12.0);  // accelerating: not a pose
   EXPECT_FALSE(jf::StillSpanDetector::is_still(d, p));
-  d.s.acc_t = jf::Vec3(0, 0, std::nan(""));
+  d.pair.acc_t = jf::Vec3(0, 0, std::nan(""));
   EXPECT_FALSE(jf::StillSpanDetector::is_still(d, p));
   p.min_still_s = 0.0;
   EXPECT_FALSE(jf::validate(p));

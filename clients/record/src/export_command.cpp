@@ -131,7 +131,7 @@ int export_imu(const ExportOptions& opt, const Loaded& L) {
   std::vector<ImuPairSample> pairs;
   std::size_t n_prox = 0, n_dist = 0;
   auto drain = [&] {
-    while (auto p = pairer.next()) pairs.push_back(p->s);
+    while (auto p = pairer.next()) pairs.push_back(p->pair);
   };
   for (const auto& s : L.imu) {
     const bool is_prox = s.sensor_id() == prox, is_dist = s.sensor_id() == dist;

@@ -21,7 +21,7 @@ Vec3 five_point_derivative(const Vec3& gm2, const Vec3& gm1, const Vec3& gp1, co
 // A paired sample with the derivatives of both gyros attached.
 struct DerivedSample {
   std::uint64_t index = 0;  // 0-based position in the stream
-  ImuPairSample s;
+  ImuPairSample pair;       // the reading of both sensors it was derived from
   Vec3 dgyr_t = Vec3::Zero();  // rad/s^2
   Vec3 dgyr_s = Vec3::Zero();  // rad/s^2
   // Centred 5-sample mean of each gyro (same look-ahead as the derivative; fewer samples at the

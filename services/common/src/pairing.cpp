@@ -20,11 +20,11 @@ std::optional<PairedSample> JointPairer::next() {
       continue;
     }
     PairedSample out;
-    out.s.t = p.time_s;
-    out.s.gyr_t = p.gyr;
-    out.s.acc_t = p.acc;
-    out.s.gyr_s = d.gyr;
-    out.s.acc_s = d.acc;
+    out.pair.t = p.time_s;
+    out.pair.gyr_t = p.gyr;
+    out.pair.acc_t = p.acc;
+    out.pair.gyr_s = d.gyr;
+    out.pair.acc_s = d.acc;
     out.seq = p.seq;
     out.timestamp_ns = p.timestamp_ns;
     out.publish_ns = std::max(p.publish_ns, d.publish_ns);

@@ -21,7 +21,7 @@ struct StampedReading {
 };
 
 struct PairedSample {
-  ImuPairSample s;
+  ImuPairSample pair;              // both sensors' readings at the proximal timestamp
   std::uint64_t seq = 0;           // proximal seq
   std::int64_t timestamp_ns = 0;   // proximal timestamp
   std::int64_t publish_ns = 0;     // later of the two gateway publish stamps
