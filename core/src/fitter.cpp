@@ -190,16 +190,16 @@ bool finite(const JointParams& p) {
 }
 }  // namespace
 
-ParameterFitter::ParameterFitter(const FitterParams& params) : given_(params), p_(params), s_(1) {
-  if (!p_.zero.enabled) s_.standing = StillSpanDetector(p_.standing);
+ParameterFitter::ParameterFitter(const FitterParams& params) : given_(params), p_(params), state_(1) {
+  if (!p_.zero.enabled) state_.standing = StillSpanDetector(p_.standing);
   // Warm start: the seed is the estimate in use from the first boundary on, as if fitted with
   // RMS e_j = cost_j, so the slip check (and the regular refits) judge it like any fit.
   if (p_.warm_start.enabled) {
-    s_.has_params = true;
-    s_.current = p_.warm_start.params;
-    s_.version = 1;
-    s_.last_status = FitStatus::Fitted;
-    s_.baseline_cost_j = p_.warm_start.cost_j;
+    state_.has_params = true;
+    state_.current = p_.warm_start.params;
+    state_.version = 1;
+    state_.last_status = FitStatus::Fitted;
+    state_.baseline_cost_j = p_.warm_start.cost_j;
   }
   // All counts given in samples: nothing to wait for (the rate does not matter).
   if (auto g = BoundaryGrid::once_known(given_, std::nullopt)) install_grid(*g);
@@ -210,22 +210,22 @@ ParameterFitter::ParameterFitter(const FitterParams& params) : given_(params), p
 void ParameterFitter::install_grid(const BoundaryGrid& g) {
   p_ = resolved_for_rate(given_, g.rate_hz());
   grid_ = g;
-  s_.window = SampleWindow(static_cast<std::size_t>(g.window() + 4 * g.check_every() + 16));
+  state_.window = SampleWindow(static_cast<std::size_t>(g.window() + 4 * g.check_every() + 16));
   std::vector<DerivedSample> early;
-  early.swap(s_.before_rate);
+  early.swap(state_.before_rate);
   for (const DerivedSample& d : early) on_sample(d);
 }
 
-std::optional<ParamsUpdate> ParameterFitter::push(const ImuPairSample& s) {
-  ++s_.pushed;
-  const std::optional<DerivedSample> d = s_.delay.push(s);
+std::optional<ParamsUpdate> ParameterFitter::push(const ImuPairSample& sample) {
+  ++state_.pushed;
+  const std::optional<DerivedSample> d = state_.delay.push(sample);
   if (!grid_) {
-    s_.rate.push(s.t);
-    if (s_.rate.ready()) install_grid(BoundaryGrid::for_rate(given_, s_.rate.rate_hz()));
+    state_.rate.push(sample.t);
+    if (state_.rate.ready()) install_grid(BoundaryGrid::for_rate(given_, state_.rate.rate_hz()));
   }
   if (!d) return std::nullopt;
   if (!grid_) {
-    s_.before_rate.push_back(*d);
+    state_.before_rate.push_back(*d);
     return std::nullopt;
   }
   return on_sample(*d);
@@ -234,33 +234,33 @@ std::optional<ParamsUpdate> ParameterFitter::push(const ImuPairSample& s) {
 std::vector<ParamsUpdate> ParameterFitter::finish() {
   std::vector<ParamsUpdate> out;
   if (!grid_) {  // a stream shorter than the probe
-    s_.rate.finish();
-    install_grid(BoundaryGrid::for_rate(given_, s_.rate.rate_hz()));
+    state_.rate.finish();
+    install_grid(BoundaryGrid::for_rate(given_, state_.rate.rate_hz()));
   }
-  for (const DerivedSample& d : s_.delay.finish())
+  for (const DerivedSample& d : state_.delay.finish())
     if (auto u = on_sample(d)) out.push_back(*u);
   return out;
 }
 
 std::optional<ParamsUpdate> ParameterFitter::on_sample(const DerivedSample& d) {
-  s_.window.append(d);
-  if (p_.zero.enabled && d.pair.t >= p_.zero.t0 && d.pair.t <= p_.zero.t1 && s_.zero_samples.size() < 20000)
-    s_.zero_samples.push_back(d);
+  state_.window.append(d);
+  if (p_.zero.enabled && d.pair.t >= p_.zero.t0 && d.pair.t <= p_.zero.t1 && state_.zero_samples.size() < 20000)
+    state_.zero_samples.push_back(d);
   // The standing pose stands in for the neutral pose of the flexion sign (the same span the fusion
   // calibrates on: both detect it on the same samples).
-  if (s_.standing.push(d)) s_.zero_samples = s_.standing.samples();
+  if (state_.standing.push(d)) state_.zero_samples = state_.standing.samples();
   if (!grid_->is_boundary(d.index)) return std::nullopt;
   return process_boundary(d.index);
 }
 
 ParameterFitter::Span ParameterFitter::span(std::uint64_t first, std::uint64_t last) const {
   Span out;
-  first = std::max(first, s_.window.first_available());
+  first = std::max(first, state_.window.first_available());
   if (last < first) return out;
   out.data.reserve(last - first + 1);
   for (std::uint64_t k = first; k <= last; ++k) {
-    out.data.push_back(s_.window.at(k));
-    out.raw.push_back(&s_.window.at(k));
+    out.data.push_back(state_.window.at(k));
+    out.raw.push_back(&state_.window.at(k));
   }
   smooth_gyros(out.data, p_.axis_smoothing_s);
   out.ptrs.reserve(out.data.size());
@@ -269,9 +269,9 @@ ParameterFitter::Span ParameterFitter::span(std::uint64_t first, std::uint64_t l
 }
 
 double ParameterFitter::zero_interval_mean(const JointParams& p) const {
-  if (s_.zero_samples.empty()) return std::numeric_limits<double>::quiet_NaN();
+  if (state_.zero_samples.empty()) return std::numeric_limits<double>::quiet_NaN();
   SampleSpan w;
-  for (const DerivedSample& d : s_.zero_samples) w.push_back(&d);
+  for (const DerivedSample& d : state_.zero_samples) w.push_back(&d);
   const AngleSeries a = angle_series(w, p, PlaneBasis::initial(p.j_t), PlaneBasis::initial(p.j_s));
   return std::accumulate(a.acc.begin(), a.acc.end(), 0.0) / static_cast<double>(a.acc.size());
 }
@@ -281,17 +281,17 @@ ParamsUpdate ParameterFitter::boundary_update(std::uint64_t b, bool is_window) c
   ParamsUpdate u;
   u.boundary_index = (b + 1) / static_cast<std::uint64_t>(p_.check_every) - 1;
   u.boundary_sample = b;
-  u.window_index = s_.window_count > 0 ? s_.window_count - 1 : 0;
+  u.window_index = state_.window_count > 0 ? state_.window_count - 1 : 0;
   u.kind = is_window ? BoundaryKind::Window : BoundaryKind::Check;
   show_estimate_in_use(u);
   return u;
 }
 
 void ParameterFitter::show_estimate_in_use(ParamsUpdate& u) const {
-  u.has_params = s_.has_params;
-  u.params = s_.current;
-  u.version = s_.version;
-  u.status = s_.last_status;
+  u.has_params = state_.has_params;
+  u.params = state_.current;
+  u.version = state_.version;
+  u.status = state_.last_status;
 }
 
 // One boundary. The steps run in order of precedence, and the first that produces new
@@ -300,15 +300,15 @@ void ParameterFitter::show_estimate_in_use(ParamsUpdate& u) const {
 // them fits repeats the estimate in use.
 ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
   const bool is_window = (b + 1) % static_cast<std::uint64_t>(p_.effective_hop()) == 0;
-  if (is_window) ++s_.window_count;
+  if (is_window) ++state_.window_count;
   ParamsUpdate u = boundary_update(b, is_window);
 
-  if (s_.has_params && p_.slip_detection) monitor_slip(b);
-  if (s_.slip.start >= 0)
+  if (state_.has_params && p_.slip_detection) monitor_slip(b);
+  if (state_.slip.start >= 0)
     if (auto refit = refit_after_slip(b, u)) return *refit;
-  if (!is_window && s_.slip.start < 0)
+  if (!is_window && state_.slip.start < 0)
     if (auto refit = grow_post_slip_refit(b, u)) return *refit;
-  if (!is_window && s_.slip.start < 0 && p_.fast_start_s > 0.0)
+  if (!is_window && state_.slip.start < 0 && p_.fast_start_s > 0.0)
     if (auto fs = fast_start(b, u)) return *fs;
   if (!is_window) return u;
   return scheduled_window(b, std::move(u));
@@ -319,27 +319,27 @@ ParamsUpdate ParameterFitter::process_boundary(std::uint64_t b) {
 // the parameters in use; otherwise it was no slip and the estimate in use is put back. A whole
 // window without a usable refit abandons the detection. Refreshes `u` when the state changed.
 std::optional<ParamsUpdate> ParameterFitter::refit_after_slip(std::uint64_t b, ParamsUpdate& u) {
-  const std::uint64_t first = static_cast<std::uint64_t>(s_.slip.fit_first);
+  const std::uint64_t first = static_cast<std::uint64_t>(state_.slip.fit_first);
   const std::uint64_t len = b >= first ? b - first + 1 : 0;
-  if (len < s_.slip.min_refit) return std::nullopt;
+  if (len < state_.slip.min_refit) return std::nullopt;
   const Span post_slip = span(first, b);
-  const double old_rms = axis_rms(post_slip.ptrs, s_.current.j_t, s_.current.j_s);
-  const EstimateInUse before{s_.current, s_.version, s_.baseline_cost_j};
+  const double old_rms = axis_rms(post_slip.ptrs, state_.current.j_t, state_.current.j_s);
+  const EstimateInUse before{state_.current, state_.version, state_.baseline_cost_j};
   ParamsUpdate trial = u;
   if (fit_range(first, b, FitMode::Slip, trial)) {
     if (trial.cost_j < 0.5 * old_rms) {
       trial.status = FitStatus::SlipRefit;
-      trial.slip_sample = slip_change_point(before.params, s_.current, b);
-      s_.slip.change_point = trial.slip_sample;
-      s_.last_status = FitStatus::SlipRefit;
-      s_.slip.post_slip_first = s_.slip.fit_first;
-      s_.slip.last_refit_len = len;
+      trial.slip_sample = slip_change_point(before.params, state_.current, b);
+      state_.slip.change_point = trial.slip_sample;
+      state_.last_status = FitStatus::SlipRefit;
+      state_.slip.post_slip_first = state_.slip.fit_first;
+      state_.slip.last_refit_len = len;
       end_slip_detection();
       return trial;
     }
-    s_.current = before.params;  // not better than the old parameters: it was no slip
-    s_.version = before.version;
-    s_.baseline_cost_j = before.baseline_cost_j;
+    state_.current = before.params;  // not better than the old parameters: it was no slip
+    state_.version = before.version;
+    state_.baseline_cost_j = before.baseline_cost_j;
     end_slip_detection();
   } else if (len >= static_cast<std::uint64_t>(p_.window)) {
     end_slip_detection();  // never found usable post-slip data: give up on this detection
@@ -349,30 +349,30 @@ std::optional<ParamsUpdate> ParameterFitter::refit_after_slip(std::uint64_t b, P
 }
 
 void ParameterFitter::end_slip_detection() {
-  s_.slip.start = -1;
-  s_.slip.elevated_run = 0;
+  state_.slip.start = -1;
+  state_.slip.elevated_run = 0;
 }
 
 // Step 2. After a slip refit, regular refits on the growing post-slip data, each on at least
 // twice the samples of the last, until the post-slip data fill a window (the scheduled windows
 // then take over).
 std::optional<ParamsUpdate> ParameterFitter::grow_post_slip_refit(std::uint64_t b, const ParamsUpdate& u) {
-  if (s_.slip.post_slip_first < 0 || s_.slip.last_refit_len == 0) return std::nullopt;
-  const std::uint64_t first = static_cast<std::uint64_t>(s_.slip.post_slip_first);
+  if (state_.slip.post_slip_first < 0 || state_.slip.last_refit_len == 0) return std::nullopt;
+  const std::uint64_t first = static_cast<std::uint64_t>(state_.slip.post_slip_first);
   const std::uint64_t len = b - first + 1;
   if (len >= static_cast<std::uint64_t>(p_.window)) {
-    s_.slip.last_refit_len = 0;
+    state_.slip.last_refit_len = 0;
     return std::nullopt;
   }
-  if (len < 2 * s_.slip.last_refit_len) return std::nullopt;
+  if (len < 2 * state_.slip.last_refit_len) return std::nullopt;
   ParamsUpdate trial = u;
   if (!fit_range(first, b, FitMode::Regular, trial)) return std::nullopt;
   trial.status = FitStatus::SlipRefit;
   // Same slip: the fusion turns its pre-slip basis again with these better parameters and
   // re-anchors over the longer post-slip span (AngleFusion::adopt).
-  trial.slip_sample = s_.slip.change_point;
-  s_.last_status = FitStatus::SlipRefit;
-  s_.slip.last_refit_len = len;
+  trial.slip_sample = state_.slip.change_point;
+  state_.last_status = FitStatus::SlipRefit;
+  state_.slip.last_refit_len = len;
   return trial;
 }
 
@@ -381,17 +381,17 @@ std::optional<ParamsUpdate> ParameterFitter::grow_post_slip_refit(std::uint64_t 
 ParamsUpdate ParameterFitter::scheduled_window(std::uint64_t b, ParamsUpdate u) {
   const std::uint64_t window = static_cast<std::uint64_t>(p_.window);
   std::uint64_t first = b + 1 >= window ? b + 1 - window : 0;
-  if (s_.slip.post_slip_first >= 0) first = std::max(first, static_cast<std::uint64_t>(s_.slip.post_slip_first));
-  u.status = s_.has_params ? FitStatus::Held : FitStatus::Initialising;  // unless the fit says so
-  if (s_.slip.start >= 0) {
+  if (state_.slip.post_slip_first >= 0) first = std::max(first, static_cast<std::uint64_t>(state_.slip.post_slip_first));
+  u.status = state_.has_params ? FitStatus::Held : FitStatus::Initialising;  // unless the fit says so
+  if (state_.slip.start >= 0) {
     u.note = "slip suspected: waiting for post-slip data";
-    s_.last_status = u.status;
+    state_.last_status = u.status;
     return u;
   }
-  const FitMode mode = s_.has_params ? FitMode::Regular : FitMode::First;
+  const FitMode mode = state_.has_params ? FitMode::Regular : FitMode::First;
   const bool fitted = fit_range(first, b, mode, u);
-  s_.last_status = u.status;
-  if (mode == FitMode::First && fitted) s_.settle_until = static_cast<std::int64_t>(b + window);
+  state_.last_status = u.status;
+  if (mode == FitMode::First && fitted) state_.settle_until = static_cast<std::int64_t>(b + window);
   return u;
 }
 
@@ -405,10 +405,10 @@ std::optional<ParamsUpdate> ParameterFitter::fast_start(std::uint64_t b, const P
   const std::uint64_t window = static_cast<std::uint64_t>(p_.window);
   const std::uint64_t n = b + 1;
   const std::uint64_t first = n >= window ? n - window : 0;
-  if (!s_.has_params) {
-    const double dt = b > s_.window.first_available()
-                          ? (s_.window.at(b).pair.t - s_.window.at(s_.window.first_available()).pair.t) /
-                                static_cast<double>(b - s_.window.first_available())
+  if (!state_.has_params) {
+    const double dt = b > state_.window.first_available()
+                          ? (state_.window.at(b).pair.t - state_.window.at(state_.window.first_available()).pair.t) /
+                                static_cast<double>(b - state_.window.first_available())
                           : 0.0;
     if (!(dt > 0.0) || static_cast<double>(n) * dt < p_.fast_start_s) return std::nullopt;
     // Cheap motion test on the last fast_start_s before the multi-start.
@@ -416,14 +416,14 @@ std::optional<ParamsUpdate> ParameterFitter::fast_start(std::uint64_t b, const P
     if (!both_sensors_move(span(b + 1 - recent, b).ptrs)) return std::nullopt;
     ParamsUpdate trial = u;
     if (!fit_range(first, b, FitMode::First, trial, p_.fast_start_min_info)) return std::nullopt;
-    s_.last_status = trial.status;
-    s_.settle_until = static_cast<std::int64_t>(b + window);
+    state_.last_status = trial.status;
+    state_.settle_until = static_cast<std::int64_t>(b + window);
     return trial;
   }
-  if (static_cast<std::int64_t>(b) > s_.settle_until) return std::nullopt;
+  if (static_cast<std::int64_t>(b) > state_.settle_until) return std::nullopt;
   ParamsUpdate trial = u;
   if (fit_range(first, b, FitMode::Regular, trial)) {
-    s_.last_status = trial.status;
+    state_.last_status = trial.status;
     return trial;
   }
   return std::nullopt;
@@ -436,11 +436,12 @@ std::optional<ParamsUpdate> ParameterFitter::fast_start(std::uint64_t b, const P
 std::int64_t ParameterFitter::slip_change_point(const JointParams& old_p, const JointParams& new_p,
                                                 std::uint64_t b) const {
   const std::uint64_t ce = static_cast<std::uint64_t>(p_.check_every);
-  const std::uint64_t lo0 = static_cast<std::uint64_t>(std::max<std::int64_t>(0, s_.slip.start - static_cast<std::int64_t>(2 * ce)));
-  const std::uint64_t hi = std::min<std::uint64_t>(b, static_cast<std::uint64_t>(s_.slip.fit_first) + 2 * ce);
+  const std::uint64_t lo0 =
+      static_cast<std::uint64_t>(std::max<std::int64_t>(0, state_.slip.start - static_cast<std::int64_t>(2 * ce)));
+  const std::uint64_t hi = std::min<std::uint64_t>(b, static_cast<std::uint64_t>(state_.slip.fit_first) + 2 * ce);
   const Span sw = span(lo0, hi);
   const SampleSpan& w = sw.ptrs;
-  if (w.size() < 2) return s_.slip.start;
+  if (w.size() < 2) return state_.slip.start;
   std::vector<double> old_c(w.size() + 1, 0.0), new_c(w.size() + 1, 0.0);
   for (std::size_t i = 0; i < w.size(); ++i) {
     const double eo = axis_residual(w[i]->sgyr_t, w[i]->sgyr_s, old_p.j_t, old_p.j_s);
@@ -466,26 +467,27 @@ void ParameterFitter::monitor_slip(std::uint64_t b) {
   const Span sw = span(first, b);
   const SampleSpan& w = sw.ptrs;
   if (!both_sensors_move(w)) return;  // too little motion to tell either way
-  const double rms = axis_rms(w, s_.current.j_t, s_.current.j_s);
-  const bool elevated = rms > std::max(p_.slip_ratio * s_.baseline_cost_j, p_.slip_floor);
+  const double rms = axis_rms(w, state_.current.j_t, state_.current.j_s);
+  const bool elevated = rms > std::max(p_.slip_ratio * state_.baseline_cost_j, p_.slip_floor);
   if (!elevated) {
-    s_.slip.elevated_run = 0;
+    state_.slip.elevated_run = 0;
     return;
   }
-  if (s_.slip.elevated_run == 0) s_.slip.elevated_first = static_cast<std::int64_t>(first);
-  ++s_.slip.elevated_run;
-  if (s_.slip.elevated_run >= p_.slip_blocks && s_.slip.start < 0) {
-    s_.slip.start = s_.slip.elevated_first;
+  if (state_.slip.elevated_run == 0) state_.slip.elevated_first = static_cast<std::int64_t>(first);
+  ++state_.slip.elevated_run;
+  if (state_.slip.elevated_run >= p_.slip_blocks && state_.slip.start < 0) {
+    state_.slip.start = state_.slip.elevated_first;
     // Skip the slip motion itself: slip_settle_s, and at least the first elevated block.
-    const std::uint64_t e0 = static_cast<std::uint64_t>(s_.slip.elevated_first);
-    const double dt = b > e0 ? (s_.window.at(b).pair.t - s_.window.at(e0).pair.t) / static_cast<double>(b - e0) : 0.0;
+    const std::uint64_t e0 = static_cast<std::uint64_t>(state_.slip.elevated_first);
+    const double dt =
+        b > e0 ? (state_.window.at(b).pair.t - state_.window.at(e0).pair.t) / static_cast<double>(b - e0) : 0.0;
     std::int64_t skip = static_cast<std::int64_t>(ce);
     if (dt > 0.0) skip = std::max(skip, static_cast<std::int64_t>(std::lround(p_.slip_settle_s / dt)));
-    s_.slip.fit_first = s_.slip.elevated_first + skip;
+    state_.slip.fit_first = state_.slip.elevated_first + skip;
     // In seconds like the settle time (measured on the same samples).
-    s_.slip.min_refit = static_cast<std::uint64_t>(p_.slip_min_refit);
+    state_.slip.min_refit = static_cast<std::uint64_t>(p_.slip_min_refit);
     if (p_.slip_min_refit == 0)
-      s_.slip.min_refit = dt > 0.0 ? static_cast<std::uint64_t>(std::max(1L, std::lround(p_.slip_min_refit_s / dt)))
+      state_.slip.min_refit = dt > 0.0 ? static_cast<std::uint64_t>(std::max(1L, std::lround(p_.slip_min_refit_s / dt)))
                                    : static_cast<std::uint64_t>(p_.window / 3);
   }
 }
@@ -548,7 +550,7 @@ void ParameterFitter::describe_span(const SampleSpan& w, ParamsUpdate& u) const 
   u.fit_last_sample = w.back()->index;
   u.t_begin = w.front()->pair.t;
   u.t_end = w.back()->pair.t;
-  if (s_.has_params) u.cost_j = axis_rms(w, s_.current.j_t, s_.current.j_s);
+  if (state_.has_params) u.cost_j = axis_rms(w, state_.current.j_t, state_.current.j_s);
 }
 
 // Both sensors turn by at least min_gyro_rms (RMS |g|): a still sensor says nothing about its axis.
@@ -570,9 +572,9 @@ AxisFit ParameterFitter::fit_axes_for(FitMode mode, const SampleSpan& w) const {
   const EkfConfig c = ekf_config(p_);
   if (mode == FitMode::First) return fit_axes_multistart(w, p_.multistart_grid, c);
   const bool regular = mode == FitMode::Regular;
-  const AxisFit af = fit_axes(w, s_.current.j_t, s_.current.j_s, c,
-                              p_.carry_covariance && regular ? &s_.cov_j : nullptr,
-                              regular ? &s_.current.o_t : nullptr, regular ? &s_.current.o_s : nullptr);
+  const AxisFit af = fit_axes(w, state_.current.j_t, state_.current.j_s, c,
+                              p_.carry_covariance && regular ? &state_.cov_j : nullptr,
+                              regular ? &state_.current.o_t : nullptr, regular ? &state_.current.o_s : nullptr);
   if (mode == FitMode::Slip && residual_too_large(af)) return fit_axes_multistart(w, p_.multistart_grid, c);
   return af;
 }
@@ -588,8 +590,8 @@ bool ParameterFitter::confirms_estimate_in_use(const AxisFit& af, ParamsUpdate& 
 }
 
 ParameterFitter::Offsets ParameterFitter::offsets_in_use() const {
-  if (!s_.has_params) return {Vec3::Zero(), Vec3::Zero()};
-  return {s_.current.o_t, s_.current.o_s};
+  if (!state_.has_params) return {Vec3::Zero(), Vec3::Zero()};
+  return {state_.current.o_t, state_.current.o_s};
 }
 
 // A regular window's axes: e_j cannot tell j from -j, so each stays on the side of the one in use.
@@ -597,8 +599,8 @@ JointParams ParameterFitter::continued_axes(const AxisFit& af) const {
   JointParams np;
   np.j_t = af.j_t;
   np.j_s = af.j_s;
-  if (np.j_t.dot(s_.current.j_t) < 0.0) np.j_t = -np.j_t;
-  if (np.j_s.dot(s_.current.j_s) < 0.0) np.j_s = -np.j_s;
+  if (np.j_t.dot(state_.current.j_t) < 0.0) np.j_t = -np.j_t;
+  if (np.j_s.dot(state_.current.j_s) < 0.0) np.j_s = -np.j_s;
   return np;
 }
 
@@ -635,7 +637,7 @@ JointParams ParameterFitter::axes_with_signs(const SampleSpan& w, FitMode mode, 
 // not flip at a slip); a first fit takes the flexion convention, from the neutral pose when it is
 // automatic (flexion_sign 0) or as configured.
 int ParameterFitter::global_axis_sign(const SampleSpan& w, FitMode mode, const JointParams& np) const {
-  if (mode == FitMode::Slip) return np.j_t.dot(s_.current.j_t) + np.j_s.dot(s_.current.j_s) >= 0.0 ? +1 : -1;
+  if (mode == FitMode::Slip) return np.j_t.dot(state_.current.j_t) + np.j_s.dot(state_.current.j_s) >= 0.0 ? +1 : -1;
   if (p_.flexion_sign == 0) return flexion_sign_heuristic(w, np, zero_interval_mean(np));
   return canonical_axis_sign(np.j_t) * p_.flexion_sign;
 }
@@ -645,7 +647,7 @@ int ParameterFitter::global_axis_sign(const SampleSpan& w, FitMode mode, const J
 PositionFit ParameterFitter::fit_positions_for(const SampleSpan& raw, FitMode mode, const Offsets& o0,
                                                const JointParams& np) const {
   const bool carry_o = p_.carry_covariance && mode == FitMode::Regular;
-  return fit_positions(raw, o0.o_t, o0.o_s, np.j_t, np.j_s, ekf_config(p_), carry_o ? &s_.cov_o : nullptr);
+  return fit_positions(raw, o0.o_t, o0.o_s, np.j_t, np.j_s, ekf_config(p_), carry_o ? &state_.cov_o : nullptr);
 }
 
 // Fitted positions are kept when finite, observable (min_pos_info) and within max_offset.
@@ -658,20 +660,20 @@ bool ParameterFitter::usable_positions(const PositionFit& pf) const {
 // the positions were fitted, null when they were held.
 void ParameterFitter::install(const JointParams& np, const AxisFit& af, FitMode mode,
                               const Eigen::Matrix<double, 6, 6>* fitted_cov_o, ParamsUpdate& u) {
-  s_.current = np;
+  state_.current = np;
   // Sign flips of the axes change the spherical angles; a fresh start of the covariance is the
   // honest choice after the first fit and after a slip.
-  s_.cov_j = mode == FitMode::Regular ? af.cov : Eigen::Matrix4d(p_.ekf_p0 * Eigen::Matrix4d::Identity());
+  state_.cov_j = mode == FitMode::Regular ? af.cov : Eigen::Matrix4d(p_.ekf_p0 * Eigen::Matrix4d::Identity());
   if (fitted_cov_o)
-    s_.cov_o = *fitted_cov_o;
+    state_.cov_o = *fitted_cov_o;
   else if (mode != FitMode::Regular)
-    s_.cov_o = p_.ekf_p0 * Eigen::Matrix<double, 6, 6>::Identity();
-  s_.has_params = true;
-  ++s_.version;
-  s_.baseline_cost_j = af.rms;
+    state_.cov_o = p_.ekf_p0 * Eigen::Matrix<double, 6, 6>::Identity();
+  state_.has_params = true;
+  ++state_.version;
+  state_.baseline_cost_j = af.rms;
   u.has_params = true;
   u.params = np;
-  u.version = s_.version;
+  u.version = state_.version;
   u.cost_j = af.rms;
   u.status = FitStatus::Fitted;
 }

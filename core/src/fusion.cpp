@@ -85,9 +85,9 @@ constexpr int kMinAutoHistory = 2048;  // samples, the former fixed default
 
 AngleFusion::AngleFusion(const FusionParams& params)
     : p_(params),
-      s_(static_cast<std::size_t>(params.history > 0 ? std::max(params.history, 64) : kMinAutoHistory), params.ckf_q,
+      state_(static_cast<std::size_t>(params.history > 0 ? std::max(params.history, 64) : kMinAutoHistory), params.ckf_q,
          params.ckf_r, params.ckf_p0) {
-  s_.standing = StillSpanDetector(p_.standing);
+  state_.standing = StillSpanDetector(p_.standing);
 }
 
 // history == 0: once the rate is known, grow the rings to history_s (never below 2048). Only the
@@ -95,78 +95,78 @@ AngleFusion::AngleFusion(const FusionParams& params)
 void AngleFusion::size_history(double rate_hz) {
   if (p_.history > 0) return;
   const std::size_t want = static_cast<std::size_t>(samples_for(p_.history_s, rate_hz, kMinAutoHistory));
-  if (want <= s_.history.capacity()) return;
+  if (want <= state_.history.capacity()) return;
   SampleWindow grown(want);
-  if (s_.any_output)
-    for (std::uint64_t k = s_.history.first_available(); k <= s_.last_index; ++k) grown.append(s_.history.at(k));
+  if (state_.any_output)
+    for (std::uint64_t k = state_.history.first_available(); k <= state_.last_index; ++k) grown.append(state_.history.at(k));
   std::vector<double> angles(want, std::numeric_limits<double>::quiet_NaN());
-  if (s_.any_output)
-    for (std::uint64_t k = s_.history.first_available(); k <= s_.last_index; ++k)
-      angles[k % want] = s_.out_angle[k % s_.out_angle.size()];
-  s_.history = std::move(grown);
-  s_.out_angle = std::move(angles);
+  if (state_.any_output)
+    for (std::uint64_t k = state_.history.first_available(); k <= state_.last_index; ++k)
+      angles[k % want] = state_.out_angle[k % state_.out_angle.size()];
+  state_.history = std::move(grown);
+  state_.out_angle = std::move(angles);
 }
 
 Status AngleFusion::request_zero(const ZeroCommand& c) {
   if (const Status v = validate(c); !v) {
-    ++s_.commands_rejected;
+    ++state_.commands_rejected;
     return v;
   }
   // Keep the queue in apply order (a stable insert: equal indices keep their arrival order).
-  auto it = s_.pending_commands.end();
-  while (it != s_.pending_commands.begin() && (it - 1)->apply_index > c.apply_index) --it;
-  if (s_.pending_commands.size() >= 64) {
-    ++s_.commands_rejected;
+  auto it = state_.pending_commands.end();
+  while (it != state_.pending_commands.begin() && (it - 1)->apply_index > c.apply_index) --it;
+  if (state_.pending_commands.size() >= 64) {
+    ++state_.commands_rejected;
     return Status::invalid("too many zero commands pending (64)");
   }
-  s_.pending_commands.insert(it, c);
+  state_.pending_commands.insert(it, c);
   return Status::ok();
 }
 
-std::optional<AngleOutput> AngleFusion::push(const ImuPairSample& s) {
-  if (!s_.rate.ready()) {
-    s_.rate.push(s.t);
-    if (s_.rate.ready()) size_history(s_.rate.rate_hz());
+std::optional<AngleOutput> AngleFusion::push(const ImuPairSample& sample) {
+  if (!state_.rate.ready()) {
+    state_.rate.push(sample.t);
+    if (state_.rate.ready()) size_history(state_.rate.rate_hz());
   }
-  const std::optional<DerivedSample> d = s_.delay.push(s);
+  const std::optional<DerivedSample> d = state_.delay.push(sample);
   if (!d) return std::nullopt;
   return process(*d);
 }
 
 std::vector<AngleOutput> AngleFusion::finish() {
-  if (!s_.rate.ready()) s_.rate.finish();
+  if (!state_.rate.ready()) state_.rate.finish();
   std::vector<AngleOutput> out;
-  for (const DerivedSample& d : s_.delay.finish()) out.push_back(process(d));
+  for (const DerivedSample& d : state_.delay.finish()) out.push_back(process(d));
   return out;
 }
 
 std::optional<AngleOutput> AngleFusion::finish_next() {
-  if (s_.pending_tail.empty() && !s_.tail_taken) {
-    if (!s_.rate.ready()) s_.rate.finish();
-    s_.pending_tail = s_.delay.finish();
-    s_.tail_taken = true;
+  if (state_.pending_tail.empty() && !state_.tail_taken) {
+    if (!state_.rate.ready()) state_.rate.finish();
+    state_.pending_tail = state_.delay.finish();
+    state_.tail_taken = true;
   }
-  if (s_.tail_pos >= s_.pending_tail.size()) return std::nullopt;
-  return process(s_.pending_tail[s_.tail_pos++]);
+  if (state_.tail_pos >= state_.pending_tail.size()) return std::nullopt;
+  return process(state_.pending_tail[state_.tail_pos++]);
 }
 
 double AngleFusion::accel_angle(const DerivedSample& d) const {
-  return jointflow::accel_angle(d, s_.current, s_.basis_t, s_.basis_s);
+  return jointflow::accel_angle(d, state_.current, state_.basis_t, state_.basis_s);
 }
 
 // One sample through the complementary filter: the accelerometer's and the gyro's angle, the
 // filter's measurement (smoothed or not), its noise, the update, then the zero and the output.
 AngleOutput AngleFusion::process(const DerivedSample& d) {
-  s_.history.append(d);
+  state_.history.append(d);
   AngleOutput o;
   o.index = d.index;
   o.t = d.pair.t;
-  s_.last_index = d.index;
-  s_.any_output = true;
+  state_.last_index = d.index;
+  state_.any_output = true;
   // Standing detection runs from the first sample on, so a stand before the first fit counts.
-  if (p_.standing.enabled && !s_.standing_done) s_.standing.push(d);
-  if (!s_.has_params) {
-    s_.out_angle[d.index % s_.out_angle.size()] = std::numeric_limits<double>::quiet_NaN();
+  if (p_.standing.enabled && !state_.standing_done) state_.standing.push(d);
+  if (!state_.has_params) {
+    state_.out_angle[d.index % state_.out_angle.size()] = std::numeric_limits<double>::quiet_NaN();
     apply_pending_commands(d.index, d.pair.t);  // refused: there is no angle to zero yet
     o.status = decide_angle_status(status_inputs());  // initialising
     return o;
@@ -175,12 +175,12 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
   const double step_dt = advance_angles(d, a);
   FilterMeasurement m = filter_measurement(d, a, step_dt);
   const double dx = filter_step(d, m, step_dt);
-  const double fused = s_.gyro_angle + dx;
-  s_.out_angle[d.index % s_.out_angle.size()] = fused;
+  const double fused = state_.gyro_angle + dx;
+  state_.out_angle[d.index % state_.out_angle.size()] = fused;
   // The plane bases' coordinates of one vector differ by the raw accelerometer angle, which the
   // fused angle tracks up to acc_offset.
-  s_.uncertainty.across_axis(s_.basis_t.project(d.pair.gyr_t), s_.basis_s.project(d.pair.gyr_s), fused - s_.acc_offset,
-                             step_dt);
+  state_.uncertainty.across_axis(state_.basis_t.project(d.pair.gyr_t), state_.basis_s.project(d.pair.gyr_s),
+                                 fused - state_.acc_offset, step_dt);
   // Lowest precedence first, so a higher zero settling at the same sample has the last word.
   try_settle_standing();
   try_settle_zero(d.pair.t);
@@ -191,10 +191,10 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
 
 AngleFusion::SampleAngles AngleFusion::sample_angles(const DerivedSample& d) const {
   SampleAngles a;
-  a.rate = relative_rate(d.pair, s_.current);
-  a.at = joint_centre_acceleration(d.pair.acc_t, d.pair.gyr_t, d.dgyr_t, s_.current.o_t);
-  a.as = joint_centre_acceleration(d.pair.acc_s, d.pair.gyr_s, d.dgyr_s, s_.current.o_s);
-  const Eigen::Vector2d ut = s_.basis_t.project(a.at), us = s_.basis_s.project(a.as);
+  a.rate = relative_rate(d.pair, state_.current);
+  a.at = joint_centre_acceleration(d.pair.acc_t, d.pair.gyr_t, d.dgyr_t, state_.current.o_t);
+  a.as = joint_centre_acceleration(d.pair.acc_s, d.pair.gyr_s, d.dgyr_s, state_.current.o_s);
+  const Eigen::Vector2d ut = state_.basis_t.project(a.at), us = state_.basis_s.project(a.as);
   a.in_plane = std::min(ut.norm(), us.norm());
   a.raw = signed_plane_angle(ut, us);
   return a;
@@ -203,25 +203,25 @@ AngleFusion::SampleAngles AngleFusion::sample_angles(const DerivedSample& d) con
 // Integrates the gyro angle (trapezoid, trap 6) and unwraps the accelerometer angle; returns the
 // step (s, 0 at the first sample with parameters).
 double AngleFusion::advance_angles(const DerivedSample& d, const SampleAngles& a) {
-  if (s_.have_prev) {
-    s_.gyro_angle += trapezoid_step(a.rate, s_.prev_rate, d.pair.t - s_.prev_t);
+  if (state_.have_prev) {
+    state_.gyro_angle += trapezoid_step(a.rate, state_.prev_rate, d.pair.t - state_.prev_t);
     // Unwrap next to the current estimate, not next to the previous accelerometer angle: when the
     // in-plane acceleration passes near zero the raw angle spins, and following it would leave
     // the accelerometer angle a full turn off.
-    s_.acc_angle = unwrap_near(a.raw + s_.acc_offset, s_.gyro_angle + s_.ckf.estimate());
+    state_.acc_angle = unwrap_near(a.raw + state_.acc_offset, state_.gyro_angle + state_.ckf.estimate());
   } else {
-    s_.gyro_angle = 0.0;
-    s_.acc_angle = a.raw + s_.acc_offset;
-    s_.have_prev = true;
+    state_.gyro_angle = 0.0;
+    state_.acc_angle = a.raw + state_.acc_offset;
+    state_.have_prev = true;
     // The paper starts the filter at x0 = 0, i.e. the output at the arbitrary gyro-angle zero,
     // and lets it converge (a 10 deg transient on the RING recording). Start at the first
     // accelerometer angle instead; P0 still lets the next measurements correct it.
-    s_.ckf.set_estimate(s_.acc_angle - s_.gyro_angle);
-    s_.uncertainty.restart(s_.ckf.variance());
+    state_.ckf.set_estimate(state_.acc_angle - state_.gyro_angle);
+    state_.uncertainty.restart(state_.ckf.variance());
   }
-  const double step_dt = s_.have_prev ? d.pair.t - s_.prev_t : 0.0;
-  s_.prev_rate = a.rate;
-  s_.prev_t = d.pair.t;
+  const double step_dt = state_.have_prev ? d.pair.t - state_.prev_t : 0.0;
+  state_.prev_rate = a.rate;
+  state_.prev_t = d.pair.t;
   return step_dt;
 }
 
@@ -230,17 +230,17 @@ double AngleFusion::advance_angles(const DerivedSample& d, const SampleAngles& a
 AngleFusion::FilterMeasurement AngleFusion::filter_measurement(const DerivedSample& d, const SampleAngles& a,
                                                                double step_dt) {
   FilterMeasurement m;
-  m.z_acc = s_.acc_angle;
-  m.z_gyro = s_.gyro_angle;
+  m.z_acc = state_.acc_angle;
+  m.z_gyro = state_.gyro_angle;
   m.in_plane = a.in_plane;
-  if (s_.smooth_len > 1) {
-    smooth_push(d, a.at, a.as, s_.gyro_angle, step_dt);
+  if (state_.smooth_len > 1) {
+    smooth_push(d, a.at, a.as, state_.gyro_angle, step_dt);
     m.available = smoothed_measurement(&m.z_acc, &m.z_gyro, &m.in_plane);
     // The filter starts at the first single-sample angle (advance_angles); restart it at the
     // first smoothed one, which is what it tracks from then on.
-    if (m.available && !s_.smooth_started) {
-      s_.ckf.set_estimate(m.z_acc - m.z_gyro);
-      s_.smooth_started = true;
+    if (m.available && !state_.smooth_started) {
+      state_.ckf.set_estimate(m.z_acc - m.z_gyro);
+      state_.smooth_started = true;
     }
   }
   return m;
@@ -262,16 +262,16 @@ double AngleFusion::step_noise(double step_dt) const {
 double AngleFusion::measurement_noise(const DerivedSample& d, const FilterMeasurement& m) {
   const double scale = kGravity / std::max(m.in_plane, p_.min_in_plane_acc);
   double r = p_.ckf_r * scale * scale;
-  const double innov = m.z_acc - m.z_gyro - s_.ckf.estimate();
-  if (p_.adaptive_r_tau_s > 0.0 && s_.have_innov) {
-    const double a = std::min(1.0, (d.pair.t - s_.last_innov_t) / p_.adaptive_r_tau_s);
-    s_.innov_var += a * (innov * innov - s_.innov_var);
-  } else if (!s_.have_innov) {
-    s_.innov_var = 0.0;
-    s_.have_innov = true;
+  const double innov = m.z_acc - m.z_gyro - state_.ckf.estimate();
+  if (p_.adaptive_r_tau_s > 0.0 && state_.have_innov) {
+    const double a = std::min(1.0, (d.pair.t - state_.last_innov_t) / p_.adaptive_r_tau_s);
+    state_.innov_var += a * (innov * innov - state_.innov_var);
+  } else if (!state_.have_innov) {
+    state_.innov_var = 0.0;
+    state_.have_innov = true;
   }
-  s_.last_innov_t = d.pair.t;
-  if (p_.adaptive_r_tau_s > 0.0) r = std::max(r, s_.innov_var);
+  state_.last_innov_t = d.pair.t;
+  if (p_.adaptive_r_tau_s > 0.0) r = std::max(r, state_.innov_var);
   return r;
 }
 
@@ -279,96 +279,96 @@ double AngleFusion::measurement_noise(const DerivedSample& d, const FilterMeasur
 // (fused angle minus gyro angle).
 double AngleFusion::filter_step(const DerivedSample& d, const FilterMeasurement& m, double step_dt) {
   const double step_q = step_noise(step_dt);
-  if (!m.available) return s_.ckf.predict(step_q);
+  if (!m.available) return state_.ckf.predict(step_q);
   const double r = measurement_noise(d, m);
-  const double dx = s_.ckf.update(m.z_acc - m.z_gyro, r, step_q);
-  s_.uncertainty.correct(s_.ckf.gain(), m.z_acc - m.z_gyro, step_dt);
+  const double dx = state_.ckf.update(m.z_acc - m.z_gyro, r, step_q);
+  state_.uncertainty.correct(state_.ckf.gain(), m.z_acc - m.z_gyro, step_dt);
   return dx;
 }
 
 void AngleFusion::fill_output(AngleOutput& o, double fused) const {
-  o.angle = fused + s_.zero_offset;
-  o.angle_gyro = s_.gyro_angle + s_.zero_offset;
-  o.angle_acc = s_.acc_angle + s_.zero_offset;
-  o.sigma = s_.uncertainty.sigma();
-  o.params_version = s_.version;
-  o.zero_settled = s_.zero_settled;
-  o.zero_source = s_.zero_source;
+  o.angle = fused + state_.zero_offset;
+  o.angle_gyro = state_.gyro_angle + state_.zero_offset;
+  o.angle_acc = state_.acc_angle + state_.zero_offset;
+  o.sigma = state_.uncertainty.sigma();
+  o.params_version = state_.version;
+  o.zero_settled = state_.zero_settled;
+  o.zero_source = state_.zero_source;
   o.status = decide_angle_status(status_inputs());
 }
 
 AngleStatusInputs AngleFusion::status_inputs() const {
   AngleStatusInputs in;
-  in.has_params = s_.has_params;
-  in.fit_status = s_.fit_status;
-  in.freshness = s_.params_freshness;
+  in.has_params = state_.has_params;
+  in.fit_status = state_.fit_status;
+  in.freshness = state_.params_freshness;
   return in;
 }
 
 void AngleFusion::adopt(const ParamsUpdate& u) {
   if (!u.has_params) return;
-  s_.fit_status = u.status;
-  if (s_.has_params && u.version == s_.version) return;  // same parameters (held window, check)
-  if (!s_.has_params) {
-    s_.basis_t = PlaneBasis::initial(u.params.j_t);
-    s_.basis_s = PlaneBasis::initial(u.params.j_s);
+  state_.fit_status = u.status;
+  if (state_.has_params && u.version == state_.version) return;  // same parameters (held window, check)
+  if (!state_.has_params) {
+    state_.basis_t = PlaneBasis::initial(u.params.j_t);
+    state_.basis_s = PlaneBasis::initial(u.params.j_s);
   } else {
     // Carry the plane basis over so the accelerometer angle keeps its zero (trap 5), then remove
     // what is left of the jump: the mean difference between the old and the new accelerometer
     // angle over the fitted samples still in the history.
-    const JointParams old = s_.current;
-    const PlaneBasis old_t = s_.basis_t, old_s = s_.basis_s;
+    const JointParams old = state_.current;
+    const PlaneBasis old_t = state_.basis_t, old_s = state_.basis_s;
     const bool slip = u.status == FitStatus::SlipRefit && u.slip_sample >= 0;
-    if (slip && u.slip_sample != s_.slip_sample) {  // a new slip: remember what was before it
-      s_.slip_sample = u.slip_sample;
-      s_.pre_slip = old;
-      s_.pre_slip_t = old_t;
-      s_.pre_slip_s = old_s;
-      s_.pre_slip_acc_offset = s_.acc_offset;
+    if (slip && u.slip_sample != state_.slip_sample) {  // a new slip: remember what was before it
+      state_.slip_sample = u.slip_sample;
+      state_.pre_slip = old;
+      state_.pre_slip_t = old_t;
+      state_.pre_slip_s = old_s;
+      state_.pre_slip_acc_offset = state_.acc_offset;
     }
     // After a slip: turn the pre-slip basis with the sensor (PlaneBasis::rotated_to), which keeps
     // the accelerometer angle's zero through the slip; each refit of the same slip turns it
     // again from the pre-slip basis with its better axes.
     if (slip) {
-      s_.basis_t = s_.pre_slip_t.rotated_to(s_.pre_slip.j_t, u.params.j_t);
-      s_.basis_s = s_.pre_slip_s.rotated_to(s_.pre_slip.j_s, u.params.j_s);
-      s_.acc_offset = s_.pre_slip_acc_offset;
+      state_.basis_t = state_.pre_slip_t.rotated_to(state_.pre_slip.j_t, u.params.j_t);
+      state_.basis_s = state_.pre_slip_s.rotated_to(state_.pre_slip.j_s, u.params.j_s);
+      state_.acc_offset = state_.pre_slip_acc_offset;
     } else {
-      s_.basis_t = s_.basis_t.carried_to(u.params.j_t);
-      s_.basis_s = s_.basis_s.carried_to(u.params.j_s);
+      state_.basis_t = state_.basis_t.carried_to(u.params.j_t);
+      state_.basis_s = state_.basis_s.carried_to(u.params.j_s);
     }
-    if (!slip && s_.any_output) {
+    if (!slip && state_.any_output) {
       std::complex<double> m(0.0, 0.0);
-      const std::uint64_t first = std::max<std::uint64_t>(u.fit_first_sample, s_.history.first_available());
-      for (std::uint64_t k = first; k <= std::min<std::uint64_t>(u.fit_last_sample, s_.last_index); ++k) {
-        const DerivedSample& d = s_.history.at(k);
+      const std::uint64_t first = std::max<std::uint64_t>(u.fit_first_sample, state_.history.first_available());
+      for (std::uint64_t k = first; k <= std::min<std::uint64_t>(u.fit_last_sample, state_.last_index); ++k) {
+        const DerivedSample& d = state_.history.at(k);
         m += std::polar(1.0, jointflow::accel_angle(d, old, old_t, old_s) -
-                                 jointflow::accel_angle(d, u.params, s_.basis_t, s_.basis_s));
+                                 jointflow::accel_angle(d, u.params, state_.basis_t, state_.basis_s));
       }
-      if (std::abs(m) > 0.0) s_.acc_offset += std::arg(m);
+      if (std::abs(m) > 0.0) state_.acc_offset += std::arg(m);
     }
   }
-  const bool first = !s_.has_params;
-  s_.current = u.params;
-  s_.has_params = true;
-  s_.version = u.version;
+  const bool first = !state_.has_params;
+  state_.current = u.params;
+  state_.has_params = true;
+  state_.version = u.version;
   if (first) {
-    s_.smooth_len = smoothing_length();
-    if (s_.smooth_len > 1) smooth_prefill();
-  } else if (s_.smooth_len > 1) {
+    state_.smooth_len = smoothing_length();
+    if (state_.smooth_len > 1) smooth_prefill();
+  } else if (state_.smooth_len > 1) {
     smooth_recompute();  // the buffered accelerations depend on o
   }
   if (u.status == FitStatus::SlipRefit && u.slip_sample >= 0) {
     reanchor_after_slip(u.slip_sample, u.fit_first_sample);
-    s_.standing_valid = false;  // the sensors moved on the limb: the kept pose no longer applies
-  } else if (!first && s_.zero_source == ZeroSource::Standing && s_.standing_valid) {
+    state_.standing_valid = false;  // the sensors moved on the limb: the kept pose no longer applies
+  } else if (!first && state_.zero_source == ZeroSource::Standing && state_.standing_valid) {
     // New parameters: the jump removal above keeps the zero only up to the fit's error; the kept
     // standing span gives it exactly for these parameters (its accelerometer angle is exact while
     // still), so take the zero from it again.
-    const std::vector<DerivedSample>& kept = s_.standing.samples();
+    const std::vector<DerivedSample>& kept = state_.standing.samples();
     double sum = 0.0;
-    for (const DerivedSample& d : kept) sum += unwrap_near(accel_angle(d) + s_.acc_offset, s_.acc_angle);
-    s_.zero_offset = p_.standing.angle_deg * M_PI / 180.0 - sum / static_cast<double>(kept.size());
+    for (const DerivedSample& d : kept) sum += unwrap_near(accel_angle(d) + state_.acc_offset, state_.acc_angle);
+    state_.zero_offset = p_.standing.angle_deg * M_PI / 180.0 - sum / static_cast<double>(kept.size());
   }
 }
 
@@ -387,54 +387,54 @@ void AngleFusion::adopt(const ParamsUpdate& u) {
 // mean over acc_smoothing_s), replayed over the post-slip samples, which also leaves the
 // smoothing span filled with samples integrated with the new parameters.
 void AngleFusion::reanchor_after_slip(std::int64_t slip_sample, std::uint64_t fit_first) {
-  if (slip_sample < 1 || !s_.any_output) return;
+  if (slip_sample < 1 || !state_.any_output) return;
   const std::uint64_t ks = static_cast<std::uint64_t>(slip_sample);
-  if (ks - 1 < s_.history.first_available() || ks > s_.last_index) return;
-  const double a0 = s_.out_angle[(ks - 1) % s_.out_angle.size()];
+  if (ks - 1 < state_.history.first_available() || ks > state_.last_index) return;
+  const double a0 = state_.out_angle[(ks - 1) % state_.out_angle.size()];
   if (!std::isfinite(a0)) return;
-  const bool smooth = s_.smooth_len > 1;
+  const bool smooth = state_.smooth_len > 1;
   double g = a0;
-  double prev_rate = relative_rate(s_.history.at(ks - 1).pair, s_.current);
-  double prev_t = s_.history.at(ks - 1).pair.t;
+  double prev_rate = relative_rate(state_.history.at(ks - 1).pair, state_.current);
+  double prev_t = state_.history.at(ks - 1).pair.t;
   std::complex<double> mean_diff(0.0, 0.0);  // of accelerometer angle - gyro angle
   double raw_last = 0.0;
-  if (smooth) s_.smooth_count = 0;  // smooth_push resets the span's frames and sums
-  for (std::uint64_t k = ks; k <= s_.last_index; ++k) {
-    const DerivedSample& d = s_.history.at(k);
-    const double rate = relative_rate(d.pair, s_.current);
+  if (smooth) state_.smooth_count = 0;  // smooth_push resets the span's frames and sums
+  for (std::uint64_t k = ks; k <= state_.last_index; ++k) {
+    const DerivedSample& d = state_.history.at(k);
+    const double rate = relative_rate(d.pair, state_.current);
     const double dt = d.pair.t - prev_t;
     g += trapezoid_step(rate, prev_rate, dt);
     prev_rate = rate;
     prev_t = d.pair.t;
     raw_last = accel_angle(d);
     if (smooth) {
-      smooth_push(d, joint_centre_acceleration(d.pair.acc_t, d.pair.gyr_t, d.dgyr_t, s_.current.o_t),
-                  joint_centre_acceleration(d.pair.acc_s, d.pair.gyr_s, d.dgyr_s, s_.current.o_s), g, dt);
+      smooth_push(d, joint_centre_acceleration(d.pair.acc_t, d.pair.gyr_t, d.dgyr_t, state_.current.o_t),
+                  joint_centre_acceleration(d.pair.acc_s, d.pair.gyr_s, d.dgyr_s, state_.current.o_s), g, dt);
       double z_raw = 0.0, z_gyro = 0.0;
-      if (smoothed_raw(&z_raw, &z_gyro, fit_first)) mean_diff += std::polar(1.0, z_raw + s_.acc_offset - z_gyro);
+      if (smoothed_raw(&z_raw, &z_gyro, fit_first)) mean_diff += std::polar(1.0, z_raw + state_.acc_offset - z_gyro);
     } else if (k >= fit_first) {
-      mean_diff += std::polar(1.0, raw_last + s_.acc_offset - g);
+      mean_diff += std::polar(1.0, raw_last + state_.acc_offset - g);
     }
   }
   if (std::abs(mean_diff) == 0.0) return;
   const double dx = std::arg(mean_diff);
-  s_.gyro_angle = g;
-  s_.prev_rate = prev_rate;
-  s_.prev_t = prev_t;
-  s_.acc_angle = unwrap_near(raw_last + s_.acc_offset, g + dx);
-  s_.ckf.set_estimate(dx);
+  state_.gyro_angle = g;
+  state_.prev_rate = prev_rate;
+  state_.prev_t = prev_t;
+  state_.acc_angle = unwrap_near(raw_last + state_.acc_offset, g + dx);
+  state_.ckf.set_estimate(dx);
 }
 
 // The smoothed accelerometer angle without the offset and the gyro angle at the span's centre,
 // when the span is full and its centre sample is at or after `from`.
 bool AngleFusion::smoothed_raw(double* raw, double* gyro, std::uint64_t from) const {
-  const std::size_t len = s_.smooth_len;
-  if (s_.smooth_count < len) return false;
-  const auto& centre = s_.smooth_ring[(s_.smooth_count - 1 - len / 2) % len];
+  const std::size_t len = state_.smooth_len;
+  if (state_.smooth_count < len) return false;
+  const auto& centre = state_.smooth_ring[(state_.smooth_count - 1 - len / 2) % len];
   if (centre.index < from) return false;
   const double n = static_cast<double>(len);
-  const Eigen::Vector2d mt = s_.basis_t.project(centre.qt.conjugate() * s_.sum_at / n);
-  const Eigen::Vector2d ms = s_.basis_s.project(centre.qs.conjugate() * s_.sum_as / n);
+  const Eigen::Vector2d mt = state_.basis_t.project(centre.qt.conjugate() * state_.sum_at / n);
+  const Eigen::Vector2d ms = state_.basis_s.project(centre.qs.conjugate() * state_.sum_as / n);
   *raw = signed_plane_angle(mt, ms);
   *gyro = centre.gyro_angle;
   return true;
@@ -445,46 +445,46 @@ bool AngleFusion::smoothed_raw(double* raw, double* gyro, std::uint64_t from) co
 // dt: s, since the previous sample (unused for the first sample after a reset).
 void AngleFusion::smooth_push(const DerivedSample& d, const Vec3& at, const Vec3& as, double gyro_angle,
                               double dt) {
-  const std::size_t len = s_.smooth_len;
-  if (s_.smooth_count > 0) {
-    s_.qt = (s_.qt * rotation_increment(0.5 * (d.pair.gyr_t + s_.prev_gyr_t) * dt)).normalized();
-    s_.qs = (s_.qs * rotation_increment(0.5 * (d.pair.gyr_s + s_.prev_gyr_s) * dt)).normalized();
+  const std::size_t len = state_.smooth_len;
+  if (state_.smooth_count > 0) {
+    state_.qt = (state_.qt * rotation_increment(0.5 * (d.pair.gyr_t + state_.prev_gyr_t) * dt)).normalized();
+    state_.qs = (state_.qs * rotation_increment(0.5 * (d.pair.gyr_s + state_.prev_gyr_s) * dt)).normalized();
   } else {
-    s_.qt.setIdentity();
-    s_.qs.setIdentity();
-    s_.sum_at.setZero();
-    s_.sum_as.setZero();
+    state_.qt.setIdentity();
+    state_.qs.setIdentity();
+    state_.sum_at.setZero();
+    state_.sum_as.setZero();
   }
-  s_.prev_gyr_t = d.pair.gyr_t;
-  s_.prev_gyr_s = d.pair.gyr_s;
-  FusionState::SmoothEntry& slot = s_.smooth_ring[s_.smooth_count % len];
-  if (s_.smooth_count >= len) {
-    s_.sum_at -= slot.at;
-    s_.sum_as -= slot.as;
+  state_.prev_gyr_t = d.pair.gyr_t;
+  state_.prev_gyr_s = d.pair.gyr_s;
+  FusionState::SmoothEntry& slot = state_.smooth_ring[state_.smooth_count % len];
+  if (state_.smooth_count >= len) {
+    state_.sum_at -= slot.at;
+    state_.sum_as -= slot.as;
   }
   slot.index = d.index;
-  slot.at = s_.qt * at;
-  slot.as = s_.qs * as;
-  slot.qt = s_.qt;
-  slot.qs = s_.qs;
+  slot.at = state_.qt * at;
+  slot.as = state_.qs * as;
+  slot.qt = state_.qt;
+  slot.qs = state_.qs;
   slot.gyro_angle = gyro_angle;
-  s_.sum_at += slot.at;
-  s_.sum_as += slot.as;
-  ++s_.smooth_count;
+  state_.sum_at += slot.at;
+  state_.sum_as += slot.as;
+  ++state_.smooth_count;
 }
 
 // The accelerometer angle of the mean span vectors and the gyro angle, both at the span's centre
 // sample; false until the span is full.
 bool AngleFusion::smoothed_measurement(double* z_acc, double* z_gyro, double* in_plane) const {
-  const std::size_t len = s_.smooth_len;
-  if (s_.smooth_count < len) return false;
-  const auto& centre = s_.smooth_ring[(s_.smooth_count - 1 - len / 2) % len];
+  const std::size_t len = state_.smooth_len;
+  if (state_.smooth_count < len) return false;
+  const auto& centre = state_.smooth_ring[(state_.smooth_count - 1 - len / 2) % len];
   const double n = static_cast<double>(len);
-  const Eigen::Vector2d mt = s_.basis_t.project(centre.qt.conjugate() * s_.sum_at / n);
-  const Eigen::Vector2d ms = s_.basis_s.project(centre.qs.conjugate() * s_.sum_as / n);
+  const Eigen::Vector2d mt = state_.basis_t.project(centre.qt.conjugate() * state_.sum_at / n);
+  const Eigen::Vector2d ms = state_.basis_s.project(centre.qs.conjugate() * state_.sum_as / n);
   *in_plane = std::min(mt.norm(), ms.norm());
   *z_gyro = centre.gyro_angle;
-  *z_acc = unwrap_near(signed_plane_angle(mt, ms) + s_.acc_offset, *z_gyro + s_.ckf.estimate());
+  *z_acc = unwrap_near(signed_plane_angle(mt, ms) + state_.acc_offset, *z_gyro + state_.ckf.estimate());
   return true;
 }
 
@@ -492,97 +492,97 @@ bool AngleFusion::smoothed_measurement(double* z_acc, double* z_gyro, double* in
 // gyro angle integrated through them, so the next sample completes it and the filter has a
 // smoothed measurement at once.
 void AngleFusion::smooth_prefill() {
-  const std::size_t len = s_.smooth_len;
-  s_.smooth_ring.assign(len, FusionState::SmoothEntry{});
-  s_.smooth_count = 0;
-  if (!s_.any_output) return;
-  const std::uint64_t avail = s_.history.first_available();
-  const std::uint64_t first = s_.last_index + 2 >= avail + len ? s_.last_index + 2 - len : avail;
+  const std::size_t len = state_.smooth_len;
+  state_.smooth_ring.assign(len, FusionState::SmoothEntry{});
+  state_.smooth_count = 0;
+  if (!state_.any_output) return;
+  const std::uint64_t avail = state_.history.first_available();
+  const std::uint64_t first = state_.last_index + 2 >= avail + len ? state_.last_index + 2 - len : avail;
   double g = 0.0, prev_rate = 0.0, prev_t = 0.0;
-  for (std::uint64_t k = first; k <= s_.last_index; ++k) {
-    const DerivedSample& d = s_.history.at(k);
-    const double rate = relative_rate(d.pair, s_.current);
+  for (std::uint64_t k = first; k <= state_.last_index; ++k) {
+    const DerivedSample& d = state_.history.at(k);
+    const double rate = relative_rate(d.pair, state_.current);
     const double dt = k > first ? d.pair.t - prev_t : 0.0;
     if (k > first) g += trapezoid_step(rate, prev_rate, dt);
     prev_rate = rate;
     prev_t = d.pair.t;
-    smooth_push(d, joint_centre_acceleration(d.pair.acc_t, d.pair.gyr_t, d.dgyr_t, s_.current.o_t),
-                joint_centre_acceleration(d.pair.acc_s, d.pair.gyr_s, d.dgyr_s, s_.current.o_s), g, dt);
+    smooth_push(d, joint_centre_acceleration(d.pair.acc_t, d.pair.gyr_t, d.dgyr_t, state_.current.o_t),
+                joint_centre_acceleration(d.pair.acc_s, d.pair.gyr_s, d.dgyr_s, state_.current.o_s), g, dt);
   }
-  if (s_.smooth_count == 0) return;
+  if (state_.smooth_count == 0) return;
   // Continue the gyro angle from the prefilled samples.
-  s_.gyro_angle = g;
-  s_.prev_rate = prev_rate;
-  s_.prev_t = prev_t;
-  s_.have_prev = true;
+  state_.gyro_angle = g;
+  state_.prev_rate = prev_rate;
+  state_.prev_t = prev_t;
+  state_.have_prev = true;
   // The span is full with the next sample, whose smoothed measurement restarts the filter; until
   // then the single-sample angle of the last buffered sample is the reference for unwrapping.
-  s_.ckf.set_estimate(accel_angle(s_.history.at(s_.last_index)) + s_.acc_offset - g);
+  state_.ckf.set_estimate(accel_angle(state_.history.at(state_.last_index)) + state_.acc_offset - g);
 }
 
 // New o: recompute the buffered joint-centre accelerations (the orientations and gyro angles do
 // not depend on the parameters in use; the basis is applied when the mean is taken).
 void AngleFusion::smooth_recompute() {
-  const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(s_.smooth_count, s_.smooth_len));
-  s_.sum_at.setZero();
-  s_.sum_as.setZero();
+  const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(state_.smooth_count, state_.smooth_len));
+  state_.sum_at.setZero();
+  state_.sum_as.setZero();
   for (std::size_t i = 0; i < n; ++i) {
-    FusionState::SmoothEntry& e = s_.smooth_ring[i];
-    if (e.index < s_.history.first_available()) continue;
-    const DerivedSample& d = s_.history.at(e.index);
-    e.at = e.qt * joint_centre_acceleration(d.pair.acc_t, d.pair.gyr_t, d.dgyr_t, s_.current.o_t);
-    e.as = e.qs * joint_centre_acceleration(d.pair.acc_s, d.pair.gyr_s, d.dgyr_s, s_.current.o_s);
-    s_.sum_at += e.at;
-    s_.sum_as += e.as;
+    FusionState::SmoothEntry& e = state_.smooth_ring[i];
+    if (e.index < state_.history.first_available()) continue;
+    const DerivedSample& d = state_.history.at(e.index);
+    e.at = e.qt * joint_centre_acceleration(d.pair.acc_t, d.pair.gyr_t, d.dgyr_t, state_.current.o_t);
+    e.as = e.qs * joint_centre_acceleration(d.pair.acc_s, d.pair.gyr_s, d.dgyr_s, state_.current.o_s);
+    state_.sum_at += e.at;
+    state_.sum_as += e.as;
   }
 }
 
 // Samples in the accelerometer mean: acc_smoothing_s at the sample interval seen so far, odd so
 // the span has a centre sample; 1 when smoothing is off or the interval is unknown.
 std::size_t AngleFusion::smoothing_length() const {
-  if (!(p_.acc_smoothing_s > 0.0) || !s_.any_output) return 1;
-  const std::uint64_t first = s_.history.first_available();
-  if (s_.last_index <= first) return 1;
-  const double dt = (s_.history.at(s_.last_index).pair.t - s_.history.at(first).pair.t) /
-                    static_cast<double>(s_.last_index - first);
+  if (!(p_.acc_smoothing_s > 0.0) || !state_.any_output) return 1;
+  const std::uint64_t first = state_.history.first_available();
+  if (state_.last_index <= first) return 1;
+  const double dt = (state_.history.at(state_.last_index).pair.t - state_.history.at(first).pair.t) /
+                    static_cast<double>(state_.last_index - first);
   if (!(dt > 0.0)) return 1;
   const auto half = static_cast<std::size_t>(std::lround(0.5 * p_.acc_smoothing_s / dt));
-  return std::min<std::size_t>(2 * half + 1, s_.history.capacity() / 2 | 1);
+  return std::min<std::size_t>(2 * half + 1, state_.history.capacity() / 2 | 1);
 }
 
 double AngleFusion::span_mean_angle(const std::vector<const DerivedSample*>& span) const {
   bool all_output = true;
   for (const DerivedSample* d : span)
-    if (d->index < s_.history.first_available() || !std::isfinite(s_.out_angle[d->index % s_.out_angle.size()]))
+    if (d->index < state_.history.first_available() || !std::isfinite(state_.out_angle[d->index % state_.out_angle.size()]))
       all_output = false;
-  const double ref = s_.acc_angle;
+  const double ref = state_.acc_angle;
   double sum = 0.0;
   for (const DerivedSample* d : span)
-    sum += all_output ? s_.out_angle[d->index % s_.out_angle.size()]
-                      : unwrap_near(accel_angle(*d) + s_.acc_offset, ref);
+    sum += all_output ? state_.out_angle[d->index % state_.out_angle.size()]
+                      : unwrap_near(accel_angle(*d) + state_.acc_offset, ref);
   return sum / static_cast<double>(span.size());
 }
 
 void AngleFusion::set_zero(double angle_deg, double mean, ZeroSource source, double t0, double t1) {
-  if (zero_precedence(source) < zero_precedence(s_.zero_source)) return;
-  s_.zero_offset = angle_deg * M_PI / 180.0 - mean;
-  s_.zero_source = source;
-  s_.zero_t0 = t0;
-  s_.zero_t1 = t1;
-  s_.zero_deg = angle_deg;
+  if (zero_precedence(source) < zero_precedence(state_.zero_source)) return;
+  state_.zero_offset = angle_deg * M_PI / 180.0 - mean;
+  state_.zero_source = source;
+  state_.zero_t0 = t0;
+  state_.zero_t1 = t1;
+  state_.zero_deg = angle_deg;
 }
 
 void AngleFusion::try_settle_zero(double t_now) {
-  if (!p_.zero.enabled || s_.zero_settled || t_now < p_.zero.t1) return;
+  if (!p_.zero.enabled || state_.zero_settled || t_now < p_.zero.t1) return;
   // Mean angle over [t0, t1]: the fused output where it existed, otherwise the accelerometer
   // angle recomputed with the current parameters from the buffered samples.
   std::vector<const DerivedSample*> span;
-  for (std::uint64_t k = s_.history.first_available(); k <= s_.last_index; ++k) {
-    const DerivedSample& d = s_.history.at(k);
+  for (std::uint64_t k = state_.history.first_available(); k <= state_.last_index; ++k) {
+    const DerivedSample& d = state_.history.at(k);
     if (d.pair.t < p_.zero.t0 || d.pair.t > p_.zero.t1) continue;
     span.push_back(&d);
   }
-  s_.zero_settled = true;
+  state_.zero_settled = true;
   if (span.empty()) return;  // the interval is gone (or had no samples): nothing to settle on
   set_zero(p_.zero.angle_deg, span_mean_angle(span), ZeroSource::ZeroAt, p_.zero.t0, p_.zero.t1);
 }
@@ -590,9 +590,9 @@ void AngleFusion::try_settle_zero(double t_now) {
 // The first still span, once parameters exist: its samples were kept, so a stand before the
 // first fit (or longer ago than the history) still counts.
 void AngleFusion::try_settle_standing() {
-  if (!p_.standing.enabled || s_.standing_done || !s_.standing.found()) return;
-  s_.standing_done = true;
-  const std::vector<DerivedSample>& kept = s_.standing.samples();
+  if (!p_.standing.enabled || state_.standing_done || !state_.standing.found()) return;
+  state_.standing_done = true;
+  const std::vector<DerivedSample>& kept = state_.standing.samples();
   std::vector<const DerivedSample*> span;
   span.reserve(kept.size());
   for (const DerivedSample& d : kept) span.push_back(&d);
@@ -600,17 +600,17 @@ void AngleFusion::try_settle_standing() {
 }
 
 void AngleFusion::apply_pending_commands(std::uint64_t index, double t_now) {
-  while (!s_.pending_commands.empty() && s_.pending_commands.front().apply_index <= index) {
-    const ZeroCommand c = s_.pending_commands.front();
-    s_.pending_commands.erase(s_.pending_commands.begin());
+  while (!state_.pending_commands.empty() && state_.pending_commands.front().apply_index <= index) {
+    const ZeroCommand c = state_.pending_commands.front();
+    state_.pending_commands.erase(state_.pending_commands.begin());
     // The outputs of the last c.last_s seconds (this sample included), before the zero offset.
     double sum = 0.0, t_first = t_now;
     std::size_t n = 0;
-    bool ok = s_.has_params;
-    for (std::uint64_t k = s_.last_index + 1; ok && k-- > s_.history.first_available();) {
-      const DerivedSample& d = s_.history.at(k);
+    bool ok = state_.has_params;
+    for (std::uint64_t k = state_.last_index + 1; ok && k-- > state_.history.first_available();) {
+      const DerivedSample& d = state_.history.at(k);
       if (!(d.pair.t > t_now - c.last_s)) break;
-      const double a = s_.out_angle[k % s_.out_angle.size()];
+      const double a = state_.out_angle[k % state_.out_angle.size()];
       if (!std::isfinite(a)) ok = false;
       sum += a;
       t_first = d.pair.t;
@@ -618,31 +618,31 @@ void AngleFusion::apply_pending_commands(std::uint64_t index, double t_now) {
     }
     ZeroCommandOutcome out{c.id, false, index, t_first, t_now, c.angle_deg, c.last_s, {}};
     if (!ok || n == 0) {
-      ++s_.commands_rejected;
-      out.reason = s_.has_params ? "no angle output over the last " + std::to_string(c.last_s) + " s"
+      ++state_.commands_rejected;
+      out.reason = state_.has_params ? "no angle output over the last " + std::to_string(c.last_s) + " s"
                                  : "no angle yet (the fitter has no parameters)";
-      s_.command_outcomes.push_back(std::move(out));
+      state_.command_outcomes.push_back(std::move(out));
       continue;
     }
     set_zero(c.angle_deg, sum / static_cast<double>(n), ZeroSource::Command, t_first, t_now);
-    ++s_.commands_applied;
+    ++state_.commands_applied;
     out.applied = true;
-    s_.command_outcomes.push_back(std::move(out));
+    state_.command_outcomes.push_back(std::move(out));
   }
 }
 
 std::vector<ZeroCommandOutcome> AngleFusion::take_command_outcomes() {
   std::vector<ZeroCommandOutcome> out;
-  out.swap(s_.command_outcomes);
+  out.swap(state_.command_outcomes);
   return out;
 }
 
 void AngleFusion::cancel_pending_commands(const std::string& reason) {
-  for (const ZeroCommand& c : s_.pending_commands) {
-    ++s_.commands_rejected;
-    s_.command_outcomes.push_back({c.id, false, c.apply_index, 0.0, 0.0, c.angle_deg, c.last_s, reason});
+  for (const ZeroCommand& c : state_.pending_commands) {
+    ++state_.commands_rejected;
+    state_.command_outcomes.push_back({c.id, false, c.apply_index, 0.0, 0.0, c.angle_deg, c.last_s, reason});
   }
-  s_.pending_commands.clear();
+  state_.pending_commands.clear();
 }
 
 }  // namespace jointflow

@@ -151,7 +151,7 @@ class ParameterFitter {
 
   // Pushes sample k (k = number of samples pushed before). Returns the update of the boundary that
   // ended at sample k-2, if there is one.
-  std::optional<ParamsUpdate> push(const ImuPairSample& s);
+  std::optional<ParamsUpdate> push(const ImuPairSample& sample);
   // End of stream: returns the updates of the boundaries whose look-ahead never arrived.
   std::vector<ParamsUpdate> finish();
 
@@ -160,9 +160,9 @@ class ParameterFitter {
   bool rate_known() const { return grid_.has_value(); }
   // The boundary grid, once the rate is known (boundary_grid.hpp).
   const std::optional<BoundaryGrid>& grid() const { return grid_; }
-  std::uint64_t samples_pushed() const { return s_.pushed; }
+  std::uint64_t samples_pushed() const { return state_.pushed; }
   // Everything the fitter has changed since construction (buffers, estimate, slip detection).
-  const FitterState& state() const { return s_; }
+  const FitterState& state() const { return state_; }
 
  private:
   std::optional<ParamsUpdate> on_sample(const DerivedSample& d);
@@ -225,7 +225,7 @@ class ParameterFitter {
   FitterParams given_;    // as constructed (durations not yet in samples)
   FitterParams p_;        // in use; sample counts filled in once the grid is known
   std::optional<BoundaryGrid> grid_;  // none until the rate is known
-  FitterState s_;
+  FitterState state_;
 };
 
 }  // namespace jointflow

@@ -87,7 +87,7 @@ class AngleFusion {
  public:
   explicit AngleFusion(const FusionParams& params);
 
-  std::optional<AngleOutput> push(const ImuPairSample& s);
+  std::optional<AngleOutput> push(const ImuPairSample& sample);
   std::vector<AngleOutput> finish();
   // End of stream, one sample at a time, so a caller can adopt updates between the last outputs.
   std::optional<AngleOutput> finish_next();
@@ -96,7 +96,7 @@ class AngleFusion {
   // Whether the parameters in use are the fitter's current ones (an input of the status model,
   // angle_status.hpp): live, core::LiveAdoption decides it at each boundary; offline and in
   // lockstep it is never called (Current). Takes effect from the next output.
-  void set_params_freshness(ParamsFreshness f) { s_.params_freshness = f; }
+  void set_params_freshness(ParamsFreshness f) { state_.params_freshness = f; }
   // What the next output's status is decided from (decide_angle_status), sensor_lost false: the
   // fusion only sees the pairs its caller makes, so a lost sensor is the caller's to add.
   AngleStatusInputs status_inputs() const;
@@ -108,13 +108,13 @@ class AngleFusion {
   std::vector<ZeroCommandOutcome> take_command_outcomes();
   // Rejects every queued re-zero with `reason` (end of stream: their sample will never come).
   void cancel_pending_commands(const std::string& reason);
-  std::uint64_t params_version() const { return s_.version; }
+  std::uint64_t params_version() const { return state_.version; }
   // The data's rate measured from the first time stamps, as the fitter measures it; the fusion
   // service derives the fitter's boundary grid from it (BoundaryGrid::once_known).
-  bool rate_known() const { return s_.rate.ready(); }
-  double rate_hz() const { return s_.rate.rate_hz(); }
+  bool rate_known() const { return state_.rate.ready(); }
+  double rate_hz() const { return state_.rate.rate_hz(); }
   // Everything the fusion has changed since construction (buffers, parameters in use, filter).
-  const FusionState& state() const { return s_; }
+  const FusionState& state() const { return state_; }
 
  private:
   AngleOutput process(const DerivedSample& d);
@@ -155,7 +155,7 @@ class AngleFusion {
   void smooth_recompute();
 
   FusionParams p_;
-  FusionState s_;
+  FusionState state_;
 };
 
 }  // namespace jointflow
