@@ -257,14 +257,14 @@ ParameterFitter::Span ParameterFitter::span(std::uint64_t first, std::uint64_t l
   Span out;
   first = std::max(first, state_.window.first_available());
   if (last < first) return out;
-  out.data.reserve(last - first + 1);
+  out.smoothed_copy.reserve(last - first + 1);
   for (std::uint64_t k = first; k <= last; ++k) {
-    out.data.push_back(state_.window.at(k));
+    out.smoothed_copy.push_back(state_.window.at(k));
     out.raw.push_back(&state_.window.at(k));
   }
-  smooth_gyros(out.data, p_.axis_smoothing_s);
-  out.ptrs.reserve(out.data.size());
-  for (const DerivedSample& d : out.data) out.ptrs.push_back(&d);
+  smooth_gyros(out.smoothed_copy, p_.axis_smoothing_s);
+  out.smoothed.reserve(out.smoothed_copy.size());
+  for (const DerivedSample& d : out.smoothed_copy) out.smoothed.push_back(&d);
   return out;
 }
 
@@ -323,7 +323,7 @@ std::optional<ParamsUpdate> ParameterFitter::refit_after_slip(std::uint64_t b, P
   const std::uint64_t len = b >= first ? b - first + 1 : 0;
   if (len < state_.slip.min_refit) return std::nullopt;
   const Span post_slip = span(first, b);
-  const double old_rms = axis_rms(post_slip.ptrs, state_.current.j_t, state_.current.j_s);
+  const double old_rms = axis_rms(post_slip.smoothed, state_.current.j_t, state_.current.j_s);
   const EstimateInUse before{state_.current, state_.version, state_.baseline_cost_j};
   ParamsUpdate trial = u;
   if (fit_range(first, b, FitMode::Slip, trial)) {
@@ -413,7 +413,7 @@ std::optional<ParamsUpdate> ParameterFitter::fast_start(std::uint64_t b, const P
     if (!(dt > 0.0) || static_cast<double>(n) * dt < p_.fast_start_s) return std::nullopt;
     // Cheap motion test on the last fast_start_s before the multi-start.
     const std::uint64_t recent = std::min<std::uint64_t>(n, static_cast<std::uint64_t>(std::lround(p_.fast_start_s / dt)));
-    if (!both_sensors_move(span(b + 1 - recent, b).ptrs)) return std::nullopt;
+    if (!both_sensors_move(span(b + 1 - recent, b).smoothed)) return std::nullopt;
     ParamsUpdate trial = u;
     if (!fit_range(first, b, FitMode::First, trial, p_.fast_start_min_info)) return std::nullopt;
     state_.last_status = trial.status;
@@ -440,7 +440,7 @@ std::int64_t ParameterFitter::slip_change_point(const JointParams& old_p, const 
       static_cast<std::uint64_t>(std::max<std::int64_t>(0, state_.slip.start - static_cast<std::int64_t>(2 * ce)));
   const std::uint64_t hi = std::min<std::uint64_t>(b, static_cast<std::uint64_t>(state_.slip.fit_first) + 2 * ce);
   const Span sw = span(lo0, hi);
-  const SampleSpan& w = sw.ptrs;
+  const SampleSpan& w = sw.smoothed;
   if (w.size() < 2) return state_.slip.start;
   std::vector<double> old_c(w.size() + 1, 0.0), new_c(w.size() + 1, 0.0);
   for (std::size_t i = 0; i < w.size(); ++i) {
@@ -465,7 +465,7 @@ void ParameterFitter::monitor_slip(std::uint64_t b) {
   const std::uint64_t ce = static_cast<std::uint64_t>(p_.check_every);
   const std::uint64_t first = b + 1 - ce;
   const Span sw = span(first, b);
-  const SampleSpan& w = sw.ptrs;
+  const SampleSpan& w = sw.smoothed;
   if (!both_sensors_move(w)) return;  // too little motion to tell either way
   const double rms = axis_rms(w, state_.current.j_t, state_.current.j_s);
   const bool elevated = rms > std::max(p_.slip_ratio * state_.baseline_cost_j, p_.slip_floor);
@@ -508,7 +508,7 @@ bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode
                                 double min_info) {
   if (min_info < 0.0) min_info = p_.min_axis_info;
   const Span sw = span(first, last);
-  const SampleSpan& w = sw.ptrs;
+  const SampleSpan& w = sw.smoothed;
   if (w.empty()) return refuse(u, "no samples");
   describe_span(w, u);
   if (!both_sensors_move(w)) return refuse(u, "low excitation: a sensor is nearly still");

@@ -213,11 +213,12 @@ class ParameterFitter {
   void install(const JointParams& np, const AxisFit& af, FitMode mode, const Eigen::Matrix<double, 6, 6>* fitted_cov_o,
                ParamsUpdate& u);
 
-  // A copy of samples [first, last] with smoothed gyros, and pointers to it.
+  // Samples [first, last] twice: a smoothed copy (gyros, accelerometers and gyro derivatives) and
+  // pointers to the samples as received.
   struct Span {
-    std::vector<DerivedSample> data;
-    SampleSpan ptrs;  // smoothed copy: axis fit, sign resolution, slip monitor
-    SampleSpan raw;   // the samples as received: position fit (o feeds the fusion's raw data)
+    std::vector<DerivedSample> smoothed_copy;  // owns the smoothed samples
+    SampleSpan smoothed;  // pointers into smoothed_copy: axis fit, sign resolution, slip monitor
+    SampleSpan raw;       // the samples as received: position fit (o feeds the fusion's raw data)
   };
   Span span(std::uint64_t first, std::uint64_t last) const;
   double zero_interval_mean(const JointParams& p) const;
