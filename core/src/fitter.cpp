@@ -262,7 +262,7 @@ ParameterFitter::Span ParameterFitter::span(std::uint64_t first, std::uint64_t l
     out.smoothed_copy.push_back(state_.window.at(k));
     out.raw.push_back(&state_.window.at(k));
   }
-  smooth_gyros(out.smoothed_copy, p_.axis_smoothing_s);
+  smooth_samples(out.smoothed_copy, p_.axis_smoothing_s);
   out.smoothed.reserve(out.smoothed_copy.size());
   for (const DerivedSample& d : out.smoothed_copy) out.smoothed.push_back(&d);
   return out;

@@ -64,7 +64,7 @@ double axis_rms(const SampleSpan& w, const Vec3& j_t, const Vec3& j_s) {
   return std::sqrt(s / static_cast<double>(w.size()));
 }
 
-void smooth_gyros(std::vector<DerivedSample>& d, double half_width_s) {
+void smooth_samples(std::vector<DerivedSample>& d, double half_width_s) {
   const std::size_t n = d.size();
   if (n == 0) return;
   int l = 0;

@@ -63,7 +63,7 @@ void shift_along_axis(Vec3& o_t, Vec3& o_s, const Vec3& j_t, const Vec3& j_s);
 // Replaces gyros, accelerometers and gyro derivatives of each sample by their mean over the
 // samples within +-half_width_s (truncated at the ends of the vector), and sets sgyr_* to the
 // smoothed gyros. Used on the fitter's private copy of a span. half_width_s <= 0: sgyr_* = gyr.
-void smooth_gyros(std::vector<DerivedSample>& d, double half_width_s);
+void smooth_samples(std::vector<DerivedSample>& d, double half_width_s);
 
 // RMS of |g| of each sensor over the samples, rad/s.
 void gyro_rms(const SampleSpan& w, double* rms_t, double* rms_s);
