@@ -682,8 +682,8 @@ const char* fit_status_name(int code, const char* none) {
   return code >= 0 && code <= static_cast<int>(FitStatus::SlipRefit) ? to_string(static_cast<FitStatus>(code)) : none;
 }
 
-const char* to_string(FitStatus s) {
-  switch (s) {
+const char* to_string(FitStatus status) {
+  switch (status) {
     case FitStatus::Initialising: return "initialising";
     case FitStatus::Fitted: return "fitted";
     case FitStatus::Held: return "held";

@@ -51,8 +51,8 @@ DerivedSample DerivativeDelayLine::make(std::uint64_t k) const {
   return d;
 }
 
-std::optional<DerivedSample> DerivativeDelayLine::push(const ImuPairSample& s) {
-  ring_[pushed_ % ring_.size()] = s;
+std::optional<DerivedSample> DerivativeDelayLine::push(const ImuPairSample& sample) {
+  ring_[pushed_ % ring_.size()] = sample;
   ++pushed_;
   if (pushed_ < 3) return std::nullopt;  // sample k-2 needs k+2 .. emitted when k+2 arrives
   const std::uint64_t k = pushed_ - 3;   // newest is k+2

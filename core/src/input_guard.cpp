@@ -93,27 +93,27 @@ bool InputGuard::time_ok(double t, RejectReason& why) {
   return false;
 }
 
-bool InputGuard::accept(const ImuPairSample& s) {
+bool InputGuard::accept(const ImuPairSample& sample) {
   RejectReason why{};
-  if (!std::isfinite(s.t)) {
+  if (!std::isfinite(sample.t)) {
     rejected_.add(RejectCounts::Time, RejectReason::TimeNotFinite);
     return false;
   }
-  if (!check_reading(s.gyr_t, s.acc_t, p_.t, why)) {
+  if (!check_reading(sample.gyr_t, sample.acc_t, p_.t, why)) {
     rejected_.add(RejectCounts::T, why);
     return false;
   }
-  if (!check_reading(s.gyr_s, s.acc_s, p_.s, why)) {
+  if (!check_reading(sample.gyr_s, sample.acc_s, p_.s, why)) {
     rejected_.add(RejectCounts::S, why);
     return false;
   }
-  if (!time_ok(s.t, why)) {
+  if (!time_ok(sample.t, why)) {
     rejected_.add(RejectCounts::Time, why);
     return false;
   }
   pending_ = 0;
   have_last_ = true;
-  last_t_ = s.t;
+  last_t_ = sample.t;
   ++accepted_;
   return true;
 }

@@ -13,10 +13,10 @@ void Pipeline::deliver(const ParamsUpdate& u) {
 
 // Both the fitter and the fusion delay by two samples: pushing sample k outputs sample k-2 and
 // returns the update of the boundary that ended at k-2, which then applies from k-1 on.
-void Pipeline::push(const ImuPairSample& s) {
-  if (!guard_.accept(s)) return;
-  if (auto out = fusion_.push(s)) on_angle_(*out);
-  if (auto u = fitter_.push(s)) deliver(*u);
+void Pipeline::push(const ImuPairSample& sample) {
+  if (!guard_.accept(sample)) return;
+  if (auto out = fusion_.push(sample)) on_angle_(*out);
+  if (auto u = fitter_.push(sample)) deliver(*u);
 }
 
 void Pipeline::finish() {
@@ -31,7 +31,7 @@ PipelineRun run_pipeline(const PipelineParams& p, const std::vector<ImuPairSampl
   Pipeline pipe(
       p, [&](const AngleOutput& a) { run.angles.push_back(a); },
       [&](const ParamsUpdate& u) { run.updates.push_back(u); });
-  for (const ImuPairSample& s : samples) pipe.push(s);
+  for (const ImuPairSample& sample : samples) pipe.push(sample);
   pipe.finish();
   run.rejected = pipe.guard().rejected();
   return run;

@@ -56,12 +56,12 @@ Eigen::Vector4d psi_from_axes(const Vec3& j_t, const Vec3& j_s) {
 
 double axis_rms(const SampleSpan& w, const Vec3& j_t, const Vec3& j_s) {
   if (w.empty()) return 0.0;
-  double s = 0.0;
+  double sum_sq = 0.0;
   for (const DerivedSample* d : w) {
     const double e = axis_residual(d->sgyr_t, d->sgyr_s, j_t, j_s);
-    s += e * e;
+    sum_sq += e * e;
   }
-  return std::sqrt(s / static_cast<double>(w.size()));
+  return std::sqrt(sum_sq / static_cast<double>(w.size()));
 }
 
 void smooth_samples(std::vector<DerivedSample>& d, double half_width_s) {
@@ -182,8 +182,8 @@ AxisFit fit_axes_multistart(const SampleSpan& w, int grid, const EkfConfig& c) {
   screen.order = 5;
   std::vector<std::pair<double, AxisFit>> screened;
   screened.reserve(starts.size());
-  for (const auto& s : starts) {
-    AxisFit f = fit_axes(sub, s.first, s.second, screen);
+  for (const auto& start : starts) {
+    AxisFit f = fit_axes(sub, start.first, start.second, screen);
     screened.emplace_back(f.rms, f);
   }
   std::sort(screened.begin(), screened.end(),

@@ -10,8 +10,8 @@ constexpr double kGravity = 9.81;           // m/s^2
 constexpr std::size_t kMaxSpanSamples = 200000;  // bound on the stored span (60 s at 3.3 kHz)
 }  // namespace
 
-const char* to_string(ZeroSource s) {
-  switch (s) {
+const char* to_string(ZeroSource source) {
+  switch (source) {
     case ZeroSource::Uncalibrated: return "uncalibrated";
     case ZeroSource::Standing: return "standing";
     case ZeroSource::ZeroAt: return "zero_at";
@@ -25,7 +25,7 @@ const char* zero_source_name(int code, const char* none) {
                                                                      : none;
 }
 
-int zero_precedence(ZeroSource s) { return static_cast<int>(s); }
+int zero_precedence(ZeroSource source) { return static_cast<int>(source); }
 
 Status validate(const StandingZero& p) {
   if (!p.enabled) return Status::ok();

@@ -15,8 +15,8 @@ namespace jointflow {
 double accel_angle(const DerivedSample& d, const JointParams& p, const PlaneBasis& b_t,
                    const PlaneBasis& b_s);
 // g_T.j_T - g_S.j_S, rad/s.
-inline double relative_rate(const ImuPairSample& s, const JointParams& p) {
-  return s.gyr_t.dot(p.j_t) - s.gyr_s.dot(p.j_s);
+inline double relative_rate(const ImuPairSample& sample, const JointParams& p) {
+  return sample.gyr_t.dot(p.j_t) - sample.gyr_s.dot(p.j_s);
 }
 // One trapezoid step of the gyro angle, rad: the mean of two consecutive relative rates (rad/s)
 // over the time between their samples (s). Every gyro-angle integral uses this one step, so the

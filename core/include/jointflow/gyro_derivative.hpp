@@ -35,7 +35,7 @@ struct DerivedSample {
 class DerivativeDelayLine {
  public:
   // Push sample k. Returns sample k-2 with its derivatives (k-1 and k-2 at the first pushes).
-  std::optional<DerivedSample> push(const ImuPairSample& s);
+  std::optional<DerivedSample> push(const ImuPairSample& sample);
   // End of stream: the (at most two) samples still held, with one-sided derivatives.
   std::vector<DerivedSample> finish();
   std::uint64_t pushed() const { return pushed_; }

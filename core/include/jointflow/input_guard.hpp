@@ -80,7 +80,7 @@ class InputGuard {
  public:
   explicit InputGuard(const InputGuardParams& p = {}) : p_(p) {}
   // true = pass the sample on; false = drop it (counted in rejected()).
-  bool accept(const ImuPairSample& s);
+  bool accept(const ImuPairSample& sample);
   const RejectCounts& rejected() const { return rejected_; }
   std::uint64_t accepted() const { return accepted_; }
   std::uint64_t clock_resyncs() const { return resyncs_; }

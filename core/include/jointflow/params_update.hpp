@@ -14,7 +14,7 @@ enum class FitStatus : std::uint8_t {
   Held = 2,          // this window lacked excitation (or its fit was rejected): previous parameters kept
   SlipRefit = 3,     // a sensor slip was detected; parameters refitted on post-slip data only
 };
-const char* to_string(FitStatus s);
+const char* to_string(FitStatus status);
 // Name of a wire code of FitStatus (JointParameters.status), or `none` when it is not one.
 const char* fit_status_name(int code, const char* none = "unknown");
 

@@ -25,7 +25,7 @@ class Pipeline {
 
   Pipeline(const PipelineParams& p, AngleSink on_angle, ParamsSink on_params = nullptr);
   // A sample the input guard rejects is dropped (counted in guard()): it reaches neither filter.
-  void push(const ImuPairSample& s);
+  void push(const ImuPairSample& sample);
   // Flushes the two-sample look-ahead at the end of the stream (finish_fusion, as the fusion
   // service does).
   void finish();

@@ -24,11 +24,11 @@ enum class ZeroSource : std::uint8_t {
   ZeroAt = 2,        // explicit interval (--zero-at, config zero { t0 t1 })
   Command = 3,       // run-time re-zero command
 };
-const char* to_string(ZeroSource s);
+const char* to_string(ZeroSource source);
 // Name of a wire code of ZeroSource, or `none` when it is not one.
 const char* zero_source_name(int code, const char* none = "unknown");
 // Precedence of a source (higher replaces lower).
-int zero_precedence(ZeroSource s);
+int zero_precedence(ZeroSource source);
 
 // Automatic standing calibration (an N-pose, as Xsens MVN and OpenSense do).
 struct StandingZero {
