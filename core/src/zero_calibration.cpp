@@ -11,8 +11,8 @@ constexpr double kGravity = 9.81;           // m/s^2
 constexpr std::size_t kMaxSpanSamples = 200000;  // bound on the stored span (60 s at 3.3 kHz)
 }  // namespace
 
-const char* to_string(ZeroSource s) {
-  switch (s) {
+const char* to_string(ZeroSource source) {
+  switch (source) {
     case ZeroSource::Uncalibrated: return "uncalibrated";
     case ZeroSource::Standing: return "standing";
     case ZeroSource::ZeroAt: return "zero_at";
@@ -26,7 +26,7 @@ const char* zero_source_name(int code, const char* none) {
                                                                      : none;
 }
 
-int zero_precedence(ZeroSource s) { return static_cast<int>(s); }
+int zero_precedence(ZeroSource source) { return static_cast<int>(source); }
 
 const std::vector<ParamRange>& zero_reference_ranges() {
   static const std::vector<ParamRange> t = {
@@ -73,7 +73,7 @@ bool StillSpanDetector::is_still(const DerivedSample& d, const StandingZero& p) 
   const auto still = [&](const Vec3& g, const Vec3& a) {
     return g.allFinite() && a.allFinite() && g.norm() < p.max_gyro && std::abs(a.norm() - kGravity) < p.max_acc_dev;
   };
-  return still(d.s.gyr_t, d.s.acc_t) && still(d.s.gyr_s, d.s.acc_s);
+  return still(d.pair.gyr_t, d.pair.acc_t) && still(d.pair.gyr_s, d.pair.acc_s);
 }
 
 bool StillSpanDetector::push(const DerivedSample& d) {
@@ -83,7 +83,7 @@ bool StillSpanDetector::push(const DerivedSample& d) {
     return false;
   }
   run_.push_back(d);
-  if (d.s.t - run_.front().s.t >= p_.min_still_s || run_.size() >= kMaxSpanSamples) {
+  if (d.pair.t - run_.front().pair.t >= p_.min_still_s || run_.size() >= kMaxSpanSamples) {
     found_ = true;
     return true;
   }

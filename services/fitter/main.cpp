@@ -24,8 +24,9 @@ using namespace jointflow::svc;
 
 namespace {
 
-struct FitJoint {
-  FitJoint(const FitterParams& p, const JointZero& zero) : fitter(p, zero) {}
+// One joint's fitting state in the fitter: its ParameterFitter and the bookkeeping of its stream.
+struct JointFitState {
+  JointFitState(const FitterParams& p, const JointZero& zero) : fitter(p, zero) {}
   ParameterFitter fitter;
   std::uint64_t first_seq = 0;
   bool started = false;
@@ -51,7 +52,7 @@ struct FitJoint {
 
 // Warm start (config joint { save_params_file }): the parameters in use at a clean shutdown,
 // with the RMS e_j of the fit that made them (the slip check's reference when they seed a run).
-void save_last_params(const JointSpec& spec, const ParameterFitter& fitter) {
+void save_last_params(const JointConfig& spec, const ParameterFitter& fitter) {
   if (spec.save_params_file.empty()) return;
   const FitterState& st = fitter.state();
   if (!st.has_params) {
@@ -96,11 +97,11 @@ std::optional<Endpoints> open_endpoints(DdsNode& node, bool lockstep, bool failo
 // parameters again. Logs what an operator follows (new versions, window outcomes, advice).
 class ParamsPublisher {
  public:
-  ParamsPublisher(const LoadedConfig& cfg, const Endpoints& out, std::uint64_t session, std::vector<FitJoint>& fits)
+  ParamsPublisher(const LoadedConfig& cfg, const Endpoints& out, std::uint64_t session, std::vector<JointFitState>& fits)
       : cfg_(cfg), out_(out), session_(session), fits_(fits), latest_(fits.size()), takeover_(fits.size()) {}
 
   void publish(std::size_t k, const ParamsUpdate& u) {
-    FitJoint& f = fits_[k];
+    JointFitState& f = fits_[k];
     to_msg(u, m_);
     m_.joint_id(cfg_.joints[k].id);
     m_.session(session_);
@@ -196,7 +197,7 @@ class ParamsPublisher {
   const LoadedConfig& cfg_;
   Endpoints out_;
   std::uint64_t session_;
-  std::vector<FitJoint>& fits_;
+  std::vector<JointFitState>& fits_;
   msg::JointParameters m_;
   std::vector<msg::JointParameters> latest_;  // what a takeover writes again
   TakeoverRepublish takeover_;
@@ -205,7 +206,7 @@ class ParamsPublisher {
 // Feeds joint k's queued pairs to its fitter; at the end of its stream, its last boundaries and
 // the end-of-stream marker. Shutdown is checked per sample: a burst of queued samples, each a fit
 // when hop is small, must not keep SIGTERM waiting for longer than one fit.
-void feed_joint(std::size_t k, ImuInput& input, FitJoint& f, InputGuard& guard, ParamsPublisher& pub,
+void feed_joint(std::size_t k, ImuInput& input, JointFitState& f, InputGuard& guard, ParamsPublisher& pub,
                 ProgressReporter& progress) {
   auto& in = input.joints()[k];
   while (!shutdown_requested()) {
@@ -217,21 +218,21 @@ void feed_joint(std::size_t k, ImuInput& input, FitJoint& f, InputGuard& guard, 
     }
     f.last_seq = p->seq;
     f.remember(p->timestamp_ns);
-    if (guard.accept(p->s))
-      if (auto u = f.fitter.push(p->s)) pub.publish(k, *u);
-    progress.processed(in.spec.id, p->seq);
+    if (guard.accept(p->pair))
+      if (auto u = f.fitter.push(p->pair)) pub.publish(k, *u);
+    progress.processed(in.config.id, p->seq);
   }
   if (f.finished || !in.pairer.finished()) return;
   f.finished = true;
   for (const auto& u : f.fitter.finish()) pub.publish(k, u);
   pub.end_of_stream(k);
-  progress.publish(in.spec.id, f.started ? f.last_seq + 1 : 0, true);
+  progress.publish(in.config.id, f.started ? f.last_seq + 1 : 0, true);
   spdlog::info("joint {}: end of stream after {} samples, {} boundaries published ({} unpaired, {} missing), "
-               "last version {}", in.spec.id, f.fitter.samples_pushed(), f.updates, in.pairer.dropped(),
+               "last version {}", in.config.id, f.fitter.samples_pushed(), f.updates, in.pairer.dropped(),
                input.missing(in), f.last_version);
   // The same counts as key=value, for scripts and tests (docs/ARCHITECTURE.md, "Summary lines").
   spdlog::info("[end-of-stream] joint={} samples={} boundaries={} unpaired={} missing={} last_version={}",
-               in.spec.id, f.fitter.samples_pushed(), f.updates, in.pairer.dropped(), input.missing(in),
+               in.config.id, f.fitter.samples_pushed(), f.updates, in.pairer.dropped(), input.missing(in),
                f.last_version);
 }
 
@@ -300,7 +301,7 @@ int main(int argc, char** argv) {
 
   // A new session id per start lets the fusion tell a restarted fitter from an old one.
   const std::uint64_t session = std::random_device{}() | (std::uint64_t(std::random_device{}()) << 32);
-  std::vector<FitJoint> fits;
+  std::vector<JointFitState> fits;
   std::vector<InputGuard> guards;  // per joint: an implausible pair never reaches the fitter
   for (const auto& j : cfg->joints) {
     fits.emplace_back(j.params.fitter, j.params.zero);

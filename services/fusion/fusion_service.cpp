@@ -23,7 +23,7 @@ FusionService::FusionService(const LoadedConfig& cfg, DdsNode& node, AngleCsvFil
     params_ = node.reader(TopicId::Params);
   }
   fitters_ = watch_publishers(lockstep_mode_ ? boundary_ : params_, "joint", cfg.pb.dds().system_id());
-  for (const auto& j : cfg.joints) joints_.push_back(std::make_unique<FusionJoint>(j, cfg));
+  for (const auto& j : cfg.joints) joints_.push_back(std::make_unique<JointFusionState>(j, cfg));
   for (const auto& j : cfg.joints) guards_.emplace_back(j.params.input);
   if (lockstep_mode_ && boundary_)
     lockstep_ = std::make_unique<LockstepBoundaries>(boundary_, cfg, joints_, fitters_.get());
@@ -89,20 +89,20 @@ void FusionService::poll_commands() {
 
 bool FusionService::push_pair(std::size_t k, const PairedSample& p) {
   auto& j = *joints_[k];
-  const auto& id = input_.joints()[k].spec.id;
+  const auto& id = input_.joints()[k].config.id;
   if (!j.started) {
     j.started = true;
     j.first_seq = p.seq;
   }
   j.last_seq = p.seq;
-  if (!guards_[k].accept(p.s)) {  // an implausible pair never reaches the fusion
+  if (!guards_[k].accept(p.pair)) {  // an implausible pair never reaches the fusion
     progress_->processed(id, p.seq);
     return false;
   }
   j.origins.push({p.seq, p.timestamp_ns, p.publish_ns});
   j.input_publish_ns = p.publish_ns;
   if (!lockstep_mode_) j.live.adoption.sample(j.live.pushed++, p.timestamp_ns);
-  if (auto out = j.fusion.push(p.s)) after_output(k, *out);
+  if (auto out = j.fusion.push(p.pair)) after_output(k, *out);
   progress_->processed(id, p.seq);
   return true;
 }
@@ -161,7 +161,7 @@ void FusionService::report_lost_sensors() {
       spdlog::warn("[sensor-lost] joint={} sensors={}: no sample for {} ms; status sensor_lost until heard again", id,
                    lost_[k].lost_names(), cfg_.sensor_lost_ms());
     OutputOrigin origin;
-    const AngleOutput o = lost_[k].status_sample(input_, &origin.timestamp_ns);
+    const AngleOutput o = lost_[k].status_sample(input_, joints_[k]->fusion.status_inputs(), &origin.timestamp_ns);
     write_angle(k, o, origin, 0);
   }
 }

@@ -12,7 +12,7 @@
 namespace jointflow::svc {
 
 LiveParams::LiveParams(dds::DataReader* reader, bool failover, const LoadedConfig& cfg,
-                       const std::vector<std::unique_ptr<FusionJoint>>& joints, PublisherWatch* fitters)
+                       const std::vector<std::unique_ptr<JointFusionState>>& joints, PublisherWatch* fitters)
     : reader_(reader), failover_(failover), cfg_(cfg), joints_(joints), fitters_(fitters) {}
 
 void LiveParams::report_liveliness_changes() {
@@ -48,7 +48,7 @@ void LiveParams::poll() {
 }
 
 void LiveParams::adopt_at_boundary(std::size_t k, std::uint64_t b) {
-  FusionJoint& j = *joints_[k];
+  JointFusionState& j = *joints_[k];
   poll();
   const AdoptionDecision d = j.live.adoption.at_boundary(b);
   if (d.adopt) {
@@ -58,15 +58,15 @@ void LiveParams::adopt_at_boundary(std::size_t k, std::uint64_t b) {
     j.fusion.adopt(*d.adopt);
   }
   log_staleness_change(k, b, d);
-  j.live.ever_fresh = j.live.ever_fresh || (!d.stale && j.live.adoption.any_adopted());
-  j.live.stale = d.stale;
-  j.fusion.mark_stale(d.stale);
+  j.live.ever_fresh = j.live.ever_fresh || (d.freshness == ParamsFreshness::Current && j.live.adoption.any_adopted());
+  j.live.freshness = d.freshness;
+  j.fusion.set_params_freshness(d.freshness);
 }
 
 void LiveParams::log_staleness_change(std::size_t k, std::uint64_t b, const AdoptionDecision& d) {
   const LiveParamsState& live = joints_[k]->live;
-  if (d.stale == live.stale || !live.adoption.any_adopted()) return;
-  if (d.stale)
+  if (d.freshness == live.freshness || !live.adoption.any_adopted()) return;
+  if (d.freshness == ParamsFreshness::Stale)
     spdlog::warn("joint {}: angles stale from sample {} (no recent parameters from a fitter)", cfg_.joints[k].id, b + 1);
   else
     spdlog::info("joint {}: tracking {}from sample {} (fitter's boundary {} samples back)", cfg_.joints[k].id,

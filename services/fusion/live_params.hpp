@@ -8,7 +8,7 @@
 #include <memory>
 #include <vector>
 
-#include "fusion_joint.hpp"
+#include "joint_fusion_state.hpp"
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/dds.hpp"
 #include "jointflow/svc/publisher_watch.hpp"
@@ -19,12 +19,13 @@ class LiveParams {
  public:
   // `failover`: live.fitter_failover (the reader is EXCLUSIVE with a liveliness lease).
   LiveParams(dds::DataReader* reader, bool failover, const LoadedConfig& cfg,
-             const std::vector<std::unique_ptr<FusionJoint>>& joints, PublisherWatch* fitters);
+             const std::vector<std::unique_ptr<JointFusionState>>& joints, PublisherWatch* fitters);
 
   // Takes every JointParameters received (and, with fail-over, the liveliness changes).
   void poll();
   // At joint k's boundary that ended with its sample b (right after that output): takes what
-  // arrived, adopts what LiveAdoption decides and marks the angles stale or not.
+  // arrived, adopts what LiveAdoption decides and hands the fusion its verdict on the freshness
+  // of the parameters in use (AngleFusion::set_params_freshness).
   void adopt_at_boundary(std::size_t k, std::uint64_t b);
 
  private:
@@ -35,7 +36,7 @@ class LiveParams {
   bool failover_;
   bool lost_seen_ = false;  // a fitter's writer lost its liveliness once (then regains are logged)
   const LoadedConfig& cfg_;
-  const std::vector<std::unique_ptr<FusionJoint>>& joints_;
+  const std::vector<std::unique_ptr<JointFusionState>>& joints_;
   PublisherWatch* fitters_;
 };
 

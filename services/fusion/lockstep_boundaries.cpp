@@ -15,7 +15,7 @@ const ::eprosima::fastrtps::Duration_t kPollWait{0, 20'000'000};
 }  // namespace
 
 LockstepBoundaries::LockstepBoundaries(dds::DataReader* reader, const LoadedConfig& cfg,
-                                       const std::vector<std::unique_ptr<FusionJoint>>& joints,
+                                       const std::vector<std::unique_ptr<JointFusionState>>& joints,
                                        PublisherWatch* fitters)
     : reader_(reader), cfg_(cfg), joints_(joints), fitters_(fitters) {}
 
@@ -41,7 +41,7 @@ void LockstepBoundaries::drop_before(std::size_t k, std::uint64_t b) {
 }
 
 std::optional<ParamsUpdate> LockstepBoundaries::wait_for(std::size_t k, std::uint64_t b) {
-  FusionJoint& j = *joints_[k];
+  JointFusionState& j = *joints_[k];
   const auto& id = cfg_.joints[k].id;
   PendingUpdates& q = j.lockstep.boundaries;
   // Met when an update (this boundary's, or a wrong one) or the fitter's end of stream is in.

@@ -142,7 +142,7 @@ class ParameterFitter {
 
   // Pushes sample k (k = number of samples pushed before). Returns the update of the boundary that
   // ended at sample k-2, if there is one.
-  std::optional<ParamsUpdate> push(const ImuPairSample& s);
+  std::optional<ParamsUpdate> push(const ImuPairSample& sample);
   // End of stream: returns the updates of the boundaries whose look-ahead never arrived.
   std::vector<ParamsUpdate> finish();
 
@@ -151,9 +151,9 @@ class ParameterFitter {
   bool rate_known() const { return grid_.has_value(); }
   // The boundary grid, once the rate is known (boundary_grid.hpp).
   const std::optional<BoundaryGrid>& grid() const { return grid_; }
-  std::uint64_t samples_pushed() const { return s_.pushed; }
+  std::uint64_t samples_pushed() const { return state_.pushed; }
   // Everything the fitter has changed since construction (buffers, estimate, slip detection).
-  const FitterState& state() const { return s_; }
+  const FitterState& state() const { return state_; }
 
  private:
   std::optional<ParamsUpdate> on_sample(const DerivedSample& d);
@@ -204,11 +204,12 @@ class ParameterFitter {
   void install(const JointParams& np, const AxisFit& af, FitMode mode, const Eigen::Matrix<double, 6, 6>* fitted_cov_o,
                ParamsUpdate& u);
 
-  // A copy of samples [first, last] with smoothed gyros, and pointers to it.
+  // Samples [first, last] twice: a smoothed copy (gyros, accelerometers and gyro derivatives) and
+  // pointers to the samples as received.
   struct Span {
-    std::vector<DerivedSample> data;
-    SampleSpan ptrs;  // smoothed copy: axis fit, sign resolution, slip monitor
-    SampleSpan raw;   // the samples as received: position fit (o feeds the fusion's raw data)
+    std::vector<DerivedSample> smoothed_copy;  // owns the smoothed samples
+    SampleSpan smoothed;  // pointers into smoothed_copy: axis fit, sign resolution, slip monitor
+    SampleSpan raw;       // the samples as received: position fit (o feeds the fusion's raw data)
   };
   Span span(std::uint64_t first, std::uint64_t last) const;
   double zero_interval_mean(const JointParams& p) const;
@@ -217,7 +218,7 @@ class ParameterFitter {
   FitterParams p_;        // in use; sample counts filled in once the grid is known
   JointZero zero_;
   std::optional<BoundaryGrid> grid_;  // none until the rate is known
-  FitterState s_;
+  FitterState state_;
 };
 
 }  // namespace jointflow

@@ -38,10 +38,10 @@ class OutputOrigins {
 // Live: what the fusion keeps about the fitter's parameters besides the core's decision.
 struct LiveParamsState {
   explicit LiveParamsState(const LiveAdoptionParams& p) : adoption(p) {}
-  LiveAdoption adoption;              // which parameters to adopt, and staleness (core)
+  LiveAdoption adoption;              // which parameters to adopt, and their freshness (core)
   std::uint64_t pushed = 0;           // pairs pushed: the local index of the next one
   std::optional<std::uint64_t> last_received_session;  // (logged when it changes)
-  bool stale = false;                 // as last marked (logged on change)
+  ParamsFreshness freshness = ParamsFreshness::Current;  // as last set (logged on change)
   bool ever_fresh = false;            // has been tracking with parameters since start
 };
 
@@ -52,8 +52,9 @@ struct LockstepParamsState {
   std::uint64_t fitter_first_seq = 0; // the seq the fitter's stream started at (newest update)
 };
 
-struct FusionJoint {
-  FusionJoint(const JointSpec& spec, const LoadedConfig& cfg);
+// One joint's fusion state in jointflow-fusion: its AngleFusion and what the service keeps beside it.
+struct JointFusionState {
+  JointFusionState(const JointConfig& spec, const LoadedConfig& cfg);
 
   // Whether the boundary of the fitter's grid ends with output `index`. False while the grid is
   // not known (it needs the stream's rate: no boundary falls before it is).
