@@ -127,10 +127,10 @@ class ParamsPublisher {
     out_.boundary->write(&m_);
   }
 
-  // Fail-over: who owns each joint (from this fitter's own params reader) and the writers' liveliness;
+  // Fail-over: the liveliness of the parameters writers (from this fitter's own params reader);
   // writes the latest parameters again when another fitter's writer was lost.
   void watch_owners(const GuidPrefix& self) {
-    take_owners();
+    drain_params();
     svc::dds::LivelinessChangedStatus st;
     out_.params_r->get_liveliness_changed_status(st);
     log_liveliness(st, self);
@@ -163,13 +163,13 @@ class ParamsPublisher {
                    u.window_index, to_string(u.status), u.cost_j);
   }
 
-  void take_owners() {
+  // The reader is there for its liveliness status; its samples are taken only so that its
+  // history does not hold them (who owns a joint at this reader is not what the fusion sees:
+  // takeover_republish.hpp).
+  void drain_params() {
     msg::JointParameters r;
     svc::dds::SampleInfo info;
     while (out_.params_r->take_next_sample(&r, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      for (std::size_t k = 0; k < fits_.size(); ++k)
-        if (cfg_.joints[k].id == r.joint_id()) takeover_.owner_seen(k, r.session() == session_);
     }
   }
 

@@ -1,8 +1,7 @@
 #pragma once
 // Fail-over (live.fitter_failover): when a standby fitter writes its latest parameters again.
 // DDS-free (unit-tested in tests/unit/takeover_republish_test.cpp); jointflow-fitter feeds it
-// from its own reader of jointflow/params (which fitter owns each joint there, and the reader's
-// liveliness status) and writes what due() names.
+// from the liveliness status of its own reader of jointflow/params and writes what due() names.
 //
 // Why: under exclusive ownership a reader drops every sample of the weaker fitter while the
 // stronger one owns the joint. When the owner dies, a reader releases it one liveliness lease
@@ -13,6 +12,10 @@
 // A reader that releases the dead owner a little later than this fitter's reader still drops
 // that sample, so it is written a second time `confirm_ns` later. The fusion takes a repeat of
 // what it already has as nothing new (same session and boundary), so repeats cost nothing there.
+// Every joint with parameters is written again, whoever owned it: the owner as this fitter's own
+// reader saw it is not what the other readers see (measured on a loaded host: after a false loss
+// of the primary at start, the standby's reader kept the standby as the owner while the fusion's
+// had gone back to the primary, so a filter on it skipped the takeover's writes).
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -35,19 +38,13 @@ class TakeoverRepublish {
   void published(std::size_t joint) {
     if (joint < joints_.size()) joints_[joint].has_latest = true;
   }
-  // This fitter's reader took a sample of the joint: from this fitter itself (it owns the joint
-  // for that reader) or from another one.
-  void owner_seen(std::size_t joint, bool self) {
-    if (joint < joints_.size()) joints_[joint].owner_is_self = self;
-  }
   // The reader's liveliness status: `lost` writers of jointflow/params other than this fitter's
-  // stopped asserting since the last call. Starts a takeover: for each joint whose owner (as
-  // this reader saw it at that moment) was another fitter, write again now and after confirm_ns.
-  // A takeover during one restarts it (another fitter died).
+  // stopped asserting since the last call. Starts a takeover: every joint is written again now
+  // and after confirm_ns. A takeover during one restarts it (another fitter died).
   void writers_lost(int lost, std::int64_t now_ns) {
     if (lost <= 0) return;
     rounds_ = {now_ns, now_ns + p_.confirm_ns};
-    for (auto& j : joints_) j.in_takeover = !j.owner_is_self;
+    for (auto& j : joints_) j.in_takeover = true;
     ++takeovers_;
   }
   // The joints whose latest parameters are to be written now (each round once, when due). Empty
@@ -71,7 +68,6 @@ class TakeoverRepublish {
  private:
   struct Joint {
     bool has_latest = false;
-    bool owner_is_self = false;  // unknown at start: another (or no) fitter
     bool in_takeover = false;
   };
   TakeoverRepublishParams p_;

@@ -5,15 +5,27 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <chrono>
 #include <string>
+#include <thread>
 
 #include "jointflow/svc/convert.hpp"
+#include "jointflow/svc/process.hpp"
 
 namespace jointflow::svc {
 
 LiveParams::LiveParams(dds::DataReader* reader, bool failover, const LoadedConfig& cfg,
                        const std::vector<std::unique_ptr<FusionJoint>>& joints, PublisherWatch* fitters)
-    : reader_(reader), failover_(failover), cfg_(cfg), joints_(joints), fitters_(fitters) {}
+    : reader_(reader), failover_(failover), cfg_(cfg), joints_(joints), fitters_(fitters), takeover_(joints.size()) {}
+
+namespace {
+WriterId writer_id(const dds::InstanceHandle_t& h) {
+  WriterId id{};
+  for (std::size_t i = 0; i < id.size(); ++i) id[i] = h.value[i];
+  return id;
+}
+}  // namespace
 
 void LiveParams::report_liveliness_changes() {
   dds::LivelinessChangedStatus st;
@@ -32,6 +44,10 @@ void LiveParams::report_liveliness_changes() {
     spdlog::info("[fitter-alive] a fitter's parameters writer (GUID prefix {}) asserts its liveliness ({} alive, {} "
                  "not alive) at sample {}", prefix, st.alive_count, st.not_alive_count, at);
   lost_seen_ = lost_seen_ || st.not_alive_count_change > 0;
+  if (st.not_alive_count_change > 0)
+    takeover_.writer_lost(writer_id(st.last_publication_handle), monotonic_ns());
+  else
+    takeover_.writer_alive(writer_id(st.last_publication_handle));
 }
 
 void LiveParams::poll() {
@@ -49,6 +65,7 @@ void LiveParams::poll() {
                      m.joint_id(), m.session(), m.version(), m.boundary_index(),
                      to_string(static_cast<FitStatus>(m.status())), m.has_params() ? 1 : 0);
       live.last_received_session = m.session();
+      takeover_.received(k, writer_id(info.publication_handle), m.session());
       live.adoption.receive({m.session(), m.boundary_timestamp_ns(), from_msg(m)});
     }
   }
@@ -57,6 +74,7 @@ void LiveParams::poll() {
 void LiveParams::adopt_at_boundary(std::size_t k, std::uint64_t b) {
   FusionJoint& j = *joints_[k];
   poll();
+  if (failover_) hold_for_takeover(k, b);
   const AdoptionDecision d = j.live.adoption.at_boundary(b);
   if (d.adopt) {
     if (d.new_session)
@@ -68,6 +86,19 @@ void LiveParams::adopt_at_boundary(std::size_t k, std::uint64_t b) {
   j.live.ever_fresh = j.live.ever_fresh || (!d.stale && j.live.adoption.any_adopted());
   j.live.stale = d.stale;
   j.fusion.mark_stale(d.stale);
+}
+
+void LiveParams::hold_for_takeover(std::size_t k, std::uint64_t b) {
+  const std::int64_t t0 = monotonic_ns();
+  if (takeover_.wait_ns(k, t0) <= 0) return;
+  for (std::int64_t left; (left = takeover_.wait_ns(k, monotonic_ns())) > 0;) {
+    std::this_thread::sleep_for(std::chrono::nanoseconds(std::min<std::int64_t>(left, 1'000'000)));
+    poll();
+  }
+  const WaitEnd why = takeover_.last_end(k);
+  spdlog::info("[takeover-wait] joint={} boundary at sample {} held {:.1f} ms for the next owner's parameters: {}",
+               cfg_.joints[k].id, b + 1, static_cast<double>(monotonic_ns() - t0) / 1e6,
+               why == WaitEnd::NewOwner ? "received" : why == WaitEnd::OwnerBack ? "owner alive again" : "none came");
 }
 
 void LiveParams::log_staleness_change(std::size_t k, std::uint64_t b, const AdoptionDecision& d) {

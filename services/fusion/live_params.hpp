@@ -3,7 +3,8 @@
 // they arrive, and adopted at the fusion's own boundaries as LiveAdoption decides (never waiting:
 // the angles are marked Stale while the fitter is quiet). With fail-over, also says when a
 // fitter's writer loses or regains its liveliness (Fast DDS has already handed its joints to the
-// next strongest fitter; this only reports when, and at which sample).
+// next strongest fitter; this reports when, and at which sample, and holds the first boundary
+// after the loss for up to 35 ms for the new owner's parameters: takeover_wait.hpp).
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/dds.hpp"
 #include "jointflow/svc/publisher_watch.hpp"
+#include "takeover_wait.hpp"
 
 namespace jointflow::svc {
 
@@ -29,6 +31,9 @@ class LiveParams {
 
  private:
   void report_liveliness_changes();
+  // Fail-over: a boundary right after joint k's owner was lost waits briefly for the next
+  // owner's parameters (takeover_wait.hpp), taking what arrives meanwhile.
+  void hold_for_takeover(std::size_t k, std::uint64_t b);
   void log_staleness_change(std::size_t k, std::uint64_t b, const AdoptionDecision& d);
 
   dds::DataReader* reader_;
@@ -37,6 +42,7 @@ class LiveParams {
   const LoadedConfig& cfg_;
   const std::vector<std::unique_ptr<FusionJoint>>& joints_;
   PublisherWatch* fitters_;
+  TakeoverWait takeover_;
 };
 
 }  // namespace jointflow::svc

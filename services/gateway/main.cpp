@@ -227,8 +227,8 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
         if (gate->min_processed() != seen) {
           seen = gate->min_processed();
           stall = std::chrono::steady_clock::now();
-        } else if (std::chrono::steady_clock::now() - stall > std::chrono::milliseconds(cfg.consumers_wait_ms())) {
-          spdlog::error("lockstep: consumers made no progress for {} ms at row {}", cfg.consumers_wait_ms(), r);
+        } else if (std::chrono::steady_clock::now() - stall > std::chrono::milliseconds(cfg.progress_stall_ms())) {
+          spdlog::error("lockstep: consumers made no progress for {} ms at row {}", cfg.progress_stall_ms(), r);
           return exit_code::kStalled;
         }
       }

@@ -7,7 +7,8 @@ parameters again at that moment (services/fitter/takeover_republish.hpp), and th
 them at its first boundary after the detection. Versions never go back, the angles are never
 stale for more than one boundary.
     test_failover.py kill_primary
-Env: JF_BIN_DIR, JF_SOURCE_DIR."""
+Env: JF_BIN_DIR, JF_SOURCE_DIR; JF_KILL_PHASE_MS (optional): kill this long into the boundary
+instead of at a random point of it."""
 import datetime
 import math
 import os
@@ -23,6 +24,7 @@ RATE_HZ = 100
 CHECK_EVERY = 25          # core default: one boundary = 25 samples = 250 ms at 100 Hz
 LEASE_MS = 50             # live.fitter_lease_ms default (kDefaultFitterLeaseMs)
 CONFIRM_MS = 25           # TakeoverRepublishParams::confirm_ns: the standby's second write
+HOLD_MS = 35              # TakeoverWaitParams::hold_ns: how long the fusion's boundary may wait for it
 # Bounds, near the 12 runs quoted in deploy/README.md ("Fitter fail-over"; 2-core machine, load
 # 1-11): the fusion logged the loss 42-58 ms after the kill (the lease, less up to one assertion
 # period of lease/4, plus the fusion's poll of at most 10 ms), then adopted at the first
@@ -54,7 +56,10 @@ def t_kill_primary(run):
     primary.wait_log(r"\[params\] joint=knee version=2", 60)
     secondary.wait_log(r"\[params\] joint=knee version=2", 60)
     # The kill falls anywhere in a boundary (the delay to the next boundary is part of the result).
-    phase_s = random.uniform(0.0, CHECK_EVERY / RATE_HZ)
+    # JF_KILL_PHASE_MS fixes it (to reproduce a case: the primary's version 2 is logged just after
+    # a boundary, so about 190 ms puts the fusion's detection some 10 ms before the next one).
+    phase_env = os.environ.get("JF_KILL_PHASE_MS")
+    phase_s = float(phase_env) / 1000.0 if phase_env else random.uniform(0.0, CHECK_EVERY / RATE_HZ)
     time.sleep(2.0 + phase_s)
     # The fusion logs each change of the session it receives. Before the kill the primary must
     # own the joint (the secondary may come first while the primary is still being matched).
@@ -113,6 +118,8 @@ def t_kill_primary(run):
     # Which of the standby's samples the fusion took first (one it wrote again, or its next boundary).
     got = re.findall(rf"\[received\] joint=knee session={sess_s} version=\d+ boundary=(\d+)", fusion.text())
     took = got[-1] if got else "none"
+    holds = re.findall(r"\[takeover-wait\] joint=knee boundary at sample (\d+) held ([0-9.]+) ms for the next "
+                       r"owner's parameters: (received|none came)", fusion.text())
     standby_lines = [ln for ln in secondary.text().splitlines() if "another fitter's parameters writer lost" in ln]
     standby_ms = (log_time(standby_lines[0], day) - t_kill) * 1000.0 if standby_lines else float("nan")
     print(f"kill -9 of the primary (2 s + {phase_s * 1000:.0f} ms after its version 2): lost liveliness seen by the fusion "
@@ -120,15 +127,19 @@ def t_kill_primary(run):
           f"secondary's parameters adopted after {delay_ms:.0f} ms (version {m.group(1)} at sample {adopted_at}; "
           f"first boundary after the detection: {first}, {to_first_ms:.0f} ms on); lease {LEASE_MS} ms, boundary "
           f"{boundary_ms:.0f} ms; the standby wrote its latest parameters again (boundaries {rewrites}), the fusion "
-          f"took its boundary {took} first; longest stale run "
+          f"took its boundary {took} first; boundary held for it: {holds or 'no'}; longest stale run "
           f"{longest} samples; {switches_before} owner switch(es) and {false_losses} lost liveliness before the kill")
     check(len(rewrites) >= 1, "the standby did not write its latest parameters again at the takeover")
     check(detect_ms <= DETECT_MAX_MS, f"the fusion saw the primary's lost liveliness {detect_ms:.0f} ms after the "
                                       f"kill (bound {DETECT_MAX_MS} ms)")
-    # At the first boundary after the detection, unless that boundary came before the standby's
-    # second write could (the standby may notice the loss a little after the fusion does).
-    check(adopted_at == first or (adopted_at == first + CHECK_EVERY and to_first_ms <= CONFIRM_MS + 10),
+    # Always at the first boundary after the detection: one that comes before the standby's write
+    # waits for it (up to HOLD_MS, services/fusion/takeover_wait.hpp).
+    check(adopted_at == first,
           f"adopted at sample {adopted_at}; the first boundary after the detection (sample {n}) is {first}")
+    # A hold elsewhere (a live fitter missing its lease on a loaded host) is only reported.
+    held_here = [h for h in holds if int(h[0]) == adopted_at]
+    check(all(h[2] == "received" and float(h[1]) <= HOLD_MS + 5 for h in held_here),
+          f"the boundary held for the standby's parameters did not get them in time: {held_here}")
     check(delay_ms <= DELAY_MAX_MS, f"adopted {delay_ms:.0f} ms after the kill (bound {DELAY_MAX_MS} ms)")
 
 

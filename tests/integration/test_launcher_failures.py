@@ -114,9 +114,11 @@ def t_usage_exit_codes(run):
 
 def t_lockstep_stall(run):
     # Short waits: the fusion waits 300 ms for a boundary's parameters, the gateway 1.5 s for
-    # progress. Paced at real time, so the fitter can be stopped in the middle of the run.
+    # progress (but the default 30 s for the consumers to appear: on a loaded 2-core machine
+    # discovery took more than 1.5 s, 4 of 10 runs). Paced at real time, so the fitter can be
+    # stopped in the middle of the run.
     cfg = run.config("LOCKSTEP", gateway=f'rate: 1 csv {{ path: "{REC}" t_sensor: "thigh" s_sensor: "shank" }}',
-                     extra="lockstep { params_wait_ms: 300 consumers_wait_ms: 1500 }\n")
+                     extra="lockstep { params_wait_ms: 300 progress_stall_ms: 1500 }\n")
     fitter = run.start("fitter", "jointflow-fitter", "-c", cfg, "--exit-at-end")
     fusion = run.start("fusion", "jointflow-fusion", "-c", cfg, "--exit-at-end")
     fitter.wait_log("ready")

@@ -123,6 +123,8 @@ std::vector<Case> cases() {
       {"lockstep { max_in_flight: 2001 }", "max_in_flight:", "lockstep.max_in_flight must be in [1, 2000] samples (got 2001)"},
       {"lockstep { consumers_wait_ms: 600001 }", "consumers_wait_ms:",
        "lockstep.consumers_wait_ms must be in [1, 600000] ms (got 600001)"},
+      {"lockstep { progress_stall_ms: 600001 }", "progress_stall_ms:",
+       "lockstep.progress_stall_ms must be in [1, 600000] ms (got 600001)"},
       {"lockstep { progress_every: 1001 }", "progress_every:",
        "lockstep.progress_every must be in [1, 1000] samples (got 1001)"},
       {"lockstep { progress_every: 200 }", "progress_every:",
@@ -165,7 +167,7 @@ TEST(ConfigRanges, TheBaseAndTheLimitsThemselvesAreAccepted) {
       "live { pair_tolerance_ns: 1000000000 stale_after_boundaries: 100000 }",
       "live { sensor_lost_ms: 10 }",
       "live { sensor_lost_ms: 10000 }",
-      "lockstep { max_in_flight: 2000 progress_every: 1000 params_wait_ms: 600000 consumers_wait_ms: 600000 }",
+      "lockstep { max_in_flight: 2000 progress_every: 1000 params_wait_ms: 600000 consumers_wait_ms: 600000 progress_stall_ms: 600000 }",
       "joint { id: \"k2\" proximal: \"a\" distal: \"b\" zero { t0: 0 t1: 1 angle_deg: -360 } }",
       "mode: LOCKSTEP",
   };

@@ -22,7 +22,6 @@ TEST(TakeoverRepublish, NothingWithoutALoss) {
   TakeoverRepublish t(2);
   t.published(0);
   t.published(1);
-  t.owner_seen(0, false);
   for (int i = 0; i < 100; ++i) EXPECT_TRUE(t.due(i * 10 * kMs).empty());
   t.writers_lost(0, 0);  // a status read with no change
   EXPECT_TRUE(t.due(kMs).empty());
@@ -33,8 +32,6 @@ TEST(TakeoverRepublish, StandbyWritesAtOnceAndOnceMoreAfterConfirm) {
   TakeoverRepublish t(2, confirm_after(25));
   t.published(0);
   t.published(1);
-  t.owner_seen(0, false);  // the primary owns both joints at this fitter's reader
-  t.owner_seen(1, false);
   t.writers_lost(1, 1000 * kMs);
   EXPECT_EQ(t.due(1000 * kMs), (Joints{0, 1}));  // the moment it is noticed
   EXPECT_TRUE(t.due(1010 * kMs).empty());
@@ -44,29 +41,15 @@ TEST(TakeoverRepublish, StandbyWritesAtOnceAndOnceMoreAfterConfirm) {
   EXPECT_EQ(t.takeovers(), 1u);
 }
 
-TEST(TakeoverRepublish, OnlyJointsOwnedByAnotherFitterWithParametersToWrite) {
+TEST(TakeoverRepublish, EveryJointWithParametersToWrite) {
+  // Whoever owned each joint: this fitter's reader does not see ownership as the fusion's does.
   TakeoverRepublish t(3, confirm_after(25));
   t.published(0);
   t.published(1);  // joint 2 has no parameters yet: nothing to write
-  t.owner_seen(0, true);   // this fitter owns joint 0: the dead writer was not its owner
-  t.owner_seen(1, false);
-  t.owner_seen(2, false);
   t.writers_lost(1, 0);
-  EXPECT_EQ(t.due(0), (Joints{1}));
+  EXPECT_EQ(t.due(0), (Joints{0, 1}));
   t.published(2);  // its first fit, between the rounds: included in the second
-  EXPECT_EQ(t.due(25 * kMs), (Joints{1, 2}));
-}
-
-TEST(TakeoverRepublish, OwnershipAsSeenAtTheLossCountsNotItsOwnRepublish) {
-  // The standby's own reader takes its republished sample (it owns the joint there now); the
-  // second round is still due, for the readers that released the dead owner later.
-  TakeoverRepublish t(1, confirm_after(25));
-  t.published(0);
-  t.owner_seen(0, false);
-  t.writers_lost(1, 0);
-  EXPECT_EQ(t.due(0), (Joints{0}));
-  t.owner_seen(0, true);
-  EXPECT_EQ(t.due(30 * kMs), (Joints{0}));
+  EXPECT_EQ(t.due(25 * kMs), (Joints{0, 1, 2}));
 }
 
 TEST(TakeoverRepublish, LateWakeWritesOnceNotTwice) {
@@ -93,7 +76,6 @@ TEST(TakeoverRepublish, SecondLossRestartsTheTakeover) {
 TEST(TakeoverRepublish, OutOfRangeJointsAreIgnored) {
   TakeoverRepublish t(1);
   t.published(5);
-  t.owner_seen(7, true);
   t.writers_lost(1, 0);
   EXPECT_TRUE(t.due(0).empty());  // joint 0 never published
 }

@@ -200,6 +200,9 @@ unsigned LoadedConfig::max_in_flight() const {
 unsigned LoadedConfig::consumers_wait_ms() const {
   return pb.lockstep().consumers_wait_ms() ? pb.lockstep().consumers_wait_ms() : 30000;
 }
+unsigned LoadedConfig::progress_stall_ms() const {
+  return pb.lockstep().progress_stall_ms() ? pb.lockstep().progress_stall_ms() : consumers_wait_ms();
+}
 unsigned LoadedConfig::progress_every() const {
   return pb.lockstep().progress_every() ? pb.lockstep().progress_every() : 32;
 }

@@ -55,7 +55,8 @@ const std::map<std::string, std::vector<ParamRange>>& service_tables() {
        {{"params_wait_ms", 1, 600000, "ms"},
         {"max_in_flight", 1, 2000, "samples"},
         {"consumers_wait_ms", 1, 600000, "ms"},
-        {"progress_every", 1, 1000, "samples"}}},
+        {"progress_every", 1, 1000, "samples"},
+        {"progress_stall_ms", 1, 600000, "ms"}}},
   };
   return t;
 }

@@ -35,7 +35,8 @@ struct LoadedConfig {
   // Resolved tunables with their defaults applied.
   unsigned params_wait_ms() const;
   unsigned max_in_flight() const;
-  unsigned consumers_wait_ms() const;
+  unsigned consumers_wait_ms() const;  // lockstep: for the fitter and the fusion to appear, and to finish
+  unsigned progress_stall_ms() const;  // lockstep: consumers without progress for this long end the replay
   unsigned progress_every() const;
   unsigned stale_after_boundaries() const;
   unsigned sensor_lost_ms() const;  // live.sensor_lost_ms, default 60
