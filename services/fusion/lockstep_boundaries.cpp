@@ -20,7 +20,7 @@ LockstepBoundaries::LockstepBoundaries(dds::DataReader* reader, const LoadedConf
     : reader_(reader), cfg_(cfg), joints_(joints), fitters_(fitters) {}
 
 void LockstepBoundaries::take_received() {
-  take_joint_params(reader_, cfg_, fitters_, [&](std::size_t k, const msg::JointParameters& m) {
+  take_joint_params(reader_, cfg_, fitters_, [&](std::size_t k, const msg::JointParameters& m, const dds::SampleInfo&) {
     LockstepParamsState& ls = joints_[k]->lockstep;
     if (m.end_of_stream()) {
       ls.end_of_stream = true;

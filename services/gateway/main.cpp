@@ -214,14 +214,14 @@ int run_replay(const LoadedConfig& cfg, const SourceTable& tab, double rate, Dds
       gate->poll();
       // A partial frame must go out before waiting: the consumers' progress may need it.
       if (r >= gate->min_processed() + window) pub.flush();
-      // Stalled = no progress for consumers_wait_ms (each progress starts a new wait).
+      // Stalled = no progress for progress_stall_ms (each progress starts a new wait).
       while (r >= gate->min_processed() + window) {
         const std::uint64_t seen = gate->min_processed();
-        const WaitResult progress = wait_until(Deadline::in_ms(cfg.consumers_wait_ms()),
+        const WaitResult progress = wait_until(Deadline::in_ms(cfg.progress_stall_ms()),
                                                [&] { return gate->min_processed() != seen; }, [&] { gate->wait(20); });
         if (progress == WaitResult::Stopped) break;
         if (progress == WaitResult::TimedOut) {
-          spdlog::error("lockstep: consumers made no progress for {} ms at row {}", cfg.consumers_wait_ms(), r);
+          spdlog::error("lockstep: consumers made no progress for {} ms at row {}", cfg.progress_stall_ms(), r);
           return exit_code::kStalled;
         }
       }
