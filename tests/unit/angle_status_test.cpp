@@ -125,7 +125,7 @@ TEST(AngleStatus, FusionOutputsFollowTheModel) {
   const auto& s = sim.value();
   ASSERT_GT(s.samples.size(), 1000u);
 
-  jf::AngleFusion f(jf::FusionParams{});
+  jf::AngleFusion f(jf::FusionParams{}, {});
   f.set_params_freshness(ParamsFreshness::Stale);  // the fitter is quiet from the start
   std::vector<jf::AngleOutput> out;
   auto update = [&](std::uint64_t version, FitStatus st, std::uint64_t at) {
