@@ -45,6 +45,24 @@ double rmse_deg(const jf::PipelineRun& run, const jf::sim::SimResult& s, double 
   }
   return std::sqrt(se / n);
 }
+// Pearson correlation of the estimated angle with the truth over [t_from, t_to).
+double correlation(const jf::PipelineRun& run, const jf::sim::SimResult& s, double t_from, double t_to) {
+  double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < run.angles.size(); ++i) {
+    const double t = s.samples[i].t;
+    if (t < t_from || t >= t_to) continue;
+    const double x = run.angles[i].angle * 180.0 / M_PI, y = s.angle_deg[i];
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    syy += y * y;
+    sxy += x * y;
+    ++n;
+  }
+  const double cov = sxy - sx * sy / n, vx = sxx - sx * sx / n, vy = syy - sy * sy / n;
+  return cov / std::sqrt(vx * vy);
+}
 }  // namespace
 
 TEST(Pipeline, OneOutputPerSampleAndOneUpdatePerBoundary) {
@@ -107,16 +125,23 @@ TEST(Pipeline, StandingStillNeverProducesNaNOrSignFlip) {
   for (const auto& u : run.updates)
     if (u.kind == jf::BoundaryKind::Window && u.status == jf::FitStatus::Held) saw_held = true;
   EXPECT_TRUE(saw_held);
-  EXPECT_LT(rmse_deg(run, s, 8.0, 60.0), 1.0);
+  EXPECT_LT(rmse_deg(run, s, 8.0, 60.0), 0.08);  // measured 0.052 deg (2026-12-16)
 }
 
 TEST(Pipeline, RigidGaitAccuracy) {
-  // Issue target: RMSE <= 1.0 deg, r >= 0.999 on simulated gait at 100 Hz, 90 s, rigid.
-  for (std::uint64_t seed : {1u, 2u, 3u}) {
-    jf::sim::SimParams sp = noisy_gait(seed);
+  // Issue target: RMSE <= 1.0 deg, r >= 0.999 on simulated gait at 100 Hz, 90 s, rigid. Bound
+  // near what is measured (2026-12-16: RMSE 0.0819 / 0.1057 / 0.1105 deg, r 0.999991 / 0.999984 /
+  // 0.999982): each seed's RMSE + 0.03 deg, r >= 0.99995 (the simulator is seeded: deterministic).
+  const struct {
+    std::uint64_t seed;
+    double max_rmse_deg;
+  } cases[] = {{1u, 0.11}, {2u, 0.14}, {3u, 0.14}};
+  for (const auto& c : cases) {
+    jf::sim::SimParams sp = noisy_gait(c.seed);
     const auto s = simulate_or_die(sp);
     const auto run = jf::run_pipeline(jf::PipelineParams{}, s.samples);
-    EXPECT_LT(rmse_deg(run, s, 8.0, 90.0), 1.0) << "seed " << seed;
+    EXPECT_LT(rmse_deg(run, s, 8.0, 90.0), c.max_rmse_deg) << "seed " << c.seed;
+    EXPECT_GT(correlation(run, s, 8.0, 90.0), 0.99995) << "seed " << c.seed;
   }
 }
 
@@ -132,7 +157,9 @@ TEST(Pipeline, ZeroReferenceGivesAbsoluteAngle) {
     jf::PipelineParams pp;
     pp.zero.at = {true, 0.5, 3.5, sp.knee_standing_deg};
     const auto run = jf::run_pipeline(pp, s.samples);
-    EXPECT_LT(rmse_deg(run, s, 8.0, 90.0, nullptr, /*remove_offset=*/false), 1.5) << "seed " << seed;
+    // Measured 0.154 / 0.327 deg (2026-12-16); bound: + ~0.05 deg.
+    EXPECT_LT(rmse_deg(run, s, 8.0, 90.0, nullptr, /*remove_offset=*/false), seed == 1u ? 0.20 : 0.38)
+        << "seed " << seed;
   }
 }
 
