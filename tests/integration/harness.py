@@ -165,6 +165,8 @@ def thread_stacks(pid):
     except (OSError, subprocess.TimeoutExpired) as e:
         return f"\n(gdb failed: {e})"
     frames = [ln for ln in r.stdout.splitlines() if ln.startswith(("Thread ", "#"))]
+    if not frames:  # say why (e.g. ptrace not permitted, the process gone meanwhile)
+        return "\nthread stacks (gdb): none; gdb said:\n" + (r.stdout + r.stderr)[-2000:]
     return "\nthread stacks (gdb):\n" + "\n".join(frames)[-12000:]
 
 

@@ -131,8 +131,15 @@ def t_lockstep_stall(run):
         fusion.wait_log(r"going on without them", 30)
         f_rc = fusion.stop(30)  # no end of stream comes: the gateway gave up
     finally:
-        fitter.p.send_signal(signal.SIGCONT)
-    check(fitter.stop(30) == 0, "fitter did not stop cleanly")
+        # The hung fitter is killed, not continued: what is under test is the gateway's and the
+        # fusion's behaviour. A process continued after a stop of seconds while its peers left is
+        # exposed to a Fast DDS 2.9 race at the lease timer of a peer it is removing (2026-12-16,
+        # this test continuing the fitter: 1 abort at PDP.cpp:1140 `GUID_t::unknown() !=
+        # remote_participant->m_guid` in 20 runs, 1 hang at exit until the 30 s shutdown alarm in
+        # 20, 0 in 14 more; deploy/README "Known limit"). A continued fitter's clean stop is
+        # integration.fitter_stopped's (live, its peers stay).
+        run.killed = True
+        fitter.kill()
     check(g_rc == 4, f"gateway exited {g_rc}, expected 4 (lockstep stalled):\n{gateway.text()[-1500:]}")
     check(f_rc == 4, f"fusion exited {f_rc}, expected 4 (lockstep stalled):\n{fusion.text()[-1500:]}")
     m = re.search(r"lockstep stalled: (\d+) boundary", fusion.text())
