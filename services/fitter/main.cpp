@@ -130,7 +130,7 @@ class ParamsPublisher {
 
   // Fail-over: the liveliness of the parameters writers (from this fitter's own params reader);
   // writes the latest parameters again when another fitter's writer was lost.
-  void watch_owners(const GuidPrefix& self) {
+  void watch_liveliness(const GuidPrefix& self) {
     drain_params();
     svc::dds::LivelinessChangedStatus st;
     out_.params_r->get_liveliness_changed_status(st);
@@ -316,7 +316,7 @@ int main(int argc, char** argv) {
   const GuidPrefix self = node->participant()->guid().guidPrefix;
   while (!shutdown_requested()) {
     input.wait_and_take(100);
-    if (out->params_r) pub.watch_owners(self);
+    if (out->params_r) pub.watch_liveliness(self);
     bool all_done = true;
     for (std::size_t k = 0; k < fits.size(); ++k) {
       feed_joint(k, input, fits[k], guards[k], pub, progress);
