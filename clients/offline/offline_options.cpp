@@ -91,6 +91,10 @@ int parse_command_line(int argc, char** argv, OfflineOptions& opt) {
                  "Seconds of accelerometer data averaged (gyro-compensated) for each accelerometer "
                  "angle the filter uses; 0 = single samples, as in the paper")
       ->capture_default_str();
+  app.add_option("--warm-up", opt.warm_up_s,
+                 "Seconds of buffered samples the filter runs over when the first parameters arrive, "
+                 "so the first angle has no start transient; 0 = start the filter at the first angle")
+      ->capture_default_str();
   app.add_option("--zero-at", opt.zero_at,
                  "T0:T1[=DEG] the joint is at DEG degrees (default 0) between T0 and T1 s; "
                  "makes the angle absolute");
@@ -242,6 +246,7 @@ Status build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::Csv
   pipeline.fusion.history = opt.history;
   if (opt.history_s != 0.0) pipeline.fusion.history_s = opt.history_s;
   pipeline.fusion.acc_smoothing_s = opt.acc_smoothing_s;
+  pipeline.fusion.warm_up_s = opt.warm_up_s;
   // Whatever the estimator itself refuses (each field's range, core/src/fitter.cpp), with its own
   // explanation; first, so that an out-of-range --window is named as such and not as the history
   // it sizes.
@@ -253,8 +258,10 @@ Status build_params(const OfflineOptions& opt, PipelineParams& pipeline, io::Csv
   }
   if (Status s = validate(pipeline.fusion); !s) {
     const std::string& m = s.message();
-    const char* option = m.rfind("history_s", 0) == 0 ? "--history-s" : m.rfind("history", 0) == 0 ? "--history"
-                                                                                                    : "--acc-smoothing";
+    const char* option = m.rfind("history_s", 0) == 0   ? "--history-s"
+                         : m.rfind("history", 0) == 0   ? "--history"
+                         : m.rfind("warm_up_s", 0) == 0 ? "--warm-up"
+                                                        : "--acc-smoothing";
     return Status::invalid(std::string("invalid parameters: ") + option + ": " + m);
   }
   // The fusion's history holds a whole window: derived when not given, a shorter one refused (the

@@ -38,6 +38,7 @@ struct OfflineOptions {
   int order = 6;
   int hop = 0;
   double acc_smoothing_s = 0.3;  // s, FusionParams::acc_smoothing_s
+  double warm_up_s = 10.0;       // s, FusionParams::warm_up_s
   // The fusion's history (FusionParams::history / history_s), as the config's fusion.history /
   // history_s: 0 = not given, derived from the window (core fit_history_to_window).
   int history = 0;         // samples, [64, 500000]

@@ -35,6 +35,7 @@ const std::vector<ParamRange>& fusion_param_ranges() {
       {"min_in_plane_acc", 1e-3, 160, "m/s^2"},
       {"adaptive_r_tau_s", 0, 3600, "s"},
       {"acc_smoothing_s", 0, 5, "s"},
+      {"warm_up_s", 0, 600, "s"},
       {"history", 64, 500000, "samples"},
       {"history_s", 1, 600, "s"},
   };
@@ -49,7 +50,8 @@ Status validate(const FusionParams& p) {
       {"ckf_dt_ref_s", p.ckf_dt_ref_s},
       {"min_in_plane_acc", p.min_in_plane_acc},
       {"adaptive_r_tau_s", p.adaptive_r_tau_s},
-      {"acc_smoothing_s", p.acc_smoothing_s}};
+      {"acc_smoothing_s", p.acc_smoothing_s},
+      {"warm_up_s", p.warm_up_s}};
   for (const auto& [name, v] : values) {
     const ParamRange* r = find_range(fusion_param_ranges(), name);
     if (!r) return Status::invalid(std::string("internal: no range for ") + name);
@@ -346,7 +348,11 @@ void AngleFusion::adopt(const ParamsUpdate& u) {
   state_.version = u.version;
   if (first) {
     state_.smooth_len = smoothing_length();
-    if (state_.smooth_len > 1) smooth_prefill();
+    if (p_.warm_up_s > 0.0) {
+      warm_up();
+    } else if (state_.smooth_len > 1) {
+      smooth_prefill();
+    }
   } else if (state_.smooth_len > 1) {
     smooth_recompute();  // the buffered accelerations depend on o
   }
@@ -510,6 +516,31 @@ void AngleFusion::smooth_prefill() {
   // The span is full with the next sample, whose smoothed measurement restarts the filter; until
   // then the single-sample angle of the last buffered sample is the reference for unwrapping.
   state_.ckf.set_estimate(accel_angle(state_.history.at(state_.last_index)) + state_.acc_offset - g);
+}
+
+// First parameters: run the filter over the newest warm_up_s of the history with them, exactly as
+// process() would have (angles, smoothing, R, the update, the uncertainty), but without output:
+// these samples had none and keep none (out_angle stays NaN, so the zero references that read
+// past outputs still see them as not output). The filter then continues from that state.
+void AngleFusion::warm_up() {
+  if (!state_.any_output) return;
+  state_.smooth_ring.assign(state_.smooth_len, FusionState::SmoothEntry{});
+  state_.smooth_count = 0;
+  state_.smooth_started = false;
+  state_.have_prev = false;
+  const std::uint64_t avail = state_.history.first_available();
+  const double t_last = state_.history.at(state_.last_index).pair.t;
+  std::uint64_t first = state_.last_index;
+  while (first > avail && state_.history.at(first - 1).pair.t >= t_last - p_.warm_up_s) --first;
+  for (std::uint64_t k = first; k <= state_.last_index; ++k) {
+    const DerivedSample& d = state_.history.at(k);
+    const SampleAngles a = sample_angles(d);
+    const double step_dt = advance_angles(d, a);
+    const FilterMeasurement m = filter_measurement(d, a, step_dt);
+    const double fused = state_.gyro_angle + filter_step(d, m, step_dt);
+    state_.uncertainty.across_axis(state_.basis_t.project(d.pair.gyr_t), state_.basis_s.project(d.pair.gyr_s),
+                                   fused - state_.acc_offset, step_dt);
+  }
 }
 
 // New o: recompute the buffered joint-centre accelerations (the orientations and gyro angles do

@@ -1,10 +1,11 @@
 // The angle's 1-sigma (AngleOutput::sigma, angle_uncertainty.hpp) against the simulator's truth:
 // the share of samples with |error| <= sigma and <= 2 sigma, on rigid and on wobbly gait.
 // Seeds 9-12 and 13-16 were not used while the uncertainty's constants were chosen (seeds 1-4
-// were). Measured (docs/ACCURACY.md), seeds 9-12: rigid 64.3 % / 92.2 %, 1 deg wobble 69.9 % /
-// 94.8 %; seeds 13-16, rigid: 65.6 % / 92.2 %. The bounds are 4 points either side of the 1-sigma
+// were). Measured (docs/ACCURACY.md), seeds 9-12: rigid 64.4 % / 91.9 %, 1 deg wobble 73.4 % /
+// 96.1 %; seeds 13-16, rigid: 68.7 % / 93.8 %. The bounds are 4 points either side of the 1-sigma
 // figure and 1 point below the 2-sigma one (without the turn term, 3 in angle_uncertainty.hpp,
-// rigid gait gives 90.0 % and 90.9 %).
+// rigid gait gave 90.0 % and 90.9 % before the filter's warm-up; without the warm-up,
+// FusionParams::warm_up_s = 0, the figures are 64.3 / 92.2, 69.9 / 94.8 and 65.6 / 92.2 %).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -83,6 +84,8 @@ class AngleUncertaintyCoverage : public ::testing::TestWithParam<CoverageCase> {
 TEST_P(AngleUncertaintyCoverage, OneAndTwoSigmaCoverTheTruth) {
   const CoverageCase& k = GetParam();
   const Coverage c = coverage(k.wobble_deg, k.seeds);
+  RecordProperty("within_1_pct", std::to_string(c.within_1));
+  RecordProperty("within_2_pct", std::to_string(c.within_2));
   EXPECT_TRUE(c.all_finite);
   EXPECT_GE(c.within_1, k.within_1_min);
   EXPECT_LE(c.within_1, k.within_1_max);
@@ -91,9 +94,9 @@ TEST_P(AngleUncertaintyCoverage, OneAndTwoSigmaCoverTheTruth) {
 
 INSTANTIATE_TEST_SUITE_P(
     UntunedSeeds, AngleUncertaintyCoverage,
-    ::testing::Values(CoverageCase{"RigidGaitSeeds9to12", 0.0, {9, 10, 11, 12}, 60.3, 68.3, 91.2},
-                      CoverageCase{"RigidGaitSeeds13to16", 0.0, {13, 14, 15, 16}, 61.6, 69.6, 91.2},
-                      CoverageCase{"WobblyGaitSeeds9to12", 1.0, {9, 10, 11, 12}, 65.9, 73.9, 93.8}),
+    ::testing::Values(CoverageCase{"RigidGaitSeeds9to12", 0.0, {9, 10, 11, 12}, 60.4, 68.4, 90.9},
+                      CoverageCase{"RigidGaitSeeds13to16", 0.0, {13, 14, 15, 16}, 64.7, 72.7, 92.8},
+                      CoverageCase{"WobblyGaitSeeds9to12", 1.0, {9, 10, 11, 12}, 69.4, 77.4, 95.1}),
     [](const ::testing::TestParamInfo<CoverageCase>& i) { return std::string(i.param.name); });
 
 // Sigma follows the data: wobble makes the angle ~20x worse, and sigma must say so.

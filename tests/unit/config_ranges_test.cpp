@@ -80,6 +80,7 @@ std::vector<Case> cases() {
       {"fusion { history: 63 }", "history:", "fusion.history must be in [64, 500000] samples (got 63)"},
       {"fusion { history: 1000000000 }", "history:", "fusion.history must be in [64, 500000] samples (got 1000000000)"},
       {"fusion { acc_smoothing_s: 9 }", "acc_smoothing_s:", "fusion.acc_smoothing_s must be in [0, 5] s (got 9)"},
+      {"fusion { warm_up_s: -1 }", "warm_up_s:", "fusion.warm_up_s must be in [0, 600] s (got -1)"},
       {"fusion { adaptive_r_tau_s: -1 }", "adaptive_r_tau_s:", "fusion.adaptive_r_tau_s must be in [0, 3600] s (got -1)"},
       {"fusion { min_in_plane_acc: 0 }", "min_in_plane_acc:",
        "fusion.min_in_plane_acc must be in [0.001, 160] m/s^2 (got 0)"},

@@ -181,6 +181,7 @@ TEST_F(OfflineCli, HistoryShorterThanTheWindowIsRefused) {
        "invalid parameters: --history-s: history_s must be >= fitter.window_s: 10 < 30 s"},
       {"--history 63", "invalid parameters: --history: history must be in [64, 500000] samples (got 63)"},
       {"--history-s 700", "invalid parameters: --history-s: history_s must be in [1, 600] s"},
+      {"--warm-up -1", "invalid parameters: --warm-up: warm_up_s must be in [0, 600] s"},
   };
   for (const Case& c : refused) {
     RunResult r = run("'" + kRing + "' -o '" + path("o.csv") + "' " + c.args);

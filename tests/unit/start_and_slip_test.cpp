@@ -94,7 +94,7 @@ TEST(FastStart, FirstAngleWithinTwoSecondsOfMotionAndNoTransient) {
     const double transient = std::sqrt(se / n);
     RecordProperty(rate > 500 ? "transient_1khz_deg" : "transient_40hz_deg", std::to_string(transient));
     if (rate < 500) EXPECT_LT(transient, 0.25) << "40 Hz";
-    else EXPECT_LT(transient, 1.45) << "1 kHz";
+    else EXPECT_LT(transient, 0.30) << "1 kHz";
   }
 }
 

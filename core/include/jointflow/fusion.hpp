@@ -50,6 +50,14 @@ struct FusionParams {
   // recordings within +-0.02 deg. 0 = one sample (the paper). The angle_acc output stays the
   // single-sample angle.
   double acc_smoothing_s = 0.3;
+  // s, buffered samples the filter runs over when the first parameters arrive, before its first
+  // output (issue 13, "no transient after the first fit"). Without it the filter starts at the
+  // first output with P0, follows the accelerometer angle closely for its first seconds, and
+  // shows that angle's gait-band error (at 1 kHz: 4.4 deg peaks, 1.3 deg RMS over the first 4 s).
+  // The warm-up replays the newest `warm_up_s` of the history (standing included) through the
+  // same steps as live samples, so the first output is the filter's state as if these parameters
+  // had been known since then. Bounded by the history (history_s). 0 = start at the first output.
+  double warm_up_s = 10.0;
   // Samples kept for slip re-anchoring and the zero reference (>= window). 0 = `history_s` at the
   // data's rate (sample_rate.hpp), at least 2048 (the former fixed default: 20 s at 100 Hz).
   int history = 0;
@@ -152,6 +160,7 @@ class AngleFusion {
   bool smoothed_measurement(double* z_acc, double* z_gyro, double* in_plane) const;
   bool smoothed_raw(double* raw, double* gyro, std::uint64_t from) const;
   void smooth_prefill();
+  void warm_up();
   void smooth_recompute();
 
   FusionParams p_;

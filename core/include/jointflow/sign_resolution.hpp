@@ -9,18 +9,22 @@
 namespace jointflow {
 
 struct RelativeSignEvidence {
-  double consistency_plus = 0.0;   // circular variance of (acc - gyro) angle with j_S as given
+  double consistency_plus = 0.0;   // circular variance of the smoothed (acc - gyro) angle, j_S as given
   double consistency_minus = 0.0;  // ... with j_S negated
-  double axial_plus = 0.0;         // mean (a~_T.j_T - a~_S.j_S)^2 / mean(a~_T.j_T^2 + a~_S.j_S^2)
-  double axial_minus = 0.0;        // ... with j_S negated
   int sign = +1;                   // +1 keep j_S, -1 negate it
 };
 
-// Two independent pieces of evidence, combined as a sum of log-ratios:
-//  - with the right sign, the accelerometer angle moves with the integrated gyro rate; with the
-//    wrong one they differ by twice the direction of the joint-centre acceleration in the plane;
-//  - the component of the joint-centre acceleration along the axis is the same physical quantity
-//    in both frames (Olsson et al. 2020): a~_T.j_T = a~_S.j_S.
+// With the right sign the accelerometer angle moves with the integrated gyro rate; with the wrong
+// one they differ by twice the direction of the joint-centre acceleration in the plane. The sign
+// with the smaller spread of acc - gyro (smoothed over 0.3 s against soft-tissue wobble) wins.
+//
+// A second piece of evidence was used until 2026-12-16 and is left out: the axial joint-centre
+// acceleration, a~_T.j_T = a~_S.j_S (Olsson et al. 2020), summed with this one as a log-ratio. On
+// exoskeleton gait (no turns, little lateral acceleration) with 1 deg wobble it is noise and o-fit
+// error: with it 7 of 30 runs (seeds 1-30, 200 Hz) and 4 of 30 (seeds 31-60) took the wrong
+// relative sign, the angle then a sum of segment rotations (20 deg RMS off); with the smoothed
+// spread alone 0 and 0. Rigid and wobbly walk (seeds 1-30) and the bundled recordings were right
+// with either.
 RelativeSignEvidence resolve_relative_sign(const SampleSpan& w, const JointParams& p);
 
 // Flexion-positive heuristic for the global sign, from the accelerometer angle over the window:

@@ -144,6 +144,7 @@ void apply(const config::FusionConfig& c, FusionParams& f) {
   if (c.has_adaptive_r_tau_s()) f.adaptive_r_tau_s = c.adaptive_r_tau_s();
   if (c.has_min_in_plane_acc()) f.min_in_plane_acc = c.min_in_plane_acc();
   if (c.has_history_s()) f.history_s = c.history_s();
+  if (c.has_warm_up_s()) f.warm_up_s = c.warm_up_s();
 }
 
 // Rules that involve more than one field (each field's own range is checked by
