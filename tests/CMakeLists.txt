@@ -27,8 +27,9 @@ foreach(sub cli integration browser js mcap python foxglove fuzz formats)
   endif()
 endforeach()
 
-# DDS-free parts of services/common: waits, replay pacing (header-only) and the history rule of the config loader.
-foreach(name deadline_test replay_pacer_test history_rule_test)
+# DDS-free parts of services/common: waits, replay pacing (header-only), the history rule of the
+# config loader and the choice of free shared-memory ports.
+foreach(name deadline_test replay_pacer_test history_rule_test shm_ports_test)
   if(TARGET ${name} AND TARGET jointflow_svc_base)
     target_link_libraries(${name} PRIVATE jointflow_svc_base)
   endif()

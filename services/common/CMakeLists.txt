@@ -6,7 +6,7 @@ find_package(CLI11 QUIET CONFIG)  # Debian's libcli11-dev is header-only; the in
 
 add_library(jointflow_svc_base STATIC
   src/config.cpp src/process.cpp src/sources.cpp src/pairing.cpp src/angle_csv.cpp
-  src/input_limits_config.cpp src/config_ranges.cpp)
+  src/input_limits_config.cpp src/config_ranges.cpp src/shm_ports.cpp)
 target_include_directories(jointflow_svc_base PUBLIC include)
 target_link_libraries(jointflow_svc_base PUBLIC jointflow_core jointflow_proto spdlog::spdlog)
 target_compile_options(jointflow_svc_base PRIVATE ${JOINTFLOW_WARNINGS})

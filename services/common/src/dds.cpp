@@ -14,8 +14,10 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include <thread>
@@ -26,6 +28,7 @@
 #include "jointflowPubSubTypes.h"
 #include "jointflow/svc/deadline.hpp"
 #include "jointflow/svc/process.hpp"
+#include "jointflow/svc/shm_ports.hpp"
 
 namespace jointflow::svc {
 namespace {
@@ -177,6 +180,56 @@ int apply_test_udp_loss(dds::DomainParticipantQos& pq) {
   return static_cast<int>(pct);
 }
 
+// Where Fast DDS 2.9 (boost.interprocess) keeps its shared-memory files on Linux.
+constexpr const char* kShmDir = "/dev/shm";
+// Participant ids tried for a participant without initial peers (multicast discovery): the ids of
+// the localhost profiles' loopback transport (maxInitialPeersRange, deploy/jointflow-qos.xml).
+constexpr int kParticipantIdsMulticast = 32;
+
+bool uses_shm(const dds::DomainParticipantQos& pq) {
+  if (pq.transport().use_builtin_transports) return true;  // SHM + UDPv4
+  for (const auto& t : pq.transport().user_transports)
+    if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t)) return true;
+  return false;
+}
+
+// How many participant ids other processes can discover: with unicast initial peers, the ids each
+// non-SHM transport contacts per peer (maxInitialPeersRange; 4 for the builtin UDPv4).
+int participant_id_limit(const dds::DomainParticipantQos& pq) {
+  if (pq.wire_protocol().builtin.initialPeersList.empty()) return kParticipantIdsMulticast;
+  std::uint32_t range = pq.transport().use_builtin_transports ? 4 : UINT32_MAX;
+  for (const auto& t : pq.transport().user_transports)
+    if (!std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t))
+      range = std::min(range, t->maxInitialPeersRange);
+  return static_cast<int>(std::min<std::uint32_t>(range, kParticipantIdsMulticast));
+}
+
+// A participant with shared memory and no fixed participant id takes the lowest id whose SHM
+// ports no killed process left behind (shm_ports.hpp: a writer that still holds such a port would
+// push this process's data into it; eProsima/Fast-DDS#5469 and #4728). Fast DDS alone takes the
+// lowest free id and reuses such a port.
+void avoid_left_shm_ports(std::uint32_t domain, dds::DomainParticipantQos& pq) {
+  if (!uses_shm(pq) || pq.wire_protocol().participant_id >= 0) return;
+  const auto& p = pq.wire_protocol().port;
+  const RtpsPortRule rule{p.portBase, p.domainIDGain, p.participantIDGain, p.offsetd1, p.offsetd3};
+  const int limit = participant_id_limit(pq);
+  const ParticipantIdChoice c =
+      choose_participant_id(domain, rule, limit, [](std::uint32_t port) { return shm_port_state(kShmDir, port); });
+  if (!c.left_behind.empty())
+    spdlog::warn("DDS: shared-memory port(s) {} of domain {} were left by a process that did not exit "
+                 "(SIGKILL, crash); not reusing them (writers may still send into them). "
+                 "`fastdds shm clean` removes them once no DDS process of this host runs",
+                 fmt::join(c.left_behind, ", "), domain);
+  if (c.id < 0) {
+    spdlog::warn("DDS: every participant id 0..{} of domain {} has a shared-memory port in {}: Fast DDS "
+                 "picks one itself and may reuse a port left by a killed process", limit - 1, domain, kShmDir);
+    return;
+  }
+  pq.wire_protocol().participant_id = c.id;
+  spdlog::debug("DDS: participant id {} (SHM ports {} and {})", c.id, rule.meta_port(domain, c.id),
+                rule.user_port(domain, c.id));
+}
+
 // Fast DDS's own threads must never run the stop-signal handler: a handler interrupting a
 // shared-memory wait makes boost::interprocess throw (EINTR, "Interrupted system call") and
 // terminates the process (seen in integration.double_signal.shm). Threads inherit the creating
@@ -266,6 +319,7 @@ Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int do
   else if (loss > 0)
     spdlog::warn("TEST ONLY: UDP transport dropping {} % of sent datagrams, no shared memory "
                  "(JOINTFLOW_TEST_UDP_LOSS_PERCENT)", loss);
+  avoid_left_shm_ports(static_cast<std::uint32_t>(n->domain_), pq);
   {
     const StopSignalsBlocked no_signals_in_dds_threads;
     n->participant_ = factory->create_participant(n->domain_, pq);
