@@ -40,12 +40,15 @@ endfunction()
 # by a lossy UDP one), discovery_server (its own node profiles), shm_data_path (runs both
 # profiles itself).
 #
-# NOT YET on shm (open, issue 12): a process restarted after a SIGKILL on the same host. The shm
-# variants failed once each on 2026-12-16: fitter_killed.shm (the restarted fitter received no IMU
-# sample within 30 s; 2 reruns passed) and gateway_and_fitter_restart.shm (the angles never went
-# stale). Both SIGKILL a process, which leaves its shared-memory port behind; likely the writer
-# keeps pushing into the dead port that the restarted reader's port replaced. Not proven; until it
-# is understood these run on udp only, so CI stays deterministic.
+# A process restarted after a SIGKILL on the same host (issue 12): fitter_killed.shm and
+# gateway_and_fitter_restart.shm failed once each on 2026-12-16 (the restarted fitter received no
+# IMU sample within 30 s; the angles never went stale). Cause, reproduced for the fitter: the
+# restarted process got the dead one's shared-memory port number, and a writer kept pushing into
+# the dead port (Fast DDS 2.9; docs/ARCHITECTURE.md, "Shared memory after a SIGKILL").
+# fitter_killed_repeatedly (8 restarts at 4 x 500 Hz) shows it: 3 of 3 .shm runs failed without
+# the fix (services/common/src/shm_ports.cpp), 10 of 10 passed with it. With the fix, under
+# /work/iso on the 2-core machine (load ~5): fitter_killed.shm 10/10, gateway_and_fitter_restart.shm
+# 10/10. All three run on both transports.
 foreach(entry
     "test_lockstep:lockstep_recording:BOTH" "test_lockstep:lockstep_simulated:BOTH"
     "test_lockstep:lockstep_batch_ticks:BOTH"
@@ -54,7 +57,8 @@ foreach(entry
     "test_shared_sensor:two_joints_shared_sensor:BOTH" "test_late_join:late_fusion:BOTH"
     "test_udp_emulator:udp_emulator:BOTH" "test_replay_shutdown:fast_replay_shutdown:BOTH"
     "test_best_effort:live_best_effort:BOTH" "test_security:security:BOTH"
-    "test_bad_config:bad_input:ONCE" "test_two_nodes:two_nodes:ONCE" "test_fitter_restart:fitter_killed:ONCE")
+    "test_bad_config:bad_input:ONCE" "test_two_nodes:two_nodes:ONCE" "test_fitter_restart:fitter_killed:BOTH"
+    "test_fitter_restart:fitter_killed_repeatedly:BOTH")
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 file)
   list(GET parts 1 t)
@@ -68,7 +72,7 @@ set(JF_IT_FEATURE_TESTS
     "test_clean_stop:launcher_signals:ONCE"
     "test_launcher_failures:gateway_fails:BOTH" "test_launcher_failures:usage_exit_codes:ONCE"
     "test_launcher_failures:lockstep_stall:BOTH" "test_launcher_failures:lockstep_wait_readers:ONCE" "test_launcher_failures:replay_lockstep_stall:ONCE"
-    "test_live_adoption:fitter_stopped:BOTH" "test_live_adoption:gateway_and_fitter_restart:ONCE"
+    "test_live_adoption:fitter_stopped:BOTH" "test_live_adoption:gateway_and_fitter_restart:BOTH"
     "test_failover:kill_primary:BOTH"
     "test_zero:lockstep_zero_warm:BOTH" "test_zero:live_sim_standing:BOTH"
     "test_rezero:rezero_lockstep:BOTH" "test_rezero:rezero_webview:ONCE"

@@ -3,8 +3,12 @@
 them stale while no fitter runs, and adopts the new fitter session's parameters. One test per
 ctest entry: test_fitter_restart.py <test>.
 fitter_killed: simulator at 4x real time; the fitter is down for 3 s. Asserts on the angle CSV
-  (status and params_version columns). UDP only (CMakeLists.txt: a SIGKILL on shm, issue 12).
-Env: JF_BIN_DIR (built executables), JF_SOURCE_DIR (repo). DDS domain 44."""
+  (status and params_version columns).
+fitter_killed_repeatedly: the fitter SIGKILLed and restarted 8 times under one gateway (4 x 500 Hz,
+  4000 samples/s): every restarted fitter must receive data (publish its first parameters). Over
+  shared memory a restarted process used to get the dead one's SHM port number, which a writer
+  could keep pushing into (docs/ARCHITECTURE.md, "Shared memory after a SIGKILL").
+Env: JF_BIN_DIR (built executables), JF_SOURCE_DIR (repo). DDS domains 44 and 223."""
 import os
 import sys
 import time
@@ -51,8 +55,35 @@ def t_fitter_killed(run):
           f"(version {rows[after[0]][4]}); fitter down for 3 s")
 
 
+def t_fitter_killed_repeatedly(run):
+    # 4 x 500 Hz: the fitter's SHM listener is busy often enough that some SIGKILL finds it
+    # processing, not waiting, which the writers' watchdog cannot tell from a live listener.
+    # Without the fix, 10 of 15 restarts (all after the first failure) received nothing.
+    cfg = run.config("LIVE", gateway="source: SOURCE_SIM rate: 4 sim { duration_s: 600 rate_hz: 500 }")
+    fitter = run.start("fitter0", "jointflow-fitter", "-c", cfg)
+    fitter.wait_log("ready")
+    gateway = run.start("gateway", "jointflow-gateway", "-c", cfg, "--wait-readers", "1")
+    fitter.summary("params", 30, joint="knee", version=1)
+    run.killed = True
+    waits = []
+    for i in range(1, 9):
+        time.sleep(0.5)
+        fitter.kill()
+        time.sleep(0.5)
+        fitter = run.start(f"fitter{i}", "jointflow-fitter", "-c", cfg)
+        t0 = time.time()
+        # First parameters: 0.5-3.5 s after the start (both transports, 2-core machine, load ~5); 10 s.
+        fitter.summary("params", 10, joint="knee", version=1)
+        waits.append(time.time() - t0)
+    check(gateway.p.poll() is None, f"gateway exited ({gateway.p.returncode}) before the end")
+    check(gateway.stop(30) == 0, "gateway did not stop cleanly")
+    check(fitter.stop() == 0, "last fitter did not stop cleanly")
+    print("first parameters after each restart: " + ", ".join(f"{w:.1f}" for w in waits) + " s")
+
+
 TESTS = {
     "fitter_killed": (t_fitter_killed, 44),
+    "fitter_killed_repeatedly": (t_fitter_killed_repeatedly, 223),
 }
 
 if __name__ == "__main__":
