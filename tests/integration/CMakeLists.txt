@@ -85,8 +85,10 @@ set(JF_IT_FEATURE_TESTS
     "test_sensor_lost:sensor_lost:ONCE" "test_sensor_lost:udp_ids_ready:ONCE"
     # fusion_throttled on UDP only: on SHM, in 1 of 17 runs (a fresh-clone CI run, idle machine),
     # the fusion that was NOT stopped received nothing for 353 ms while the other was stopped (a
-    # row 416 ms late, bound 300 ms): a stopped SHM reader can hold up the others. Not understood
-    # yet (docs/ARCHITECTURE.md, "Overload"); the bound stays, the SHM variant is left out until then.
+    # row 416 ms late, bound 300 ms): a stopped SHM reader can hold up the others. Since measured
+    # (tests/integration/diag_stopped_reader.py): 6 holds >= 100 ms in 500 stops over SHM, 0 in 500 over
+    # UDP; 4 of the 6 with the gateway's write blocked on a mutex in SharedMemTransport::push_discard
+    # (docs/ARCHITECTURE.md, "Overload"). The bound stays, the SHM variant is left out.
     "test_overload:fusion_stalled:BOTH" "test_overload:fusion_throttled:ONCE")
 foreach(entry ${JF_IT_FEATURE_TESTS})
   string(REPLACE ":" ";" parts ${entry})
