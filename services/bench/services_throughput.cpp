@@ -172,6 +172,10 @@ int main(int argc, char** argv) {
   app.add_option("--batch-ticks", batch_ticks, "Config gateway.batch_ticks (frames only)")
       ->capture_default_str()->check(CLI::Range(1u, 128u));
   std::string stall_spec;
+  std::string latency_out;
+  app.add_option("--latency-out", latency_out,
+                 "CSV of every angle received: t_s (receive time from the gateway's start), joint, seq, proc_us, e2e_us; "
+                 "for where in the run the latency tail lies");
   double realtime_ms = 20, caught_up_s = 1;
   app.add_option("--stall-fusion", stall_spec, "AT:DUR: overload phase, the fusion stopped (SIGSTOP) for DUR s from AT s "
                  "after the gateway's start, then continued (SIGCONT); reports the recovery")
@@ -301,6 +305,16 @@ int main(int argc, char** argv) {
       t_cont = Clock::now();
       stall = Stall::Continued;
     });
+  std::ofstream lat_file;
+  if (!latency_out.empty()) {
+    lat_file.open(latency_out);
+    if (!lat_file) {
+      spdlog::error("--latency-out {}: cannot write", latency_out);
+      stop_all();
+      return 2;
+    }
+    lat_file << "t_s,joint,seq,proc_us,e2e_us\n";
+  }
   msg::JointAngle a;
   svc::dds::SampleInfo info;
   auto last_rx = t_start, first_rx = t_start;
@@ -323,6 +337,9 @@ int main(int argc, char** argv) {
         if (it != joint_index.end()) rx.push_back({Clock::now(), it->second, a.seq(), lat_us.back()});
       }
       proc_us.push_back(static_cast<double>(a.publish_ns() - a.input_publish_ns()) * 1e-3);
+      if (lat_file)
+        lat_file << std::chrono::duration<double>(Clock::now() - t_start).count() << ',' << a.joint_id() << ','
+                 << a.seq() << ',' << proc_us.back() << ',' << lat_us.back() << '\n';
       last_rx = Clock::now();
       if (!any) first_rx = last_rx;
       any = true;
