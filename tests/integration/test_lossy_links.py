@@ -10,6 +10,7 @@ lossy_best_effort: live mode with dds.imu_best_effort over 10 % loss: samples ar
   one is counted: 2 x angles + unpaired + invalid + missing = what the gateway published.
 Env: JF_BIN_DIR (built executables), JF_SOURCE_DIR (repo)."""
 import os
+import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -72,9 +73,21 @@ def t_lossy_best_effort(run):
     # frames the two readers lost 1198 + 2, 232 + 968 and 0 + 1200 samples, always 1200 of the
     # 12,000 sent to them, split by the phase of that counter. So the bound is on both readers
     # together, near the measured 10.0 %.
-    lost = missing + f_missing
+    # Samples sent before a reader's side of the match (discovery crosses the lossy transport too,
+    # and the gateway cannot see that side: it waits 250 ms after its own match) are lost as well,
+    # and counted in `missing`, but they are not the 10 % under test: a fresh-clone CI run lost
+    # 247 per sensor that way in the fusion (1668 of 12,000 in all: 1174 + 2 x 247). They are
+    # reported apart ("before the first or after the last one received never arrived") and taken
+    # out of the bound; the identities above still include them.
+    def unseen_at_edges(proc):
+        return sum(int(n) for n in re.findall(r"sensor \S+: (\d+) IMU sample\(s\) before the first or after the last",
+                                              proc.text()))
+    edges = unseen_at_edges(fusion) + unseen_at_edges(fitter)
+    check(edges <= 0.2 * 2 * published, f"{edges} samples lost before the readers matched (more than 20 %)")
+    lost = missing + f_missing - edges
     check(0.08 * 2 * published <= lost <= 0.12 * 2 * published,
-          f"{lost} of 2 x {published} samples lost at {LOSS} % datagram loss (fusion {missing}, fitter {f_missing})")
+          f"{lost} of 2 x {published} samples lost at {LOSS} % datagram loss after the readers matched "
+          f"(fusion {missing}, fitter {f_missing}, {edges} before the match)")
     print(f"fusion: {published} published = 2 x {angles} angles + {unpaired} unpaired + {invalid} invalid + "
           f"{missing} missing ({100.0 * missing / published:.1f} %); fitter: {f_missing} missing")
 
