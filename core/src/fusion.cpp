@@ -165,16 +165,8 @@ AngleOutput AngleFusion::process(const DerivedSample& d) {
     o.status = decide_angle_status(status_inputs());  // initialising
     return o;
   }
-  SampleAngles a = sample_angles(d);
-  const double step_dt = advance_angles(d, a);
-  FilterMeasurement m = filter_measurement(d, a, step_dt);
-  const double dx = filter_step(d, m, step_dt);
-  const double fused = state_.gyro_angle + dx;
+  const double fused = filter_sample(d);
   state_.out_angle[d.index % state_.out_angle.size()] = fused;
-  // The plane bases' coordinates of one vector differ by the raw accelerometer angle, which the
-  // fused angle tracks up to acc_offset.
-  state_.uncertainty.across_axis(state_.basis_t.project(d.pair.gyr_t), state_.basis_s.project(d.pair.gyr_s),
-                                 fused - state_.acc_offset, step_dt);
   // Lowest precedence first, so a higher zero settling at the same sample has the last word.
   try_settle_standing();
   try_settle_zero(d.pair.t);
@@ -192,6 +184,21 @@ AngleFusion::SampleAngles AngleFusion::sample_angles(const DerivedSample& d) con
   a.in_plane = std::min(ut.norm(), us.norm());
   a.raw = signed_plane_angle(ut, us);
   return a;
+}
+
+// The filter's steps for one sample with the parameters in use (the angles, the smoothed
+// measurement, R, the update, the uncertainty); returns the fused angle (before the zero offset).
+// process() and warm_up() share it, so the warm-up is the live filter exactly.
+double AngleFusion::filter_sample(const DerivedSample& d) {
+  const SampleAngles a = sample_angles(d);
+  const double step_dt = advance_angles(d, a);
+  const FilterMeasurement m = filter_measurement(d, a, step_dt);
+  const double fused = state_.gyro_angle + filter_step(d, m, step_dt);
+  // The plane bases' coordinates of one vector differ by the raw accelerometer angle, which the
+  // fused angle tracks up to acc_offset.
+  state_.uncertainty.across_axis(state_.basis_t.project(d.pair.gyr_t), state_.basis_s.project(d.pair.gyr_s),
+                                 fused - state_.acc_offset, step_dt);
+  return fused;
 }
 
 // Integrates the gyro angle (trapezoid, trap 6) and unwraps the accelerometer angle; returns the
@@ -519,7 +526,7 @@ void AngleFusion::smooth_prefill() {
 }
 
 // First parameters: run the filter over the newest warm_up_s of the history with them, exactly as
-// process() would have (angles, smoothing, R, the update, the uncertainty), but without output:
+// process() would have (filter_sample), but without output:
 // these samples had none and keep none (out_angle stays NaN, so the zero references that read
 // past outputs still see them as not output). The filter then continues from that state.
 void AngleFusion::warm_up() {
@@ -532,15 +539,7 @@ void AngleFusion::warm_up() {
   const double t_last = state_.history.at(state_.last_index).pair.t;
   std::uint64_t first = state_.last_index;
   while (first > avail && state_.history.at(first - 1).pair.t >= t_last - p_.warm_up_s) --first;
-  for (std::uint64_t k = first; k <= state_.last_index; ++k) {
-    const DerivedSample& d = state_.history.at(k);
-    const SampleAngles a = sample_angles(d);
-    const double step_dt = advance_angles(d, a);
-    const FilterMeasurement m = filter_measurement(d, a, step_dt);
-    const double fused = state_.gyro_angle + filter_step(d, m, step_dt);
-    state_.uncertainty.across_axis(state_.basis_t.project(d.pair.gyr_t), state_.basis_s.project(d.pair.gyr_s),
-                                   fused - state_.acc_offset, step_dt);
-  }
+  for (std::uint64_t k = first; k <= state_.last_index; ++k) filter_sample(state_.history.at(k));
 }
 
 // New o: recompute the buffered joint-centre accelerations (the orientations and gyro angles do

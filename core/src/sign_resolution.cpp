@@ -1,7 +1,7 @@
 #include "jointflow/sign_resolution.hpp"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <complex>
 #include <vector>
 

@@ -337,7 +337,7 @@ int main(int argc, char** argv) {
         if (it != joint_index.end()) rx.push_back({Clock::now(), it->second, a.seq(), lat_us.back()});
       }
       proc_us.push_back(static_cast<double>(a.publish_ns() - a.input_publish_ns()) * 1e-3);
-      if (lat_file)
+      if (lat_file.is_open())
         lat_file << std::chrono::duration<double>(Clock::now() - t_start).count() << ',' << a.joint_id() << ','
                  << a.seq() << ',' << proc_us.back() << ',' << lat_us.back() << '\n';
       last_rx = Clock::now();

@@ -161,6 +161,7 @@ class AngleFusion {
   bool smoothed_raw(double* raw, double* gyro, std::uint64_t from) const;
   void smooth_prefill();
   void warm_up();
+  double filter_sample(const DerivedSample& d);
   void smooth_recompute();
 
   FusionParams p_;
