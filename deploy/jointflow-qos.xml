@@ -162,6 +162,39 @@
       </topic>
     </data_reader>
 
+    <!-- jointflow/angle_frame: the fusion's angles in the frame layout (dds.angle_layout FRAMES, one
+         sample per fusion pass, no key: one instance). 256 frames hold at least 256 passes. -->
+    <data_writer profile_name="jointflow_angle_frame_writer">
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>1</sec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>256</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="jointflow_angle_frame_reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>256</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+    </data_reader>
+
     <!-- jointflow/params: the newest parameters per joint; a late joiner gets them at once.
          max_instances sized for many joints (Fast DDS' default is 10). -->
     <data_writer profile_name="jointflow_params_writer">

@@ -9,6 +9,7 @@
 #include <mutex>
 
 #include "dds_proto.hpp"
+#include "jointflow/svc/angle_frame_codec.hpp"
 #include "jointflow/recording/conventions.hpp"
 #include "jointflow/recording/descriptor_set.hpp"
 
@@ -58,6 +59,7 @@ class DdsFeed::Listener : public dds::DataReaderListener {
       case svc::TopicId::Command:
       case svc::TopicId::CommandResult: break;
       case svc::TopicId::ImuFrame: take_frames(r); break;
+      case svc::TopicId::AngleFrame: take_angle_frames(r); break;
     }
   }
   std::atomic<std::uint64_t> received{0};
@@ -114,6 +116,31 @@ class DdsFeed::Listener : public dds::DataReaderListener {
       rejected_logged_ = decoder_->rejects().total();
     }
   }
+  // Each angle of each frame becomes one JointAngle message on the jointflow/angle channel.
+  void take_angle_frames(dds::DataReader* r) {
+    dds::LoanableSequence<msg::AngleFrame> data;
+    dds::SampleInfoSeq infos;
+    msg::JointAngle m;
+    recording::JointAngle pb;
+    std::string payload;
+    while (r->take(data, infos, 32) == ReturnCode_t::RETCODE_OK) {
+      for (dds::LoanableCollection::size_type i = 0; i < data.length(); ++i) {
+        if (!infos[i].valid_data || data[i].angles().size() > msg::ANGLE_FRAME_MAX_ANGLES) continue;
+        std::int64_t ts = infos[i].source_timestamp.to_ns();
+        if (ts <= 0)
+          ts = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+                   .count();
+        for (const auto& a : data[i].angles()) {
+          svc::to_joint_angle(a, data[i].publish_ns(), m);
+          record::to_proto(m, pb);
+          pb.SerializeToString(&payload);
+          server_.publish(channel_, std::uint64_t(ts), payload);
+          ++received;
+        }
+      }
+      r->return_loan(data, infos);
+    }
+  }
   svc::TopicId id_;
   std::uint32_t channel_;
   BridgeServer& server_;
@@ -129,6 +156,7 @@ DdsFeed::DdsFeed(svc::DdsNode& node, BridgeServer& server, const std::vector<std
   std::vector<std::pair<svc::TopicId, std::uint32_t>> subs;  // topic, channel
   for (svc::TopicId t : bridged_topics()) {
     if (t == svc::TopicId::Imu) subs.emplace_back(svc::TopicId::ImuFrame, channel);  // same channel
+    if (t == svc::TopicId::Angle) subs.emplace_back(svc::TopicId::AngleFrame, channel);
     subs.emplace_back(t, channel++);
   }
   for (auto [t, ch] : subs) {

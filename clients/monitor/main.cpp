@@ -19,6 +19,7 @@
 #include "jointflow.h"
 #include "jointflow/eval/live_stats.hpp"
 #include "jointflow/svc/config.hpp"
+#include "jointflow/svc/angle_input.hpp"
 #include "jointflow/svc/dds.hpp"
 #include "jointflow/svc/process.hpp"
 
@@ -147,9 +148,10 @@ int main(int argc, char** argv) {
     return 3;
   }
   auto node = std::move(node_r).value();
-  jointflow::svc::dds::DataReader* angle_r = node->reader(TopicId::Angle);
+  jointflow::svc::AngleInput angles;  // both layouts: AngleFrames and per-sample JointAngles
+  const bool angles_ok = angles.open(*node);
   jointflow::svc::dds::DataReader* params_r = node->reader(TopicId::Params);
-  if (!angle_r || !params_r) {
+  if (!angles_ok || !params_r) {
     spdlog::error("cannot create the angle/params readers");
     return 3;
   }
@@ -160,20 +162,18 @@ int main(int argc, char** argv) {
   const bool tty = !no_table && isatty(STDOUT_FILENO);
   const std::int64_t start = monotonic_ns();
   std::int64_t next_refresh = start;
-  msg::JointAngle am;
   msg::JointParameters pm;
   jointflow::svc::dds::SampleInfo info;
   while (!shutdown_requested()) {
     bool any = false;
-    while (angle_r->take_next_sample(&am, &info) == ReturnCode_t::RETCODE_OK) {
-      any = true;
-      if (!info.valid_data) continue;
+    const int taken = angles.take([&](const msg::JointAngle& am) {
       auto it = joints.try_emplace(am.joint_id(), eval::LiveJointStats(window_s)).first;
       it->second.on_angle(monotonic_ns(), am.time_s(), am.angle(), am.params_version(), am.status(),
                           am.source_publish_ns(), am.publish_ns());
       zero[am.joint_id()] = am.zero_source();
       lost[am.joint_id()] = am.lost_sensors();
-    }
+    });
+    any = taken > 0;
     while (params_r->take_next_sample(&pm, &info) == ReturnCode_t::RETCODE_OK) {
       any = true;
       if (!info.valid_data) continue;
@@ -192,6 +192,7 @@ int main(int argc, char** argv) {
     if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   if (csv && csv != stdout) std::fclose(csv);
+  angles.close();  // before the node deletes its readers
   node.reset();
   return 0;
 }

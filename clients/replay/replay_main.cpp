@@ -118,7 +118,8 @@ std::string key_of(const Sample& s) {
       recording::Progress p;
       return p.ParseFromArray(s.payload.data(), n) ? p.consumer() + "/" + p.joint_id() : std::string();
     }
-    case svc::TopicId::ImuFrame: break;  // recordings hold readings (jointflow/imu), never frames
+    case svc::TopicId::ImuFrame:    // recordings hold readings (jointflow/imu), never frames,
+    case svc::TopicId::AngleFrame: break;  // and angles (jointflow/angle), never angle frames
     case svc::TopicId::Command: {
       recording::ZeroCommand p;
       return p.ParseFromArray(s.payload.data(), n) ? p.joint_id() : std::string();
@@ -178,7 +179,8 @@ class Publisher {
         record::from_proto(p, progress_);
         return write(&progress_);
       }
-      case svc::TopicId::ImuFrame: break;  // never loaded (see key_of)
+      case svc::TopicId::ImuFrame:
+      case svc::TopicId::AngleFrame: break;  // never loaded (see key_of)
       case svc::TopicId::Command: {
         recording::ZeroCommand p;
         if (!p.ParseFromArray(s.payload.data(), n)) return false;

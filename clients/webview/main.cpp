@@ -45,6 +45,7 @@
 
 #include "jointflow.h"
 #include "jointflow/svc/config.hpp"
+#include "jointflow/svc/angle_input.hpp"
 #include "jointflow/svc/dds.hpp"
 #include "jointflow/svc/process.hpp"
 #include "jointflow/svc/zero_client.hpp"
@@ -166,9 +167,10 @@ int main(int argc, char** argv) {
     return 3;
   }
   auto node = std::move(node_r).value();
-  jointflow::svc::dds::DataReader* angle_r = node->reader(TopicId::Angle);
+  jointflow::svc::AngleInput angles;  // both layouts: AngleFrames and per-sample JointAngles
+  const bool angles_ok = angles.open(*node);
   jointflow::svc::dds::DataReader* params_r = node->reader(TopicId::Params);
-  if (!angle_r || !params_r) {
+  if (!angles_ok || !params_r) {
     spdlog::error("cannot create the angle/params readers");
     return 3;
   }
@@ -298,18 +300,16 @@ int main(int argc, char** argv) {
   spdlog::info("listening on http://{}:{}/ ({} joint(s), assets {})", bind, bound, cfg->joints.size(), assets);
   if (!port_file.empty() && !write_port_file(port_file, bound)) spdlog::warn("{}: cannot write the port file", port_file);
 
-  msg::JointAngle am;
   msg::JointParameters pm;
   jointflow::svc::dds::SampleInfo info;
   const auto batch = std::chrono::milliseconds(batch_ms);
   auto next_flush = std::chrono::steady_clock::now() + batch;
   while (!shutdown_requested()) {
     bool any = false;
-    while (angle_r->take_next_sample(&am, &info) == ReturnCode_t::RETCODE_OK) {
-      any = true;
-      if (info.valid_data) feed.on_angle(am.joint_id(), am.time_s(), am.angle(), am.params_version(), am.status(),
-                                         am.zero_source(), am.lost_sensors());
-    }
+    any = angles.take([&](const msg::JointAngle& am) {
+      feed.on_angle(am.joint_id(), am.time_s(), am.angle(), am.params_version(), am.status(), am.zero_source(),
+                    am.lost_sensors());
+    }) > 0;
     while (params_r->take_next_sample(&pm, &info) == ReturnCode_t::RETCODE_OK) {
       any = true;
       if (!info.valid_data) continue;
@@ -338,6 +338,7 @@ int main(int argc, char** argv) {
   feed.close_all();  // open /events responses end
   svr.stop();
   http.join();
+  angles.close();  // before the node deletes its readers
   node.reset();
   return 0;
 }

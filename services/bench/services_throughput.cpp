@@ -31,6 +31,7 @@
 #include <sstream>
 #include <thread>
 
+#include "jointflow/svc/angle_input.hpp"
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/dds.hpp"
 #include "jointflow/svc/process.hpp"
@@ -171,6 +172,10 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::IsMember({"frames", "per-reading"}));
   app.add_option("--batch-ticks", batch_ticks, "Config gateway.batch_ticks (frames only)")
       ->capture_default_str()->check(CLI::Range(1u, 128u));
+  std::string angle_layout = "frames";
+  app.add_option("--angle-layout", angle_layout, "Config dds.angle_layout: frames (one AngleFrame per fusion pass) "
+                 "or per-sample (one JointAngle per angle)")
+      ->capture_default_str()->check(CLI::IsMember({"frames", "per-sample"}));
   std::string stall_spec;
   std::string latency_out;
   app.add_option("--latency-out", latency_out,
@@ -224,7 +229,8 @@ int main(int argc, char** argv) {
     for (int j = 0; j < joints; ++j) c << "joint { id: \"j" << j << "\" proximal: \"p" << j << "\" distal: \"d" << j << "\" }\n";
     c << "dds { domain_id: " << domain << " profiles_file: \"" << qos << "\" participant_profile: \""
       << (transport == "udp" ? "jointflow_localhost_udp" : "jointflow_localhost") << "\""
-      << (best_effort ? " imu_best_effort: true" : "") << " " << dds_extra << " }\n";
+      << (best_effort ? " imu_best_effort: true" : "") << " angle_layout: "
+      << (angle_layout == "frames" ? "ANGLE_LAYOUT_FRAMES" : "ANGLE_LAYOUT_PER_SAMPLE") << " " << dds_extra << " }\n";
     c << "mode: LIVE\ngateway { source: SOURCE_CSV rate: 1 imu_layout: "
       << (imu_layout == "frames" ? "IMU_LAYOUT_FRAMES" : "IMU_LAYOUT_PER_READING") << " batch_ticks: " << batch_ticks << "\n";
     for (int j = 0; j < joints; ++j)
@@ -247,7 +253,9 @@ int main(int argc, char** argv) {
   auto node_r = DdsNode::create(*cfg, -1, "services_throughput");
   if (!node_r) return 3;
   auto node = std::move(node_r).value();
-  auto* reader = node->reader(TopicId::Angle);
+  AngleInput angles;  // both layouts (the fusion writes the one of dds.angle_layout)
+  if (!angles.open(*node)) return 3;
+  auto* reader = cfg->angle_frames() ? angles.frame_reader() : angles.per_sample_reader();
   const pid_t fitter = spawn({bin + "/jointflow-fitter", "-c", cfg_path, "--log-level", log_level}, (work / "fitter.log").string());
   const pid_t fusion = spawn({bin + "/jointflow-fusion", "-c", cfg_path, "--log-level", "info"}, (work / "fusion.log").string());
   Reaped r_fitter, r_fusion, r_gateway;
@@ -315,20 +323,31 @@ int main(int argc, char** argv) {
     }
     lat_file << "t_s,joint,seq,proc_us,e2e_us\n";
   }
-  msg::JointAngle a;
-  svc::dds::SampleInfo info;
   auto last_rx = t_start, first_rx = t_start;
   bool any = false, timed_out = false;
+  // Steady-state CPU: /proc of all three services from 2 s after the first angle (start-up, the
+  // first fits and the filter's warm-up behind) to the last angle, per reading in between (each
+  // angle is one pair = 2 readings). The whole-run figures below also count the start.
+  struct CpuMark {
+    bool set = false;
+    double gateway = 0, fitter = 0, fusion = 0;
+    std::uint64_t angles = 0;
+  };
+  CpuMark steady0, steady1;
+  std::uint64_t angles_rx = 0;
+  const auto mark = [&](CpuMark& m) {
+    m = {true, cpu_seconds(gateway), cpu_seconds(fitter), cpu_seconds(fusion), angles_rx};
+  };
   while (!shutdown_requested()) {
-    reader->wait_for_unread_message({0, stall_at >= 0 ? 5'000'000u : 100'000'000u});
-    while (reader->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
+    angles.wait(stall_at >= 0 ? 5 : 100);
+    const std::uint64_t before_take = angles_rx;
+    angles.take([&](const msg::JointAngle& a) {
       // A status sample without an IMU origin (sensor_lost while the fusion hears nothing) is not
       // an angle: counted apart, and kept out of the latencies (its stamps are 0, so it read as a
       // latency of the host's uptime) and of the recovery's seq order.
       if (a.source_publish_ns() == 0) {
         ++status_samples;
-        continue;
+        return;
       }
       ++count[a.joint_id()];
       lat_us.push_back(static_cast<double>(a.publish_ns() - a.source_publish_ns()) * 1e-3);
@@ -343,7 +362,10 @@ int main(int argc, char** argv) {
       last_rx = Clock::now();
       if (!any) first_rx = last_rx;
       any = true;
-    }
+      ++angles_rx;
+    });
+    if (angles_rx > before_take && !r_gateway.done && last_rx - first_rx >= std::chrono::seconds(2))
+      mark(steady0.set ? steady1 : steady0);
     reap(gateway, r_gateway, false);
     // Done when the gateway has exited and nothing came for 2 s (the last angles drained).
     if (r_gateway.done && Clock::now() - std::max(last_rx, t_start) > std::chrono::seconds(2) &&
@@ -420,6 +442,12 @@ int main(int argc, char** argv) {
     }
   }
   const double per_reading = 1e6 / static_cast<double>(readings);
+  const std::uint64_t steady_readings = steady1.set ? 2 * (steady1.angles - steady0.angles) : 0;
+  const auto steady_us = [&](double CpuMark::*f) {
+    return steady_readings ? (steady1.*f - steady0.*f) * 1e6 / static_cast<double>(steady_readings) : 0.0;
+  };
+  const double st_g = steady_us(&CpuMark::gateway), st_f = steady_us(&CpuMark::fitter),
+               st_u = steady_us(&CpuMark::fusion);
   std::printf("services_throughput: %d joints = %d sensors x %.0f Hz (%.0f IMU samples/s), %.0f s of data, "
               "transport %s, IMU %s%s\n", joints, 2 * joints, rate, 2 * joints * rate, duration, transport.c_str(),
               best_effort ? "BEST_EFFORT" : "RELIABLE", timed_out ? ", TIMED OUT" : "");
@@ -440,6 +468,9 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(readings), wall, gw_cpu * per_reading, 100 * gw_cpu / wall,
               fitter_cpu * per_reading, 100 * fitter_cpu / wall, fusion_cpu * per_reading, 100 * fusion_cpu / wall,
               (gw_cpu + fitter_cpu + fusion_cpu) * per_reading);
+  std::printf("  steady-state CPU per IMU reading (from 2 s after the first angle to the last, %llu readings): "
+              "gateway %.1f us, fitter %.1f us, fusion %.1f us, all three %.1f us\n",
+              static_cast<unsigned long long>(steady_readings), st_g, st_f, st_u, st_g + st_f + st_u);
   if (stall != Stall::Before) {
     if (recovered)
       std::printf("  overload: fusion stopped %.2f s from %.1f s; recovered (gap-free, end-to-end <= %.0f ms for %.1f s) "
@@ -452,19 +483,22 @@ int main(int argc, char** argv) {
                   stall_at, caught_up_s, realtime_ms);
   }
   // One line per run for tables (services/bench/run_matrix.sh).
-  std::printf("RESULT sensors=%d transport=%s layout=%s batch_ticks=%u imu=%s loss_pct=%.4f counted=%llu status=%llu proc_p50=%.0f proc_p99=%.0f "
+  std::printf("RESULT sensors=%d transport=%s layout=%s angle_layout=%s batch_ticks=%u imu=%s loss_pct=%.4f counted=%llu status=%llu proc_p50=%.0f proc_p99=%.0f "
               "proc_p999=%.0f e2e_p50=%.0f e2e_p99=%.0f e2e_p999=%.0f cpu_us_gateway=%.1f cpu_us_fitter=%.1f "
-              "cpu_us_fusion=%.1f cpu_us_all=%.1f realtime=%.3f timed_out=%d%s\n",
-              2 * joints, transport.c_str(), imu_layout.c_str(), batch_ticks, best_effort ? "best_effort" : "reliable",
+              "cpu_us_fusion=%.1f cpu_us_all=%.1f steady_us_gateway=%.1f steady_us_fitter=%.1f steady_us_fusion=%.1f "
+              "steady_us_all=%.1f realtime=%.3f timed_out=%d%s\n",
+              2 * joints, transport.c_str(), imu_layout.c_str(), angle_layout.c_str(), batch_ticks, best_effort ? "best_effort" : "reliable",
               expected ? 100.0 * static_cast<double>(lost) / static_cast<double>(expected) : 0.0,
               static_cast<unsigned long long>(counted), static_cast<unsigned long long>(status_samples), pct(q, 0.5), pct(q, 0.99), pct(q, 0.999), pct(l, 0.5),
               pct(l, 0.99), pct(l, 0.999), gw_cpu * per_reading, fitter_cpu * per_reading, fusion_cpu * per_reading,
-              (gw_cpu + fitter_cpu + fusion_cpu) * per_reading, streaming / data_s, timed_out ? 1 : 0,
+              (gw_cpu + fitter_cpu + fusion_cpu) * per_reading, st_g, st_f, st_u, st_g + st_f + st_u,
+              streaming / data_s, timed_out ? 1 : 0,
               stall == Stall::Before ? ""
                   : fmt::format(" stall_s={:.2f} recovery_ms={:.0f} lost_after={} after_e2e_p99={:.0f}",
                                 std::chrono::duration<double>(t_cont - t_stop).count(), recovery_ms, lost_after,
                                 after_e2e_p99).c_str());
   std::fflush(stdout);
+  angles.close();
   node.reset();
   // With an overload phase, loss during it is expected: the result is the recovery.
   const bool ok = stall_at >= 0 ? recovered && lost_after == 0 : total == expected;

@@ -12,7 +12,7 @@ target_link_libraries(jointflow_svc_base PUBLIC jointflow_core jointflow_proto s
 target_compile_options(jointflow_svc_base PRIVATE ${JOINTFLOW_WARNINGS})
 
 if(JOINTFLOW_BUILD_DDS)
-  add_library(jointflow_svc_dds STATIC src/dds.cpp src/convert.cpp src/imu_input.cpp src/imu_frame_codec.cpp src/fitter_failover.cpp
+  add_library(jointflow_svc_dds STATIC src/dds.cpp src/convert.cpp src/imu_input.cpp src/imu_frame_codec.cpp src/angle_frame_codec.cpp src/angle_input.cpp src/fitter_failover.cpp
     src/publisher_watch.cpp src/zero_client.cpp src/consumer_gate.cpp)
   target_link_libraries(jointflow_svc_dds PUBLIC jointflow_svc_base jointflow_dds_types)
   target_compile_options(jointflow_svc_dds PRIVATE ${JOINTFLOW_WARNINGS})

@@ -278,6 +278,7 @@ int main(int argc, char** argv) {
   JF_PARSE_CLI(app, argc, argv);
   if (!setup_logging("fitter", co.log_level)) return exit_code::kUsage;
   install_shutdown_handlers();
+  keep_freed_memory();
 
   auto cfg = load_config(co.config);
   if (!cfg) {

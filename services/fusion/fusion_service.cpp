@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "jointflow/pending_updates.hpp"
@@ -14,8 +15,11 @@ FusionService::FusionService(const LoadedConfig& cfg, DdsNode& node, AngleCsvFil
     : cfg_(cfg), csv_(csv), print_every_(print_every), lockstep_mode_(cfg.lockstep()), input_(cfg) {
   imu_ = input_.open(node);  // both IMU layouts (frames and per-reading samples)
   // Lockstep: never overwrite an angle a reliable reader (a recorder) has not acknowledged.
-  angle_ = node.writer(TopicId::Angle,
-                       lockstep_mode_ ? flow_window_per_instance(static_cast<int>(cfg.joints.size())) : 0);
+  angles_ = std::make_unique<AnglePublisher>(node, cfg.angle_frames(), lockstep_mode_,
+                                             static_cast<int>(cfg.joints.size()));
+  if (angles_->ok())
+    spdlog::info("publishing angles {}", cfg.angle_frames() ? "in AngleFrames on jointflow/angle_frame (one per pass)"
+                                                             : "one JointAngle each on jointflow/angle (dds.angle_layout PER_SAMPLE)");
   if (lockstep_mode_) {
     boundary_ = node.reader(TopicId::Boundary);
     progress_w_ = node.writer(TopicId::Progress);
@@ -33,6 +37,7 @@ FusionService::FusionService(const LoadedConfig& cfg, DdsNode& node, AngleCsvFil
   lp.lost_after_ns = static_cast<std::int64_t>(cfg.sensor_lost_ms()) * 1'000'000;
   if (!lockstep_mode_)  // lockstep flow control holds sensors back on purpose: never a loss
     for (const auto& j : cfg.joints) lost_.emplace_back(j, lp);
+  live_wake_ms_ = std::clamp(static_cast<int>(cfg.sensor_lost_ms() / 3), 5, 50);
   progress_ = std::make_unique<ProgressReporter>(progress_w_, "fusion", cfg.progress_every());
   std::vector<std::string> ids;
   for (const auto& j : cfg.joints) ids.push_back(j.id);
@@ -40,7 +45,7 @@ FusionService::FusionService(const LoadedConfig& cfg, DdsNode& node, AngleCsvFil
 }
 
 bool FusionService::ok() const {
-  return imu_ && angle_ && commands_->ok() && (lockstep_mode_ ? lockstep_ && progress_w_ : live_ != nullptr);
+  return imu_ && angles_->ok() && commands_->ok() && (lockstep_mode_ ? lockstep_ && progress_w_ : live_ != nullptr);
 }
 
 void FusionService::log_rejected() const {
@@ -58,8 +63,11 @@ void FusionService::announce() {
 }
 
 bool FusionService::step() {
-  // Live: wake at least every 10 ms, so that a lost sensor is seen even when none sends.
-  input_.wait_and_take(lockstep_mode_ ? 100 : 10);
+  // Live: wake at least every third of live.sensor_lost_ms (5-50 ms; 20 ms at the default 60), so
+  // that a lost sensor is seen even when none sends, within sensor_lost_ms + that. Not shorter:
+  // with frames every 10 ms (K = 10 at 1 kHz) a 10 ms bound expired before nearly every frame,
+  // a second wake-up per frame (docs/SERVICES-BENCH.md, "Wake-ups").
+  input_.wait_and_take(lockstep_mode_ ? 100 : live_wake_ms_);
   if (live_) live_->poll();
   poll_commands();
   report_lost_sensors();
@@ -73,6 +81,7 @@ bool FusionService::step() {
     if (!j.finished && in.pairer.finished()) finish_joint(k);
     all = all && j.finished;
   }
+  angles_->flush();  // the pass's angles, one frame
   if (csv_) csv_->flush();
   return all;
 }
@@ -139,8 +148,7 @@ void FusionService::write_angle(std::size_t k, const AngleOutput& o, const Outpu
   angle_msg_.timestamp_ns(origin.timestamp_ns);
   angle_msg_.source_publish_ns(origin.publish_ns);
   angle_msg_.input_publish_ns(input_publish_ns);
-  angle_msg_.publish_ns(monotonic_ns());
-  if (!write_flow_controlled(angle_, &angle_msg_)) ++angle_write_failures_;  // waits in lockstep
+  angles_->publish(angle_msg_);  // per sample: written now (waits in lockstep); frames: at flush()
   if (csv_) csv_->write(id, o);
 }
 
@@ -181,6 +189,7 @@ void FusionService::finish_joint(std::size_t k) {
       },
       [&](const ParamsUpdate& u) { j.fusion.adopt(u); });
   commands_->answer(k, j.fusion);
+  angles_->flush();  // every angle of the joint is out before its end is announced
   progress_->publish(id, j.started ? j.last_seq + 1 : 0, true);
   const auto& in = input_.joints()[k];
   spdlog::info("joint {}: end of stream, {} angles published ({} unpaired, {} invalid, {} missing)", id, j.outputs,

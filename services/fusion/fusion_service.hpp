@@ -1,5 +1,6 @@
 #pragma once
-// jointflow-fusion's service: paired IMU samples in, one JointAngle per pair out, per joint.
+// jointflow-fusion's service: paired IMU samples in, one angle per pair out, per joint (in
+// AngleFrames, one per pass, or one JointAngle each: angle_publisher.hpp).
 // Parameters change only at the boundaries of the fitter's grid:
 // - live: at each boundary adopt the newest JointParameters received (never wait); the parameters
 //   in use are Stale (ParamsFreshness) when the fitter has gone quiet or was restarted and has no
@@ -14,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "angle_publisher.hpp"
 #include "command_handler.hpp"
 #include "joint_fusion_state.hpp"
 #include "jointflow/input_guard.hpp"
@@ -42,7 +44,7 @@ class FusionService {
   bool step();
 
   // End-of-run reports.
-  std::uint64_t angle_write_failures() const { return angle_write_failures_; }
+  std::uint64_t angle_write_failures() const { return angles_ ? angles_->write_failures() : 0; }
   // Lockstep boundaries whose parameters never came within dds params_wait_ms (exit code 4).
   std::uint64_t stalled_boundaries() const { return lockstep_ ? lockstep_->stalled() : 0; }
   void log_rejected() const;
@@ -62,11 +64,12 @@ class FusionService {
   AngleCsvFiles* csv_;
   unsigned print_every_;
   bool lockstep_mode_ = false;
+  int live_wake_ms_ = 20;  // live: the longest wait for input (a third of live.sensor_lost_ms, 5-50 ms)
   ImuInput input_;
   bool imu_ = false;  // both IMU readers created
   dds::DataReader* boundary_ = nullptr;   // lockstep: jointflow/boundary
   dds::DataReader* params_ = nullptr;     // live: jointflow/params
-  dds::DataWriter* angle_ = nullptr;
+  std::unique_ptr<AnglePublisher> angles_;  // dds.angle_layout: frames or one sample per angle
   dds::DataWriter* progress_w_ = nullptr;
   std::unique_ptr<ProgressReporter> progress_;
   std::unique_ptr<PublisherWatch> fitters_;   // a second fitter for one of our joints (not fail-over)
@@ -75,7 +78,6 @@ class FusionService {
   std::unique_ptr<LockstepBoundaries> lockstep_;  // lockstep only
   std::unique_ptr<LiveParams> live_;              // live only
   msg::JointAngle angle_msg_;
-  std::uint64_t angle_write_failures_ = 0;
   std::vector<InputGuard> guards_;     // per joint, the core's input guard (same limits as the fitter's)
   std::vector<LostSensorWatch> lost_;  // live only: per joint, which sensors stopped sending
 };

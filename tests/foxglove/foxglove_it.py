@@ -89,7 +89,9 @@ def t_lockstep_angles_equal_fusion(run):
                            run.path("angles-{joint}.csv"))
         fitter.wait_log("ready")
         fusion.wait_log("ready")
-        for topic in ("angle", "params", "boundary"):  # the bridge has matched the services' writers
+        # The bridge has matched the services' writers (the fusion writes AngleFrames, the default
+        # dds.angle_layout; the bridge unpacks them into the jointflow/angle channel).
+        for topic in ("angle_frame", "params", "boundary"):
             bridge.wait_log(rf"jointflow/{topic}: 1 publisher", 30)
         # The gateway's IMU writer appears only when the gateway starts, and in lockstep it waits
         # for its consumers, not for the bridge. So that the bridge has matched it before the first

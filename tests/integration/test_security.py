@@ -86,14 +86,16 @@ def t_security(run):
     # must have matched the fusion (after the authentication handshake, about a second) first.
     fitter, fusion, scan, shm = secured_lockstep(
         run, "secure", sec["jointflow-node"],
-        before_gateway=lambda: recorders["granted"].wait_log(r"jointflow/angle: 1 publisher", 30))
+        before_gateway=lambda: recorders["granted"].wait_log(r"jointflow/angle_frame: 1 publisher", 30))
     check("DDS Security on" in fusion.text(), "fusion did not report DDS Security")
     time.sleep(1.0)  # the granted recorder may still be taking the last angles
     counts = {}
     for name, r in recorders.items():
         check(r.stop(20) == 0, f"recorder {name} failed:\n{r.text()[-2000:]}")
-        m = re.search(r"jointflow/angle: (\d+) received", r.text())
-        counts[name] = int(m.group(1)) if m else -1
+        # Angles come in AngleFrames (the fusion's default layout); the recorder counts the angles it
+        # unpacked on that topic, and those of per-sample JointAngles on jointflow/angle.
+        m = [re.search(rf"jointflow/{t}: (\d+) received", r.text()) for t in ("angle", "angle_frame")]
+        counts[name] = sum(int(x.group(1)) for x in m) if all(m) else -1
     n = len(open(REC).read().splitlines()) - 1
     check(counts["granted"] == n, f"the granted recorder got {counts['granted']} of {n} angles")
     check(counts["plain"] == 0 and counts["foreign"] == 0,

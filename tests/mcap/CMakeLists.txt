@@ -31,10 +31,12 @@ if(TARGET jointflow-record AND TARGET jointflow-replay AND TARGET jointflow-gate
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_replay_offline.sh ${CMAKE_BINARY_DIR}/bin
                    ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lockstep 89)
   set_tests_properties(mcap_lockstep_replay_equals_offline PROPERTIES TIMEOUT 600 LABELS "mcap;dds" RUN_SERIAL TRUE)
-  # The same with the per-reading layout: a recording as the gateway made it before ImuFrames.
+  # The same with the per-reading layouts: a recording as the services made it before ImuFrames
+  # and AngleFrames (one ImuSample per reading, one JointAngle per angle).
   add_test(NAME mcap_lockstep_replay_equals_offline_per_reading
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_replay_offline.sh ${CMAKE_BINARY_DIR}/bin
-                   ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lockstep_per_reading 210 IMU_LAYOUT_PER_READING)
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lockstep_per_reading 210 IMU_LAYOUT_PER_READING
+                   ANGLE_LAYOUT_PER_SAMPLE)
   set_tests_properties(mcap_lockstep_replay_equals_offline_per_reading PROPERTIES TIMEOUT 600 LABELS "mcap;dds"
                        RUN_SERIAL TRUE)
 endif()

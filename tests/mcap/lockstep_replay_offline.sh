@@ -12,16 +12,19 @@
 # LAYOUT (default IMU_LAYOUT_FRAMES) is the gateway's gateway.imu_layout: the recorder unpacks
 # frames into one ImuSample per reading, so with IMU_LAYOUT_PER_READING the recording is what the
 # gateway wrote before frames existed (an "old" recording), replayed into today's consumers.
-# usage: lockstep_replay_offline.sh BIN_DIR SOURCE_DIR WORK_DIR DOMAIN [LAYOUT]
+# ANGLE_LAYOUT (default ANGLE_LAYOUT_FRAMES) is the fusion's dds.angle_layout: the recorder unpacks
+# AngleFrames into one JointAngle per angle, so export --angles must equal the fusion's CSV either way.
+# usage: lockstep_replay_offline.sh BIN_DIR SOURCE_DIR WORK_DIR DOMAIN [LAYOUT [ANGLE_LAYOUT]]
 set -euo pipefail
 source "$(dirname "$0")/checks.sh"
 source "$(dirname "$0")/processes.sh"
 bin=$(cd "$1" && pwd) src=$(cd "$2" && pwd) work=$3 domain=$4 layout=${5:-IMU_LAYOUT_FRAMES}
+angle_layout=${6:-ANGLE_LAYOUT_FRAMES}
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
 cat > cfg.pbtxt <<CFG
 sensor { id: "proximal" } sensor { id: "distal" }
 joint { id: "joint" proximal: "proximal" distal: "distal" }
-dds { domain_id: $domain profiles_file: "$src/deploy/jointflow-qos.xml" participant_profile: "jointflow_localhost" }
+dds { domain_id: $domain profiles_file: "$src/deploy/jointflow-qos.xml" participant_profile: "jointflow_localhost" angle_layout: $angle_layout }
 mode: LOCKSTEP
 gateway { imu_layout: $layout source: SOURCE_CSV csv { path: "$src/data/openaxes_circle-100.csv" t_sensor: "proximal" s_sensor: "distal" } }
 CFG
@@ -35,6 +38,9 @@ wait_log fusion ready
 # The recorder discovers the gateway only once the gateway runs, and lockstep waits only for its
 # consumers: the gateway also waits for the recorder's IMU reader (3 readers), or the recorder
 # could miss the first samples (seen: its first sample was number 672).
+# The fusion says which angle layout it writes: the path this run is about.
+if [ "$angle_layout" = ANGLE_LAYOUT_FRAMES ]; then wait_log fusion "publishing angles in AngleFrames"
+else wait_log fusion "publishing angles one JointAngle each"; fi
 start gateway "$bin/jointflow-gateway" -c cfg.pbtxt --wait-readers 3
 # Stall the recorder (SIGSTOP, 2 s) as soon as the samples flow: the run takes under a second, so
 # without flow control the writers' KEEP_LAST 2000 would overwrite thousands it never received.

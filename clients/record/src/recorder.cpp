@@ -28,6 +28,7 @@
 #include "jointflow/recording/recording_writer.hpp"
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/dds.hpp"
+#include "jointflow/svc/angle_frame_codec.hpp"
 #include "jointflow/svc/imu_frame_codec.hpp"
 #include "jointflow/svc/sequence_gaps.hpp"
 
@@ -131,6 +132,7 @@ class TopicRecorder : public dds::DataReaderListener {
       case svc::TopicId::Angle: take_all<msg::JointAngle, recording::JointAngle>(r); break;
       case svc::TopicId::Progress: take_all<msg::Progress, recording::Progress>(r); break;
       case svc::TopicId::ImuFrame: take_frames(r); break;
+      case svc::TopicId::AngleFrame: take_angle_frames(r); break;
       case svc::TopicId::Command: take_all<msg::ZeroCommand, recording::ZeroCommand>(r); break;
       case svc::TopicId::CommandResult: take_all<msg::CommandResult, recording::CommandResult>(r); break;
     }
@@ -198,6 +200,43 @@ class TopicRecorder : public dds::DataReaderListener {
         const std::int64_t src = infos[i].source_timestamp.to_ns();
         for (const auto& d : readings) {
           svc::to_sample(d, table_->id(d.sensor), data[i].publish_ns(), m);
+          to_proto(m, pb);
+          account(pb);
+          Item it;
+          it.channel = channel_;
+          it.sequence = std::uint32_t(infos[i].sample_identity.sequence_number().to64long());
+          it.log_time = now;
+          it.publish_time = src > 0 ? std::uint64_t(src) : now;
+          pb.SerializeToString(&it.payload);
+          ++received_;
+          q_.push(std::move(it));
+        }
+      }
+      r->return_loan(data, infos);
+    }
+  }
+
+  // Each angle of each frame becomes one JointAngle message (the recording format before frames),
+  // stamped as its frame; the frames' own sequence is checked too (a lost frame is lost angles).
+  void take_angle_frames(dds::DataReader* r) {
+    dds::LoanableSequence<msg::AngleFrame> data;
+    dds::SampleInfoSeq infos;
+    msg::JointAngle m;
+    recording::JointAngle pb;
+    while (r->take(data, infos, 32) == ReturnCode_t::RETCODE_OK) {
+      const std::uint64_t now = realtime_ns();
+      for (dds::LoanableCollection::size_type i = 0; i < data.length(); ++i) {
+        if (!infos[i].valid_data) continue;
+        const auto& f = data[i];
+        if (f.angles().size() > msg::ANGLE_FRAME_MAX_ANGLES) {
+          spdlog::warn("jointflow/angle_frame: frame of {} angles rejected (at most {})", f.angles().size(),
+                       msg::ANGLE_FRAME_MAX_ANGLES);
+          continue;
+        }
+        check("frame", f.frame_seq());
+        const std::int64_t src = infos[i].source_timestamp.to_ns();
+        for (const auto& a : f.angles()) {
+          svc::to_joint_angle(a, f.publish_ns(), m);
           to_proto(m, pb);
           account(pb);
           Item it;
@@ -330,6 +369,9 @@ int run_record(const RecordOptions& opt) {
   std::vector<svc::TopicId> subscribed = topics;
   if (std::find(topics.begin(), topics.end(), svc::TopicId::Imu) != topics.end())
     subscribed.push_back(svc::TopicId::ImuFrame);
+  // The same for jointflow/angle: AngleFrames are unpacked into its channel.
+  if (std::find(topics.begin(), topics.end(), svc::TopicId::Angle) != topics.end())
+    subscribed.push_back(svc::TopicId::AngleFrame);
   std::vector<std::string> sensor_ids;
   for (const auto& s : cfg->pb.sensor()) sensor_ids.push_back(s.id());
   const svc::SensorTable table(sensor_ids);
@@ -337,7 +379,8 @@ int run_record(const RecordOptions& opt) {
     dds::DataReader* r = (*node)->reader(id);
     if (!r) return 1;
     readers.emplace_back(id, r);
-    if (id != svc::TopicId::ImuFrame) ropt.qos[svc::topic_name(id)] = describe_qos(r->get_qos());
+    if (id != svc::TopicId::ImuFrame && id != svc::TopicId::AngleFrame)
+      ropt.qos[svc::topic_name(id)] = describe_qos(r->get_qos());
   }
   ropt.path = opt.output;
   ropt.writer.chunk_size = opt.chunk_size;
@@ -363,7 +406,8 @@ int run_record(const RecordOptions& opt) {
 
   for (auto [id, r] : readers) {
     const bool frames = id == svc::TopicId::ImuFrame;
-    auto ch = w.channel(svc::topic_name(frames ? svc::TopicId::Imu : id));
+    const svc::TopicId channel_topic = frames ? svc::TopicId::Imu : id == svc::TopicId::AngleFrame ? svc::TopicId::Angle : id;
+    auto ch = w.channel(svc::topic_name(channel_topic));
     if (!ch) {
       spdlog::error("{}", ch.status().message());
       return 1;

@@ -7,6 +7,7 @@
 
 #include "jointflow/fitter.hpp"
 #include "jointflow/fusion.hpp"
+#include "jointflow/svc/config.hpp"
 
 namespace jointflow::svc {
 namespace {
@@ -23,8 +24,10 @@ const std::map<std::string, std::vector<ParamRange>>& service_tables() {
       {"Sensor", {{"clock_offset_ns", -4e18, 4e18, "ns"}}},
       // domain_id: Fast DDS' port formula limit; discovery_server_id: the server's -i (one octet).
       // live_imu_depth: 8 samples is the shortest burst worth absorbing; 2000 is the profile's depth.
+      // live_heartbeat_ms: 5 ms is below any repair worth having; above 1 s a loss is repaired
+      // after the angle is long out of date.
       {"DdsConfig", {{"domain_id", 0, 232, ""}, {"discovery_server_id", 0, 255, ""},
-                     {"live_imu_depth", 8, 2000, "samples"}}},
+                     {"live_imu_depth", 8, 2000, "samples"}, {"live_heartbeat_ms", 5, 1000, "ms"}}},
       // The sensor ranges people use are far below these; above them a limit guards nothing.
       {"InputLimits", {{"max_gyro_rad_s", 1e-6, 1e4, "rad/s"}, {"max_acc_m_s2", 1e-6, 1e5, "m/s^2"}}},
       // As the core's validate(StandingZero) (zero_calibration.cpp).
@@ -68,7 +71,10 @@ bool id_field(const pb::FieldDescriptor* fd) {
 
 // Ok, or what is wrong with a Sensor / Joint id (the message's path is put in front by the caller).
 Status check_id(const std::string& v) {
-  if (v.size() > 64) return Status::invalid("must be at most 64 characters (got " + std::to_string(v.size()) + ")");
+  // kMaxIdLength: also the bound of the ids in an AngleFrame (idl/jointflow.idl ANGLE_ID_MAX).
+  if (v.size() > kMaxIdLength)
+    return Status::invalid("must be at most " + std::to_string(kMaxIdLength) + " characters (got " +
+                           std::to_string(v.size()) + ")");
   for (char ch : v) {
     const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
                     ch == '_' || ch == '.' || ch == '-';

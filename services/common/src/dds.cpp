@@ -55,6 +55,8 @@ const TopicInfo kTopics[] = {
     {"jointflow/command", "jointflow::msg::ZeroCommand", "jointflow_command_writer", "jointflow_command_reader"},
     {"jointflow/command_result", "jointflow::msg::CommandResult", "jointflow_command_result_writer",
      "jointflow_command_result_reader"},
+    {"jointflow/angle_frame", "jointflow::msg::AngleFrame", "jointflow_angle_frame_writer",
+     "jointflow_angle_frame_reader"},
 };
 static_assert(sizeof(kTopics) / sizeof(kTopics[0]) == kTopicCount, "one TopicInfo per TopicId");
 const TopicInfo& info(TopicId t) { return kTopics[static_cast<int>(t)]; }
@@ -80,6 +82,14 @@ void builtin_history(TopicId t, dds::HistoryQosPolicy& h, dds::DurabilityQosPoli
       rl.max_instances = 1;
       rl.max_samples_per_instance = 2000;
       rl.max_samples = 2000;
+      break;
+    case TopicId::AngleFrame:  // one instance (no key); 256 frames are >= 256 passes of the fusion
+      h.kind = dds::KEEP_LAST_HISTORY_QOS;
+      h.depth = 256;
+      d.kind = dds::VOLATILE_DURABILITY_QOS;
+      rl.max_instances = 1;
+      rl.max_samples_per_instance = 256;
+      rl.max_samples = 256;
       break;
     case TopicId::Params:    // the newest parameters per joint, also for late joiners
     case TopicId::Progress:
@@ -287,8 +297,11 @@ Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int do
   n->domain_ = domain_override >= 0 ? domain_override : cfg.pb.dds().domain_id();
   n->imu_best_effort_ = cfg.pb.dds().imu_best_effort();
   n->data_sharing_ = cfg.pb.dds().data_sharing();
-  if (!cfg.lockstep())
+  if (!cfg.lockstep()) {
     n->live_imu_depth_ = cfg.pb.dds().live_imu_depth() ? static_cast<int>(cfg.pb.dds().live_imu_depth()) : kLiveImuDepth;
+    n->live_heartbeat_ms_ =
+        cfg.pb.dds().live_heartbeat_ms() ? static_cast<int>(cfg.pb.dds().live_heartbeat_ms()) : kLiveHeartbeatMs;
+  }
   auto failover = fitter_failover(cfg);
   if (!failover) return failover.status();
   n->failover_ = *failover;
@@ -342,7 +355,8 @@ Result<std::unique_ptr<DdsNode>> DdsNode::create(const LoadedConfig& cfg, int do
                   static_cast<dds::TopicDataType*>(new msg::ProgressPubSubType()),
                   static_cast<dds::TopicDataType*>(new msg::ImuFramePubSubType()),
                   static_cast<dds::TopicDataType*>(new msg::ZeroCommandPubSubType()),
-                  static_cast<dds::TopicDataType*>(new msg::CommandResultPubSubType())}) {
+                  static_cast<dds::TopicDataType*>(new msg::CommandResultPubSubType()),
+                  static_cast<dds::TopicDataType*>(new msg::AngleFramePubSubType())}) {
     dds::TypeSupport ts(t);
     ts.register_type(n->participant_);
   }
@@ -431,6 +445,14 @@ dds::DataWriter* DdsNode::writer(TopicId t, int flow_window_per_instance) {
     q.reliability().max_blocking_time = {1, 0};
     spdlog::debug("{} writer: KEEP_ALL, at most {} unacknowledged per instance", info(t).name,
                   q.resource_limits().max_samples_per_instance);
+  }
+  // Live streams: fewer heartbeats (and so fewer ACKNACKs), see config.proto live_heartbeat_ms.
+  const bool stream = t == TopicId::Imu || t == TopicId::ImuFrame || t == TopicId::Angle || t == TopicId::AngleFrame;
+  if (stream && live_heartbeat_ms_ > 0 && flow_window_per_instance <= 0 &&
+      q.reliability().kind == dds::RELIABLE_RELIABILITY_QOS) {
+    q.reliable_writer_qos().times.heartbeatPeriod = {live_heartbeat_ms_ / 1000,
+                                                     static_cast<std::uint32_t>(live_heartbeat_ms_ % 1000) * 1'000'000u};
+    spdlog::debug("{} writer: heartbeat every {} ms (live)", info(t).name, live_heartbeat_ms_);
   }
   apply_fitter_failover(failover_, t, q);
   set_data_sharing(data_sharing_, q.data_sharing());

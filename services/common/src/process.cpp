@@ -1,5 +1,7 @@
 #include "jointflow/svc/process.hpp"
 
+#include <malloc.h>
+
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -59,6 +61,11 @@ bool setup_logging(const std::string& program, const std::string& level) {
   spdlog::set_level(lvl);
   spdlog::flush_on(spdlog::level::info);
   return true;
+}
+
+void keep_freed_memory() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);   // blocks below 32 MiB (glibc's maximum) come from the heap
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);  // and are not returned to the kernel on free
 }
 
 void install_shutdown_handlers() {

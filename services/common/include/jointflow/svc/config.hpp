@@ -11,6 +11,10 @@
 
 namespace jointflow::svc {
 
+// Characters of a sensor or joint id at most (checked at load): the bound of the ids in an
+// AngleFrame (idl/jointflow.idl ANGLE_ID_MAX).
+inline constexpr std::size_t kMaxIdLength = 64;
+
 // One joint of the config, resolved (defaults and top-level sections applied, paths resolved).
 struct JointConfig {
   std::string id;
@@ -43,6 +47,7 @@ struct LoadedConfig {
   unsigned sensor_lost_ms() const;  // live.sensor_lost_ms, default 60
   long long pair_tolerance_ns() const;
   // gateway.imu_layout / batch_ticks: frames on jointflow/imu_frame (default) or per-reading ImuSamples.
+  bool angle_frames() const { return pb.dds().angle_layout() == config::DdsConfig::ANGLE_LAYOUT_FRAMES; }
   bool imu_frames() const { return pb.gateway().imu_layout() == config::GatewayConfig::IMU_LAYOUT_FRAMES; }
   unsigned batch_ticks() const { return pb.gateway().batch_ticks() ? pb.gateway().batch_ticks() : 1; }
   std::string resolve(const std::string& p) const;  // relative to dir

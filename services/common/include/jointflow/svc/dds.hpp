@@ -21,8 +21,10 @@ namespace dds = ::eprosima::fastdds::dds;
 
 // The topics of the system (docs/ARCHITECTURE.md). ImuFrame (jointflow/imu_frame) carries the
 // gateway's readings in the default layout, Imu (jointflow/imu) one reading per sample.
-enum class TopicId { Imu, Params, Boundary, Angle, Progress, ImuFrame, Command, CommandResult };
-inline constexpr int kTopicCount = 8;
+// AngleFrame (jointflow/angle_frame) carries the fusion's angles in the default layout, Angle
+// (jointflow/angle) one angle per sample.
+enum class TopicId { Imu, Params, Boundary, Angle, Progress, ImuFrame, Command, CommandResult, AngleFrame };
+inline constexpr int kTopicCount = 9;
 const char* topic_name(TopicId t);          // "jointflow/imu", ...
 const char* writer_profile(TopicId t);      // "jointflow_imu_writer", ...
 const char* reader_profile(TopicId t);      // "jointflow_imu_reader", ...
@@ -61,6 +63,7 @@ class DdsNode {
   bool imu_best_effort_ = false;  // config dds.imu_best_effort (live mode)
   bool data_sharing_ = false;    // config dds.data_sharing: false = DataSharingQosPolicy off everywhere
   int live_imu_depth_ = 0;        // live mode: dds.live_imu_depth or kLiveImuDepth; lockstep: 0 (profile's)
+  int live_heartbeat_ms_ = 0;     // live mode: dds.live_heartbeat_ms or kLiveHeartbeatMs; lockstep: 0 (profile's)
   FitterFailover failover_;       // config live.fitter_failover (see fitter_failover.hpp)
   int domain_ = 0;
   dds::DomainParticipant* participant_ = nullptr;
@@ -73,6 +76,8 @@ class DdsNode {
 // Default of dds.live_imu_depth: samples per sensor (256 ms at 1 kHz) a live IMU writer and the
 // services' IMU readers keep (config.proto has the measurements behind it).
 constexpr int kLiveImuDepth = 256;
+// Default of dds.live_heartbeat_ms: the live streams' heartbeat period (config.proto says why).
+constexpr int kLiveHeartbeatMs = 100;
 
 // The per-instance window of a flow-controlled writer that publishes `instances` keys in all
 // (every flow-controlled writer of the process together).

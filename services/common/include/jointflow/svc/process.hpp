@@ -19,6 +19,13 @@ void add_common_options(CLI::App& app, CommonOptions& o, bool config_required = 
 // Sets up spdlog (stderr, "[time] [program] [level] msg"). Returns false on an unknown level.
 bool setup_logging(const std::string& program, const std::string& level);
 
+// Keeps freed memory in the process for reuse (glibc mallopt: no mmap for large blocks, no trim).
+// Why: every fit allocates its window-sized work arrays anew; above glibc's 128 KiB threshold each
+// was a fresh mmap, and every first touch of its pages a page fault, which on this VM's
+// paravirtualised kernel cost 4-9 % of the fitter's and the fusion's main thread (perf). The
+// services' heaps are bounded by their histories, so holding on to freed blocks costs no growth.
+void keep_freed_memory();
+
 // SIGINT/SIGTERM set a flag that main loops poll, and the program shuts down cleanly (DDS
 // entities deleted, no /dev/shm segment left). A second signal changes nothing (a terminal or
 // `timeout` signals the whole process group, and a launcher may forward one more); a third one,
