@@ -1,11 +1,12 @@
 // The angle's 1-sigma (AngleOutput::sigma, angle_uncertainty.hpp) against the simulator's truth:
 // the share of samples with |error| <= sigma and <= 2 sigma, on rigid and on wobbly gait.
 // Seeds 9-12 and 13-16 were not used while the uncertainty's constants were chosen (seeds 1-4
-// were). Measured (docs/ACCURACY.md), seeds 9-12: rigid 64.4 % / 91.9 %, 1 deg wobble 73.4 % /
-// 96.1 %; seeds 13-16, rigid: 68.7 % / 93.8 %. The bounds are 4 points either side of the 1-sigma
-// figure and 1 point below the 2-sigma one (without the turn term, 3 in angle_uncertainty.hpp,
-// rigid gait gave 90.0 % and 90.9 % before the filter's warm-up; without the warm-up,
-// FusionParams::warm_up_s = 0, the figures are 64.3 / 92.2, 69.9 / 94.8 and 65.6 / 92.2 %).
+// were). Measured (docs/ACCURACY.md), seeds 9-12: rigid 66.3 % / 93.6 %, 1 deg wobble 73.4 % /
+// 96.1 %; seeds 13-16, rigid: 69.2 % / 94.6 %. The bounds are 4 points either side of the 1-sigma
+// figure and 1 point below the 2-sigma one. Without the young Allan variance's floor
+// (UncertaintyParams::gyro_noise_density = 0) rigid gait gave 64.4 / 91.9 % and 68.7 / 93.8 %, the
+// 1 deg wobble the same 73.4 / 96.1 %; without the turn term (3 in angle_uncertainty.hpp) rigid
+// gait gave 90.0 % and 90.9 % within 2 sigma before the filter's warm-up.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -94,8 +95,8 @@ TEST_P(AngleUncertaintyCoverage, OneAndTwoSigmaCoverTheTruth) {
 
 INSTANTIATE_TEST_SUITE_P(
     UntunedSeeds, AngleUncertaintyCoverage,
-    ::testing::Values(CoverageCase{"RigidGaitSeeds9to12", 0.0, {9, 10, 11, 12}, 60.4, 68.4, 90.9},
-                      CoverageCase{"RigidGaitSeeds13to16", 0.0, {13, 14, 15, 16}, 64.7, 72.7, 92.8},
+    ::testing::Values(CoverageCase{"RigidGaitSeeds9to12", 0.0, {9, 10, 11, 12}, 62.3, 70.3, 92.6},
+                      CoverageCase{"RigidGaitSeeds13to16", 0.0, {13, 14, 15, 16}, 65.2, 73.2, 93.6},
                       CoverageCase{"WobblyGaitSeeds9to12", 1.0, {9, 10, 11, 12}, 69.4, 77.4, 95.1}),
     [](const ::testing::TestParamInfo<CoverageCase>& i) { return std::string(i.param.name); });
 
@@ -139,4 +140,31 @@ TEST(AngleUncertainty, TurnOffTheAxisRaisesSigmaUntilTheFilterCorrectsIt) {
   EXPECT_EQ(v.turn_variance(), 0.0);
   for (int i = 0; i < 100; ++i) u.correct(0.01, 0.0, 0.01);  // 100 corrections of gain 0.01
   EXPECT_NEAR(std::sqrt(u.turn_variance()), p.axis_error_rad * std::pow(0.99, 100), 1e-12);
+}
+
+// Term 1's floor on its own: with no spread in the measurement (the Allan variance of the data is
+// 0) R_eff is the gyro angle's random walk at the block, q n^2 / 3 with q = 2 N^2 dt and n =
+// block_s / dt, fading by exp(-pairs / tau_blocks); a measurement that spreads more than that is
+// taken as it is; density 0 turns the floor off.
+TEST(AngleUncertainty, YoungAllanVarianceIsHeldAtTheGyroRandomWalk) {
+  jf::UncertaintyParams p;
+  p.gyro_noise_density = 2e-3;  // rad/s/sqrt(Hz), not the default: the test is of the mechanism
+  const double dt = 1.0 / 128.0, n = p.block_s / dt;  // s; exact in binary: blocks of 384 steps
+  const double floor = 2.0 * p.gyro_noise_density * p.gyro_noise_density * dt * n * n / 3.0;
+  jf::AngleUncertainty u(p);
+  u.correct(0.01, 0.0, dt);
+  EXPECT_NEAR(u.measurement_variance(), floor, 1e-12 * floor);
+  const int per_block = static_cast<int>(n);
+  for (int i = 1; i < 21 * per_block; ++i) u.correct(0.01, 0.0, dt);  // 21 blocks, 20 pairs
+  EXPECT_NEAR(u.measurement_variance(), floor * std::exp(-20.0 / p.tau_blocks), 1e-9 * floor);
+  // Block means alternating by 2c: R_eff of the data = n (2c)^2 / 2, 100 x the floor.
+  jf::AngleUncertainty v(p);
+  const double c = std::sqrt(100.0 * floor / (2.0 * n));
+  for (int b = 0; b < 12; ++b)
+    for (int i = 0; i < per_block; ++i) v.correct(0.01, b % 2 ? c : -c, dt);
+  EXPECT_NEAR(v.measurement_variance(), 0.5 * n * 4.0 * c * c, 1e-9 * floor);
+  p.gyro_noise_density = 0.0;
+  jf::AngleUncertainty w(p);
+  for (int i = 0; i < 5 * per_block; ++i) w.correct(0.01, 0.0, dt);
+  EXPECT_EQ(w.measurement_variance(), 0.0);
 }

@@ -13,7 +13,10 @@
 //    almost nothing near zero. So R_eff is measured at low frequency, as an Allan variance: the
 //    mean of the measurement (accelerometer minus gyro angle) over blocks of block_s, and
 //    R_eff = (samples per block) x (difference of consecutive block means)^2 / 2, averaged over
-//    the last blocks (tau_blocks of them). For white noise that is its variance.
+//    the last blocks (tau_blocks of them). For white noise that is its variance. While few
+//    blocks are in, R_eff is held at least at the gyro angle's own random walk (known from the
+//    gyros' noise density, UncertaintyParams::gyro_noise_density), a floor that fades with the
+//    blocks: on rigid gait that random walk is most of the filter's error.
 // 2. The gyro angle's fast error (what the filter cannot correct: above its ~0.1 Hz corner). A
 //    hinge's two segments share every angular velocity across the hinge axis; whatever they do
 //    not share is rotation of a sensor on its segment (soft-tissue wobble) or an axis error. The
@@ -55,6 +58,16 @@ struct UncertaintyParams {
   // (0.057 deg) is what the simulator calibrates to (seeds 1-4: rigid gait 94-99 % within 2 sigma
   // per seed instead of 90.2 % on seed 1; 0.002 puts 1 sigma at 73-83 %). 0 disables the term.
   double axis_error_rad = 0.001;
+  // Floor of R_eff (term 1) while its Allan variance is young. On rigid gait the filter's error is
+  // mostly the gyro angle's random walk (white gyro noise integrated), whose Allan variance at
+  // blocks of n steps is q n^2 / 3, q = 2 N^2 dt per step (two gyros, density N per axis). It is
+  // always in the measurement, so R_eff = max(R_data, q n^2 / 3 x exp(-pairs / tau_blocks)): the
+  // floor is forgotten as old data are. Without it the first 8-20 s of a run rest on 2-6 block
+  // pairs, and a low draw leaves the error outside 2 sigma (docs/ACCURACY.md).
+  // rad/s/sqrt(Hz), the gyros' white noise density per axis, [0, 1]; 1e-3 is the simulator's
+  // 0.01 rad/s per sample at 100 Hz (MEMS gyro datasheets give about 1e-4 to 3e-4; a density
+  // above the sensor's makes sigma conservative in the first ~30 s only). 0 = no floor.
+  double gyro_noise_density = 1e-3;
 };
 
 class AngleUncertainty {
@@ -86,7 +99,9 @@ class AngleUncertainty {
   std::size_t block_n_ = 0;      // measurements in it
   bool have_block_ = false;      // a previous block mean exists
   double prev_block_mean_ = 0.0; // rad
-  double r_eff_ = 0.0;           // rad^2, R_eff (Allan variance times samples per block)
+  double r_data_ = 0.0;          // rad^2, Allan variance times samples per block (running mean)
+  double r_floor_ = 0.0;         // rad^2, the gyro random walk's R_eff at the current step
+  double r_eff_ = 0.0;           // rad^2, R_eff: the data's, not below the fading floor
   double blocks_ = 0.0;          // block pairs seen (the mean is plain until tau_blocks)
   Eigen::Vector2d rot_ = Eigen::Vector2d::Zero();  // rad, leaky integral of the across-axis rate
   double across_ms_ = 0.0;                         // rad^2, running mean square of |rot_|
