@@ -4,8 +4,10 @@ include(GoogleTest)
 # Every tests/unit/*_test.cpp is its own executable so parts can be written independently.
 file(GLOB JOINTFLOW_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
 # These need the generated DDS types: built only with DDS (below).
-set(JOINTFLOW_DDS_UNIT_TESTS imu_frame_codec_test angle_frame_codec_test convert_test consumer_gate_test)
-list(FILTER JOINTFLOW_UNIT_TESTS EXCLUDE REGEX "(imu_frame_codec_test|angle_frame_codec_test|convert_test|consumer_gate_test)")
+set(JOINTFLOW_DDS_UNIT_TESTS imu_frame_codec_test angle_frame_codec_test convert_test consumer_gate_test
+    live_heartbeat_test)
+list(FILTER JOINTFLOW_UNIT_TESTS EXCLUDE REGEX
+     "(imu_frame_codec_test|angle_frame_codec_test|convert_test|consumer_gate_test|live_heartbeat_test)")
 if(TARGET jointflow_svc_dds)
   foreach(name ${JOINTFLOW_DDS_UNIT_TESTS})
     list(APPEND JOINTFLOW_UNIT_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${name}.cpp)
