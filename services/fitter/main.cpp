@@ -315,6 +315,7 @@ int main(int argc, char** argv) {
 
   ParamsPublisher pub(*cfg, *out, session, fits);
   const GuidPrefix self = node->participant()->guid().guidPrefix;
+  std::size_t next_prepare = 0;  // the joint whose window is prepared first after the next pass
   while (!shutdown_requested()) {
     input.wait_and_take(100);
     if (out->params_r) pub.watch_liveliness(self);
@@ -324,6 +325,15 @@ int main(int argc, char** argv) {
       all_done = all_done && fits[k].finished;
     }
     if (exit_at_end && all_done) break;
+    // Between passes: one joint's next window block (round robin), so that the page faults of
+    // all joints' windows do not come in one pass (SampleWindow::prepare_ahead).
+    for (std::size_t n = 0; n < fits.size(); ++n) {
+      const std::size_t k = (next_prepare + n) % fits.size();
+      if (fits[k].fitter.prepare_window()) {
+        next_prepare = k + 1;
+        break;
+      }
+    }
   }
   // Let reliable readers get the last boundaries before the writers go away.
   out->params->wait_for_acknowledgments({2, 0});

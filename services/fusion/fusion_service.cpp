@@ -83,7 +83,21 @@ bool FusionService::step() {
   }
   angles_->flush();  // the pass's angles, one frame
   if (csv_) csv_->flush();
+  prepare_one_history();
   return all;
+}
+
+// After the pass's angles are out: the next history block of one joint (round robin) is allocated
+// now, so that its page faults do not fall into a pass (SampleWindow::prepare_ahead). One per
+// pass is enough: a joint needs one every 256 samples, a pass brings each joint at least one.
+void FusionService::prepare_one_history() {
+  for (std::size_t n = 0; n < joints_.size(); ++n) {
+    const std::size_t k = (next_prepare_ + n) % joints_.size();
+    if (joints_[k]->fusion.prepare_history()) {
+      next_prepare_ = k + 1;
+      return;
+    }
+  }
 }
 
 void FusionService::poll_commands() {

@@ -52,6 +52,7 @@ class FusionService {
 
  private:
   void poll_commands();
+  void prepare_one_history();
   // Pushes the pair into joint k's fusion (unless the input guard rejects it: then false).
   bool push_pair(std::size_t k, const PairedSample& p);
   void after_output(std::size_t k, const AngleOutput& out);
@@ -64,6 +65,7 @@ class FusionService {
   AngleCsvFiles* csv_;
   unsigned print_every_;
   bool lockstep_mode_ = false;
+  std::size_t next_prepare_ = 0;  // the joint whose history prepare_one_history() looks at first
   int live_wake_ms_ = 20;  // live: the longest wait for input (a third of live.sensor_lost_ms, 5-50 ms)
   ImuInput input_;
   bool imu_ = false;  // both IMU readers created

@@ -56,3 +56,23 @@ TEST(SampleWindow, UnwrittenSlotsReadAsDefaultAndCopiesAreDeep) {
   jf::SampleWindow moved = std::move(copy);
   EXPECT_EQ(moved.at(2).index, 2u);
 }
+
+// prepare_ahead allocates the block the next 256 samples need, once, and changes nothing that is
+// read back: prepared slots read as default samples until written, written ones as written.
+TEST(SampleWindow, PreparedBlocksAreAllocatedOnceAndReadAsBefore) {
+  jf::SampleWindow w(1000);  // 4 blocks of 256
+  for (std::uint64_t i = 0; i < 10; ++i) w.append(sample(i));
+  EXPECT_TRUE(w.prepare_ahead());   // block 1 (samples 256-511) for index 10 + 256
+  EXPECT_FALSE(w.prepare_ahead());  // already there
+  EXPECT_EQ(w.at(300).index, 0u);   // prepared, not written: a default sample
+  EXPECT_EQ(w.at(300).pair.t, 0.0);
+  for (std::uint64_t i = 10; i < 1200; ++i) {
+    w.prepare_ahead();
+    w.append(sample(i));
+  }
+  EXPECT_FALSE(w.prepare_ahead());  // every block exists once the ring has wrapped
+  for (std::uint64_t k = w.first_available(); k < w.size_total(); ++k) {
+    ASSERT_EQ(w.at(k).index, k);
+    EXPECT_EQ(w.at(k).pair.gyr_t.x(), static_cast<double>(k));
+  }
+}

@@ -164,6 +164,9 @@ class ParameterFitter {
   std::uint64_t samples_pushed() const { return state_.pushed; }
   // Everything the fitter has changed since construction (buffers, estimate, slip detection).
   const FitterState& state() const { return state_; }
+  // Allocates the sample window's next block ahead of need (SampleWindow::prepare_ahead), for a
+  // caller with idle time. Changes no result. True if it allocated.
+  bool prepare_window() { return state_.window.prepare_ahead(); }
 
  private:
   std::optional<ParamsUpdate> on_sample(const DerivedSample& d);

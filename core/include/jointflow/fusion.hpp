@@ -123,6 +123,9 @@ class AngleFusion {
   double rate_hz() const { return state_.rate.rate_hz(); }
   // Everything the fusion has changed since construction (buffers, parameters in use, filter).
   const FusionState& state() const { return state_; }
+  // Allocates the history's next block ahead of need (SampleWindow::prepare_ahead): for callers
+  // with idle time between samples. Changes no output. True if it allocated.
+  bool prepare_history() { return state_.history.prepare_ahead(); }
 
  private:
   AngleOutput process(const DerivedSample& d);

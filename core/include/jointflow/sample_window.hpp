@@ -49,6 +49,18 @@ class SampleWindow {
     return block ? block[i % kBlock] : empty();
   }
   std::size_t capacity() const { return capacity_; }
+  // Allocates the block the next kBlock samples will need, if it is not there yet; true if it
+  // did. A caller with idle time (the fusion service, between passes) calls it so that the page
+  // faults of a new block fall there and not into the pass that writes its first sample: with
+  // many joints at one rate every history crossed into a new block in the same pass, 3-5 ms of
+  // page faults every 256 samples while the histories fill (docs/SERVICES-BENCH.md, "The
+  // boundary tail"). append() still allocates by itself when nobody prepared the block.
+  bool prepare_ahead() {
+    auto& block = blocks_[((total_ + kBlock) % capacity_) / kBlock];
+    if (block) return false;
+    block = std::make_unique<DerivedSample[]>(kBlock);
+    return true;
+  }
 
  private:
   static constexpr std::size_t kBlock = 256;  // samples per block (~53 KB)
