@@ -38,6 +38,17 @@ std::vector<Channel> bridged_channels() {
   return out;
 }
 
+namespace {
+// The message's time in Foxglove: the publisher's source timestamp (the recordings'
+// publish_time), else the reception time.
+std::int64_t message_time(const dds::SampleInfo& info) {
+  const std::int64_t ts = info.source_timestamp.to_ns();
+  if (ts > 0) return ts;
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
+
 class DdsFeed::Listener : public dds::DataReaderListener {
  public:
   Listener(svc::TopicId id, std::uint32_t channel, BridgeServer& server, const svc::SensorTable* table = nullptr)
@@ -75,12 +86,7 @@ class DdsFeed::Listener : public dds::DataReaderListener {
       if (!info.valid_data) continue;
       record::to_proto(sample, pb);
       pb.SerializeToString(&payload);
-      // The message's time in Foxglove: the publisher's source timestamp (the recordings'
-      // publish_time), else the reception time.
-      std::int64_t ts = info.source_timestamp.to_ns();
-      if (ts <= 0)
-        ts = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-                 .count();
+      const std::int64_t ts = message_time(info);
       server_.publish(channel_, std::uint64_t(ts), payload);
       ++received;
     }
@@ -97,10 +103,7 @@ class DdsFeed::Listener : public dds::DataReaderListener {
         if (!infos[i].valid_data) continue;
         readings.clear();
         decoder_->decode(data[i], readings);
-        std::int64_t ts = infos[i].source_timestamp.to_ns();
-        if (ts <= 0)
-          ts = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-                   .count();
+        const std::int64_t ts = message_time(infos[i]);
         for (const auto& d : readings) {
           svc::to_sample(d, table_->id(d.sensor), data[i].publish_ns(), m);
           record::to_proto(m, pb);
@@ -126,10 +129,7 @@ class DdsFeed::Listener : public dds::DataReaderListener {
     while (r->take(data, infos, 32) == ReturnCode_t::RETCODE_OK) {
       for (dds::LoanableCollection::size_type i = 0; i < data.length(); ++i) {
         if (!infos[i].valid_data || data[i].angles().size() > msg::ANGLE_FRAME_MAX_ANGLES) continue;
-        std::int64_t ts = infos[i].source_timestamp.to_ns();
-        if (ts <= 0)
-          ts = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-                   .count();
+        const std::int64_t ts = message_time(infos[i]);
         for (const auto& a : data[i].angles()) {
           svc::to_joint_angle(a, data[i].publish_ns(), m);
           record::to_proto(m, pb);

@@ -11,6 +11,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <google/protobuf/message.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -167,17 +168,23 @@ class TopicRecorder : public dds::DataReaderListener {
       const std::uint64_t now = realtime_ns();
       to_proto(sample, pb);
       account(pb);
-      Item it;
-      it.channel = channel_;
-      // The publisher's own counter: the RTPS sequence number of the sample (low 32 bits).
-      it.sequence = std::uint32_t(info.sample_identity.sequence_number().to64long());
-      it.log_time = now;
-      const std::int64_t src = info.source_timestamp.to_ns();
-      it.publish_time = src > 0 ? std::uint64_t(src) : now;
-      pb.SerializeToString(&it.payload);
-      ++received_;
-      q_.push(std::move(it));
+      enqueue(pb, info, now);
     }
+  }
+
+  // One message for the writer: stamped with the sample's (or its frame's) DDS identity and
+  // source time, received now.
+  void enqueue(const google::protobuf::Message& pb, const dds::SampleInfo& info, std::uint64_t now) {
+    Item it;
+    it.channel = channel_;
+    // The publisher's own counter: the RTPS sequence number of the sample (low 32 bits).
+    it.sequence = std::uint32_t(info.sample_identity.sequence_number().to64long());
+    it.log_time = now;
+    const std::int64_t src = info.source_timestamp.to_ns();
+    it.publish_time = src > 0 ? std::uint64_t(src) : now;
+    pb.SerializeToString(&it.payload);
+    ++received_;
+    q_.push(std::move(it));
   }
 
   // Each reading of each frame becomes one ImuSample message, stamped as its frame.
@@ -197,19 +204,11 @@ class TopicRecorder : public dds::DataReaderListener {
         if (decoder_->rejects().total() != rejected)
           spdlog::warn("jointflow/imu_frame: frame content rejected ({} so far: {})", decoder_->rejects().total(),
                        decoder_->rejects().describe());
-        const std::int64_t src = infos[i].source_timestamp.to_ns();
         for (const auto& d : readings) {
           svc::to_sample(d, table_->id(d.sensor), data[i].publish_ns(), m);
           to_proto(m, pb);
           account(pb);
-          Item it;
-          it.channel = channel_;
-          it.sequence = std::uint32_t(infos[i].sample_identity.sequence_number().to64long());
-          it.log_time = now;
-          it.publish_time = src > 0 ? std::uint64_t(src) : now;
-          pb.SerializeToString(&it.payload);
-          ++received_;
-          q_.push(std::move(it));
+          enqueue(pb, infos[i], now);
         }
       }
       r->return_loan(data, infos);
@@ -234,19 +233,11 @@ class TopicRecorder : public dds::DataReaderListener {
           continue;
         }
         check("frame", f.frame_seq());
-        const std::int64_t src = infos[i].source_timestamp.to_ns();
         for (const auto& a : f.angles()) {
           svc::to_joint_angle(a, f.publish_ns(), m);
           to_proto(m, pb);
           account(pb);
-          Item it;
-          it.channel = channel_;
-          it.sequence = std::uint32_t(infos[i].sample_identity.sequence_number().to64long());
-          it.log_time = now;
-          it.publish_time = src > 0 ? std::uint64_t(src) : now;
-          pb.SerializeToString(&it.payload);
-          ++received_;
-          q_.push(std::move(it));
+          enqueue(pb, infos[i], now);
         }
       }
       r->return_loan(data, infos);

@@ -75,22 +75,18 @@ void builtin_history(TopicId t, dds::HistoryQosPolicy& h, dds::DurabilityQosPoli
       rl.max_samples_per_instance = 2000;
       rl.max_samples = 2000 * 64;  // Fast DDS requires >= instances x per instance
       break;
-    case TopicId::ImuFrame:  // one instance (no key); a frame holds a tick of every sensor
+    case TopicId::ImuFrame:    // a frame holds a tick of every sensor
+    case TopicId::AngleFrame: {  // 256 frames are >= 256 passes of the fusion
+      // One instance (no key): the history is the whole topic's.
+      const int depth = t == TopicId::ImuFrame ? 2000 : 256;
       h.kind = dds::KEEP_LAST_HISTORY_QOS;
-      h.depth = 2000;
+      h.depth = depth;
       d.kind = dds::VOLATILE_DURABILITY_QOS;
       rl.max_instances = 1;
-      rl.max_samples_per_instance = 2000;
-      rl.max_samples = 2000;
+      rl.max_samples_per_instance = depth;
+      rl.max_samples = depth;
       break;
-    case TopicId::AngleFrame:  // one instance (no key); 256 frames are >= 256 passes of the fusion
-      h.kind = dds::KEEP_LAST_HISTORY_QOS;
-      h.depth = 256;
-      d.kind = dds::VOLATILE_DURABILITY_QOS;
-      rl.max_instances = 1;
-      rl.max_samples_per_instance = 256;
-      rl.max_samples = 256;
-      break;
+    }
     case TopicId::Params:    // the newest parameters per joint, also for late joiners
     case TopicId::Progress:
       h.kind = dds::KEEP_LAST_HISTORY_QOS;
