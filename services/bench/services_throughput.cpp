@@ -192,6 +192,11 @@ int main(int argc, char** argv) {
       });
   app.add_option("--realtime-ms", realtime_ms, "With --stall-fusion: an angle is real-time when its end-to-end "
                  "latency is at most this, ms")->capture_default_str()->check(CLI::Range(0.1, 10000.0));
+  double steady_from = 2;
+  app.add_option("--steady-from", steady_from, "Steady state starts this long after the first angle, s: the "
+                 "steady_* CPU and proc_steady_* latencies count only what comes after (the first fits, the fast "
+                 "start's refits and the filter's warm-up are before 12 s at the defaults)")
+      ->capture_default_str()->check(CLI::Range(0.0, 3600.0));
   app.add_option("--caught-up-s", caught_up_s, "With --stall-fusion: recovered = gap-free real-time angles for this "
                  "long, s")->capture_default_str()->check(CLI::Range(0.01, 60.0));
   JF_PARSE_CLI(app, argc, argv);
@@ -279,6 +284,7 @@ int main(int argc, char** argv) {
   std::map<std::string, std::uint64_t> count;
   std::uint64_t status_samples = 0;  // samples without an IMU origin (sensor_lost status)
   std::vector<double> lat_us, proc_us;  // from the sample's own publish / from the look-ahead's
+  std::vector<double> proc_steady_us;    // proc_us of the angles received from --steady-from on
   lat_us.reserve(rows * static_cast<std::size_t>(joints));
   proc_us.reserve(rows * static_cast<std::size_t>(joints));
   // Every angle as received, for the recovery (--stall-fusion).
@@ -325,9 +331,11 @@ int main(int argc, char** argv) {
   }
   auto last_rx = t_start, first_rx = t_start;
   bool any = false, timed_out = false;
-  // Steady-state CPU: /proc of all three services from 2 s after the first angle (start-up, the
-  // first fits and the filter's warm-up behind) to the last angle, per reading in between (each
-  // angle is one pair = 2 readings). The whole-run figures below also count the start.
+  // Steady-state CPU: /proc of all three services from --steady-from s after the first angle
+  // (default 2: start-up behind; 12: also the first fits, the fast start's refits and the filter's
+  // warm-up) to the last angle, per reading in between (each angle is one pair = 2 readings). The
+  // whole-run figures below also count the start. The processing latencies of the angles received
+  // in that span are kept apart too (proc_steady_*).
   struct CpuMark {
     bool set = false;
     double gateway = 0, fitter = 0, fusion = 0;
@@ -356,6 +364,8 @@ int main(int argc, char** argv) {
         if (it != joint_index.end()) rx.push_back({Clock::now(), it->second, a.seq(), lat_us.back()});
       }
       proc_us.push_back(static_cast<double>(a.publish_ns() - a.input_publish_ns()) * 1e-3);
+      if (any && Clock::now() - first_rx >= std::chrono::duration<double>(steady_from))
+        proc_steady_us.push_back(proc_us.back());
       if (lat_file.is_open())
         lat_file << std::chrono::duration<double>(Clock::now() - t_start).count() << ',' << a.joint_id() << ','
                  << a.seq() << ',' << proc_us.back() << ',' << lat_us.back() << '\n';
@@ -364,7 +374,7 @@ int main(int argc, char** argv) {
       any = true;
       ++angles_rx;
     });
-    if (angles_rx > before_take && !r_gateway.done && last_rx - first_rx >= std::chrono::seconds(2))
+    if (angles_rx > before_take && !r_gateway.done && last_rx - first_rx >= std::chrono::duration<double>(steady_from))
       mark(steady0.set ? steady1 : steady0);
     reap(gateway, r_gateway, false);
     // Done when the gateway has exited and nothing came for 2 s (the last angles drained).
@@ -394,7 +404,7 @@ int main(int argc, char** argv) {
   const std::uint64_t expected = rows * static_cast<std::uint64_t>(joints);
   const std::uint64_t lost = expected - std::min(total, expected);
   const std::uint64_t counted = missing_in_log((work / "fusion.log").string());
-  std::vector<double> l = lat_us, q = proc_us;
+  std::vector<double> l = lat_us, q = proc_us, qs = proc_steady_us;
   // Recovery: the first angle after SIGCONT from which, for caught_up_s of receive time, every
   // angle follows its joint's previous one by one seq and is at most realtime_ms old.
   bool recovered = false;
@@ -468,9 +478,12 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(readings), wall, gw_cpu * per_reading, 100 * gw_cpu / wall,
               fitter_cpu * per_reading, 100 * fitter_cpu / wall, fusion_cpu * per_reading, 100 * fusion_cpu / wall,
               (gw_cpu + fitter_cpu + fusion_cpu) * per_reading);
-  std::printf("  steady-state CPU per IMU reading (from 2 s after the first angle to the last, %llu readings): "
+  std::printf("  steady-state CPU per IMU reading (from %.1f s after the first angle to the last, %llu readings): "
               "gateway %.1f us, fitter %.1f us, fusion %.1f us, all three %.1f us\n",
-              static_cast<unsigned long long>(steady_readings), st_g, st_f, st_u, st_g + st_f + st_u);
+              steady_from, static_cast<unsigned long long>(steady_readings), st_g, st_f, st_u, st_g + st_f + st_u);
+  std::printf("  steady-state processing latency (angles received from %.1f s after the first): p50 %.0f us, p99 %.0f us, "
+              "p99.9 %.0f us, max %.0f us\n", steady_from, pct(qs, 0.5), pct(qs, 0.99), pct(qs, 0.999),
+              qs.empty() ? 0.0 : *std::max_element(qs.begin(), qs.end()));
   if (stall != Stall::Before) {
     if (recovered)
       std::printf("  overload: fusion stopped %.2f s from %.1f s; recovered (gap-free, end-to-end <= %.0f ms for %.1f s) "
@@ -486,13 +499,14 @@ int main(int argc, char** argv) {
   std::printf("RESULT sensors=%d transport=%s layout=%s angle_layout=%s batch_ticks=%u imu=%s loss_pct=%.4f counted=%llu status=%llu proc_p50=%.0f proc_p99=%.0f "
               "proc_p999=%.0f e2e_p50=%.0f e2e_p99=%.0f e2e_p999=%.0f cpu_us_gateway=%.1f cpu_us_fitter=%.1f "
               "cpu_us_fusion=%.1f cpu_us_all=%.1f steady_us_gateway=%.1f steady_us_fitter=%.1f steady_us_fusion=%.1f "
-              "steady_us_all=%.1f realtime=%.3f timed_out=%d%s\n",
+              "steady_us_all=%.1f steady_from=%.1f proc_steady_p50=%.0f proc_steady_p99=%.0f proc_steady_p999=%.0f "
+              "realtime=%.3f timed_out=%d%s\n",
               2 * joints, transport.c_str(), imu_layout.c_str(), angle_layout.c_str(), batch_ticks, best_effort ? "best_effort" : "reliable",
               expected ? 100.0 * static_cast<double>(lost) / static_cast<double>(expected) : 0.0,
               static_cast<unsigned long long>(counted), static_cast<unsigned long long>(status_samples), pct(q, 0.5), pct(q, 0.99), pct(q, 0.999), pct(l, 0.5),
               pct(l, 0.99), pct(l, 0.999), gw_cpu * per_reading, fitter_cpu * per_reading, fusion_cpu * per_reading,
               (gw_cpu + fitter_cpu + fusion_cpu) * per_reading, st_g, st_f, st_u, st_g + st_f + st_u,
-              streaming / data_s, timed_out ? 1 : 0,
+              steady_from, pct(qs, 0.5), pct(qs, 0.99), pct(qs, 0.999), streaming / data_s, timed_out ? 1 : 0,
               stall == Stall::Before ? ""
                   : fmt::format(" stall_s={:.2f} recovery_ms={:.0f} lost_after={} after_e2e_p99={:.0f}",
                                 std::chrono::duration<double>(t_cont - t_stop).count(), recovery_ms, lost_after,

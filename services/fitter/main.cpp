@@ -7,11 +7,16 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
 
+#include <cerrno>
+#include <chrono>
+#include <cstring>
 #include <deque>
+#include <thread>
 #include <optional>
 #include <random>
 
 #include "jointflow/exit_codes.hpp"
+#include "jointflow/svc/coalescing_period.hpp"
 #include "jointflow/svc/config.hpp"
 #include "jointflow/svc/convert.hpp"
 #include "jointflow/svc/dds.hpp"
@@ -71,6 +76,9 @@ void save_last_params(const JointConfig& spec, const ParameterFitter& fitter) {
 }
 
 using GuidPrefix = eprosima::fastrtps::rtps::GuidPrefix_t;
+
+// Live mode: the longest wait between two passes over the input (coalescing_period.hpp).
+constexpr int kLivePassMs = 50;
 
 // The fitter's DDS endpoints: jointflow/params always; jointflow/boundary and progress in
 // lockstep; with fail-over, its own reader of jointflow/params (who owns each joint).
@@ -315,8 +323,25 @@ int main(int argc, char** argv) {
 
   ParamsPublisher pub(*cfg, *out, session, fits);
   const GuidPrefix self = node->participant()->guid().guidPrefix;
+  // Live: the fits in the background, after every DDS thread is running (they keep their
+  // priority; only this thread changes), see process.hpp. Not with fail-over: there this thread
+  // also writes the takeover's parameters (latency-bound), and at SCHED_IDLE
+  // integration.kill_primary.shm saw ownership flip between two healthy fitters before any was
+  // killed (likely the writer's mutex, held while preempted, delaying the liveliness assertions).
+  if (!cfg->lockstep() && !cfg->pb.live().fitter_failover() && !cfg->pb.live().fitter_normal_priority()) {
+    if (run_thread_in_background())
+      spdlog::info("fits run in the background (SCHED_IDLE; live.fitter_normal_priority: true keeps normal priority)");
+    else
+      spdlog::warn("cannot run the fits at SCHED_IDLE ({}): normal priority", std::strerror(errno));
+  }
   std::size_t next_prepare = 0;  // the joint whose window is prepared first after the next pass
+  // Live: passes at most every few tens of ms (coalescing_period.hpp). Not with fail-over: a
+  // standby must write its parameters again as soon as it sees the primary's liveliness lost,
+  // before the fusion's next boundary (integration.kill_primary: a 50-ms wait made it miss it).
+  std::optional<CoalescingPeriod> coalesce;
+  if (!cfg->lockstep() && !cfg->pb.live().fitter_failover()) coalesce.emplace(node->live_imu_depth(), kLivePassMs);
   while (!shutdown_requested()) {
+    const auto pass_start = std::chrono::steady_clock::now();
     input.wait_and_take(100);
     if (out->params_r) pub.watch_liveliness(self);
     bool all_done = true;
@@ -334,6 +359,11 @@ int main(int argc, char** argv) {
         break;
       }
     }
+    // Live without fail-over: the wait before the next pass, sized to the live history. Lockstep is
+    // not delayed: its flow control waits for this fitter's progress.
+    if (coalesce && !shutdown_requested())
+      std::this_thread::sleep_until(pass_start +
+                                    std::chrono::milliseconds(coalesce->after_pass(input.last_take_per_instance())));
   }
   // Let reliable readers get the last boundaries before the writers go away.
   out->params->wait_for_acknowledgments({2, 0});

@@ -83,6 +83,7 @@ set(JF_IT_FEATURE_TESTS
     "test_input_formats:gateway_dialect:ONCE" "test_input_formats:gateway_unit_message:ONCE"
     "test_input_formats:pipeline_default_args:ONCE"
     "test_sensor_lost:sensor_lost:ONCE" "test_sensor_lost:udp_ids_ready:ONCE"
+    "test_fitter_priority:fitter_priority:ONCE"
     # fusion_throttled on UDP only: on SHM, in 1 of 17 runs (a fresh-clone CI run, idle machine),
     # the fusion that was NOT stopped received nothing for 353 ms while the other was stopped (a
     # row 416 ms late, bound 300 ms): a stopped SHM reader can hold up the others. Since measured

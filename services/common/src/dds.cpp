@@ -448,7 +448,18 @@ dds::DataWriter* DdsNode::writer(TopicId t, int flow_window_per_instance) {
       q.reliability().kind == dds::RELIABLE_RELIABILITY_QOS) {
     q.reliable_writer_qos().times.heartbeatPeriod = {live_heartbeat_ms_ / 1000,
                                                      static_cast<std::uint32_t>(live_heartbeat_ms_ % 1000) * 1'000'000u};
-    spdlog::debug("{} writer: heartbeat every {} ms (live)", info(t).name, live_heartbeat_ms_);
+    // NACK suppression: Fast DDS marks a sample sent to a reader "underway" and arms a timer
+    // that turns it into "unacknowledged" (repairable) after nackSupressionDuration. At the
+    // default 0 the timer fires at once, so every write woke the event thread once per matched
+    // reader (perf: ReaderProxy::perform_nack_supression, 340 wake-ups/s in the gateway and in
+    // the fusion at 8 sensors, K = 10). The timer is not pushed back by later writes, so with half
+    // a heartbeat it fires at most twice per heartbeat; a NACK that comes within that time of a
+    // sample's first sending is answered at the next heartbeat's NACK instead.
+    const int nack_ms = live_heartbeat_ms_ / 2;
+    q.reliable_writer_qos().times.nackSupressionDuration = {nack_ms / 1000,
+                                                            static_cast<std::uint32_t>(nack_ms % 1000) * 1'000'000u};
+    spdlog::debug("{} writer: heartbeat every {} ms, NACK suppression {} ms (live)", info(t).name,
+                  live_heartbeat_ms_, nack_ms);
   }
   apply_fitter_failover(failover_, t, q);
   set_data_sharing(data_sharing_, q.data_sharing());

@@ -1,5 +1,7 @@
 #include "jointflow/svc/imu_input.hpp"
 
+#include <algorithm>
+
 #include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
@@ -21,6 +23,7 @@ constexpr std::int32_t kBatch = 256;  // samples per take(): a few ms of frames,
 ImuInput::ImuInput(const LoadedConfig& cfg)
     : table_(sensor_ids(cfg)),
       routes_(table_.size()),
+      counts_(table_.size()),
       decoder_(table_),
       publishers_("sensor", topic_name(TopicId::Imu), cfg.pb.dds().system_id()),
       frame_publishers_("gateway", topic_name(TopicId::ImuFrame), cfg.pb.dds().system_id()) {
@@ -57,7 +60,10 @@ bool ImuInput::open(DdsNode& node) {
 int ImuInput::wait_and_take(int timeout_ms) {
   dds::ConditionSeq active;
   waitset_.wait(active, {timeout_ms / 1000, static_cast<std::uint32_t>(timeout_ms % 1000) * 1'000'000u});
-  return take_frames(frames_r_) + take(samples_r_);
+  frames_taken_ = samples_taken_ = 0;
+  const int n = take_frames(frames_r_) + take(samples_r_);
+  last_per_instance_ = std::max(frames_taken_, samples_taken_ / std::max<std::size_t>(1, table_.size()));
+  return n;
 }
 
 int ImuInput::take(dds::DataReader* r) {
@@ -69,6 +75,7 @@ int ImuInput::take(dds::DataReader* r) {
       if (!infos[i].valid_data) continue;
       const msg::ImuSample& m = data[i];
       ++n;
+      ++samples_taken_;
       publishers_.observe(m.sensor_id(), infos[i]);
       const int s = table_.index(m.sensor_id());
       if (s < 0) {
@@ -98,6 +105,7 @@ int ImuInput::take_frames(dds::DataReader* r) {
     for (dds::LoanableCollection::size_type i = 0; i < data.length(); ++i) {
       if (!infos[i].valid_data) continue;
       frame_publishers_.observe("frames", infos[i]);
+      ++frames_taken_;
       decoder_.decode(data[i], decoded_);
     }
     r->return_loan(data, infos);
@@ -120,16 +128,18 @@ void ImuInput::handle_unknown(const std::string& sensor_id) {
 
 void ImuInput::handle(std::size_t sensor, const StampedReading& rd, std::uint16_t flags) {
   const std::string& id = table_.id(sensor);
+  SensorCounts& c = counts_[sensor];
   const bool eos = flags & msg::IMU_END_OF_STREAM;
   const bool valid = (flags & msg::IMU_GYRO_VALID) && (flags & msg::IMU_ACCEL_VALID);
   // The end-of-stream marker carries the count of samples (replays) or 0 (UDP): not a sample.
   if (eos) {
-    count_unseen_at_end(id, rd.seq);
+    count_unseen_at_end(c, id, rd.seq);
   } else {
-    ++received_[id];
-    heard_[id] = {monotonic_ns(), rd.timestamp_ns, rd.time_s};  // SensorLiveness is fed by it
-    const auto o = gaps_.observe(id, rd.seq);
-    if (o.kind == SequenceGaps::Kind::Gap && gaps_.missing(id) == o.missing)
+    ++c.received;
+    c.heard = {monotonic_ns(), rd.timestamp_ns, rd.time_s};  // SensorLiveness is fed by it
+    c.heard_any = true;
+    const auto o = c.gaps.observe(rd.seq);
+    if (o.kind == SequenceCounter::Kind::Gap && c.gaps.missing() == o.missing)
       spdlog::warn("sensor {}: {} IMU sample(s) never received (seq {} to {}); further gaps are counted "
                    "in the end-of-stream summary", id, o.missing, o.expected, o.got - 1);
   }
@@ -154,18 +164,20 @@ void ImuInput::handle(std::size_t sensor, const StampedReading& rd, std::uint16_
   }
 }
 
-void ImuInput::count_unseen_at_end(const std::string& sensor, std::uint64_t count) {
+void ImuInput::count_unseen_at_end(SensorCounts& c, const std::string& sensor, std::uint64_t count) {
   // count = 0: the source does not know (UDP). Several copies of the marker: count once.
-  if (count == 0 || !ended_.insert(sensor).second) return;
-  const std::uint64_t known = received_[sensor] + gaps_.missing(sensor);
+  if (count == 0 || c.ended) return;
+  c.ended = true;
+  const std::uint64_t known = c.received + c.gaps.missing();
   if (count > known) {
-    unseen_at_end_[sensor] = count - known;
+    c.unseen_at_end = count - known;
     spdlog::warn("sensor {}: {} IMU sample(s) before the first or after the last one received never arrived "
                  "(the stream had {})", sensor, count - known, count);
   }
 }
 
 void ProgressReporter::processed(const std::string& joint, std::uint64_t seq) {
+  if (!w_) return;  // live: no progress topic, and no lookup per sample
   if (++count_[joint] % every_ == 0) publish(joint, seq + 1, false);
 }
 

@@ -1,5 +1,9 @@
 #include "jointflow/svc/process.hpp"
 
+#include <pthread.h>
+#include <cerrno>
+#include <sched.h>
+
 #include <malloc.h>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -66,6 +70,14 @@ bool setup_logging(const std::string& program, const std::string& level) {
 void keep_freed_memory() {
   mallopt(M_MMAP_THRESHOLD, 32 << 20);   // blocks below 32 MiB (glibc's maximum) come from the heap
   mallopt(M_TRIM_THRESHOLD, 512 << 20);  // and are not returned to the kernel on free
+}
+
+bool run_thread_in_background() {
+  sched_param sp{};
+  sp.sched_priority = 0;
+  const int rc = pthread_setschedparam(pthread_self(), SCHED_IDLE, &sp);
+  if (rc != 0) errno = rc;  // pthread functions return the error instead of setting errno
+  return rc == 0;
 }
 
 void install_shutdown_handlers() {

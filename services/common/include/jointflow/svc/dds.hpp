@@ -55,6 +55,8 @@ class DdsNode {
   dds::DataReader* reader(TopicId t, bool live_bounded = false);
   dds::DomainParticipant* participant() { return participant_; }
   int domain() const { return domain_; }
+  // Samples per instance a live IMU reader keeps (dds.live_imu_depth or kLiveImuDepth); 0 in lockstep.
+  int live_imu_depth() const { return live_imu_depth_; }
 
  private:
   DdsNode() = default;

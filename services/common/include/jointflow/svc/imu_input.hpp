@@ -7,7 +7,6 @@
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <map>
 #include <memory>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -50,19 +49,19 @@ class ImuInput {
   // Takes every ImuSample / ImuFrame the reader holds now, in batches; returns readings taken.
   int take(dds::DataReader* r);
   int take_frames(dds::DataReader* r);
+  // Of the last wait_and_take(): the most samples of one instance it took (frames: one instance
+  // per gateway; per-reading samples: per sensor, estimated as the samples over the sensors).
+  std::size_t last_take_per_instance() const { return last_per_instance_; }
   const FrameRejects& frame_rejects() const { return decoder_.rejects(); }
   std::vector<JointPairing>& joints() { return joints_; }
   // IMU samples never received of this joint's two sensors: sequence gaps, plus, once a sensor's
   // end-of-stream marker says how many samples its stream had (replays), the ones before the
   // first and after the last received (a lossy best-effort link loses those too).
-  std::uint64_t missing(const JointPairing& j) const {
-    return gaps_.missing(j.config.proximal) + gaps_.missing(j.config.distal) + at(unseen_at_end_, j.config.proximal) +
-           at(unseen_at_end_, j.config.distal);
-  }
+  std::uint64_t missing(const JointPairing& j) const { return missing(j.config.proximal) + missing(j.config.distal); }
   // The sensor's newest sample, or nullptr if none was taken yet (SensorLiveness is fed by it).
   const HeardSample* heard(const std::string& sensor) const {
-    const auto it = heard_.find(sensor);
-    return it == heard_.end() ? nullptr : &it->second;
+    const SensorCounts* c = counts(sensor);
+    return c && c->heard_any ? &c->heard : nullptr;
   }
 
  private:
@@ -82,19 +81,31 @@ class ImuInput {
   dds::DataReader* frames_r_ = nullptr;
   dds::WaitSet waitset_;
   std::uint64_t rejected_logged_ = 0;
-  std::map<std::string, HeardSample> heard_;
-  void count_unseen_at_end(const std::string& sensor, std::uint64_t count);
-  static std::uint64_t at(const std::map<std::string, std::uint64_t>& m, const std::string& k) {
-    const auto it = m.find(k);
-    return it == m.end() ? 0 : it->second;
+  // What is counted of one configured sensor, by its table index: a reading costs no lookup by
+  // name (three std::map<std::string> lookups per reading were a few per cent of the fusion).
+  struct SensorCounts {
+    SequenceCounter gaps;
+    std::uint64_t received = 0;       // samples (not markers)
+    std::uint64_t unseen_at_end = 0;  // see missing()
+    bool ended = false;               // its end marker came
+    bool heard_any = false;
+    HeardSample heard;                // its newest sample
+  };
+  std::vector<SensorCounts> counts_;  // per table index
+  const SensorCounts* counts(const std::string& sensor) const {
+    const int i = table_.index(sensor);
+    return i < 0 ? nullptr : &counts_[static_cast<std::size_t>(i)];
   }
-  SequenceGaps gaps_;  // per sensor id
-  std::map<std::string, std::uint64_t> received_;       // samples (not markers) per sensor
-  std::map<std::string, std::uint64_t> unseen_at_end_;  // per sensor, see missing()
-  std::set<std::string> ended_;                         // sensors whose end marker came
+  std::uint64_t missing(const std::string& sensor) const {
+    const SensorCounts* c = counts(sensor);
+    return c ? c->gaps.missing() + c->unseen_at_end : 0;
+  }
+  void count_unseen_at_end(SensorCounts& c, const std::string& sensor, std::uint64_t count);
   PublisherWatch publishers_;  // a second gateway publishing one of our sensor ids
   PublisherWatch frame_publishers_;  // a second gateway publishing frames
   std::uint64_t unknown_ = 0;
+  std::size_t last_per_instance_ = 0;
+  std::size_t frames_taken_ = 0, samples_taken_ = 0;  // by the current wait_and_take()
 };
 
 // Lockstep flow control: tells the gateway how far this consumer has got, per joint.

@@ -26,6 +26,16 @@ bool setup_logging(const std::string& program, const std::string& level);
 // services' heaps are bounded by their histories, so holding on to freed blocks costs no growth.
 void keep_freed_memory();
 
+// Moves the calling thread (only it: threads already running keep their policy; threads it
+// creates later inherit it) to SCHED_IDLE: the scheduler runs it only while no normal thread
+// wants the CPU, and preempts it at once when one wakes. For work that is not latency-bound
+// beside work that is (the live fitter's fits beside the fusion's passes on the same cores;
+// docs/SERVICES-BENCH.md, "The fitter in the background"). nice 19 or SCHED_BATCH did not do it:
+// a waking thread still waited for the running one's slice. The thread still gets a small share
+// when the CPU is saturated, so it falls behind instead of stopping. False (errno logged by the
+// caller) if the kernel refused.
+bool run_thread_in_background();
+
 // SIGINT/SIGTERM set a flag that main loops poll, and the program shuts down cleanly (DDS
 // entities deleted, no /dev/shm segment left). A second signal changes nothing (a terminal or
 // `timeout` signals the whole process group, and a launcher may forward one more); a third one,

@@ -13,7 +13,9 @@
 
 namespace jointflow::svc {
 
-class SequenceGaps {
+// One key's sequence accounting (see the file comment); SequenceGaps keeps one per key name,
+// ImuInput one per sensor index (no string lookup per reading).
+class SequenceCounter {
  public:
   enum class Kind { First, InOrder, Gap, Repeat };
   struct Observation {
@@ -23,39 +25,51 @@ class SequenceGaps {
     std::uint64_t missing = 0;   // got - expected for a Gap, else 0
   };
 
-  Observation observe(const std::string& key, std::uint64_t seq) {
-    auto [it, inserted] = keys_.try_emplace(key);
-    State& s = it->second;
-    Observation o{Kind::First, s.next, seq, 0};
-    if (!inserted) {
-      if (seq == s.next) {
+  Observation observe(std::uint64_t seq) {
+    Observation o{Kind::First, next_, seq, 0};
+    if (seen_) {
+      if (seq == next_) {
         o.kind = Kind::InOrder;
-      } else if (seq > s.next) {
+      } else if (seq > next_) {
         o.kind = Kind::Gap;
-        o.missing = seq - s.next;
-        s.missing += o.missing;
-        total_ += o.missing;
+        o.missing = seq - next_;
+        missing_ += o.missing;
       } else {
         o.kind = Kind::Repeat;
       }
     }
-    s.next = seq + 1;
+    seen_ = true;
+    next_ = seq + 1;
+    return o;
+  }
+  std::uint64_t missing() const { return missing_; }
+
+ private:
+  bool seen_ = false;
+  std::uint64_t next_ = 0;
+  std::uint64_t missing_ = 0;
+};
+
+class SequenceGaps {
+ public:
+  using Kind = SequenceCounter::Kind;
+  using Observation = SequenceCounter::Observation;
+
+  Observation observe(const std::string& key, std::uint64_t seq) {
+    const Observation o = keys_[key].observe(seq);
+    total_ += o.missing;
     return o;
   }
 
   // Samples missing so far for `key` (0 for a key never seen), and over every key.
   std::uint64_t missing(const std::string& key) const {
     auto it = keys_.find(key);
-    return it == keys_.end() ? 0 : it->second.missing;
+    return it == keys_.end() ? 0 : it->second.missing();
   }
   std::uint64_t total_missing() const { return total_; }
 
  private:
-  struct State {
-    std::uint64_t next = 0;
-    std::uint64_t missing = 0;
-  };
-  std::map<std::string, State> keys_;
+  std::map<std::string, SequenceCounter> keys_;
   std::uint64_t total_ = 0;
 };
 
