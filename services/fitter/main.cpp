@@ -11,9 +11,9 @@
 #include <chrono>
 #include <cstring>
 #include <deque>
-#include <thread>
 #include <optional>
 #include <random>
+#include <thread>
 
 #include "jointflow/exit_codes.hpp"
 #include "jointflow/svc/coalescing_period.hpp"
@@ -323,23 +323,23 @@ int main(int argc, char** argv) {
 
   ParamsPublisher pub(*cfg, *out, session, fits);
   const GuidPrefix self = node->participant()->guid().guidPrefix;
-  // Live: the fits in the background, after every DDS thread is running (they keep their
-  // priority; only this thread changes), see process.hpp. Not with fail-over: there this thread
-  // also writes the takeover's parameters (latency-bound), and at SCHED_IDLE
-  // integration.kill_primary.shm saw ownership flip between two healthy fitters before any was
-  // killed (likely the writer's mutex, held while preempted, delaying the liveliness assertions).
-  if (!cfg->lockstep() && !cfg->pb.live().fitter_failover() && !cfg->pb.live().fitter_normal_priority()) {
+  // Live without fail-over, the fitter is not latency-bound: its fits run in the background and
+  // it takes its input at most every few tens of ms. With fail-over this thread also writes the
+  // takeover's parameters, which is latency-bound: integration.kill_primary.shm failed with both
+  // (the takeover 295 ms late) and with SCHED_IDLE alone (ownership flipped between two healthy
+  // fitters, likely the writer's mutex held while preempted delaying the liveliness assertions).
+  const bool background = !cfg->lockstep() && !cfg->pb.live().fitter_failover();
+  // The fits at SCHED_IDLE, after every DDS thread is running (they keep their priority; only
+  // this thread changes), see process.hpp.
+  if (background && !cfg->pb.live().fitter_normal_priority()) {
     if (run_thread_in_background())
       spdlog::info("fits run in the background (SCHED_IDLE; live.fitter_normal_priority: true keeps normal priority)");
     else
       spdlog::warn("cannot run the fits at SCHED_IDLE ({}): normal priority", std::strerror(errno));
   }
   std::size_t next_prepare = 0;  // the joint whose window is prepared first after the next pass
-  // Live: passes at most every few tens of ms (coalescing_period.hpp). Not with fail-over: a
-  // standby must write its parameters again as soon as it sees the primary's liveliness lost,
-  // before the fusion's next boundary (integration.kill_primary: a 50-ms wait made it miss it).
-  std::optional<CoalescingPeriod> coalesce;
-  if (!cfg->lockstep() && !cfg->pb.live().fitter_failover()) coalesce.emplace(node->live_imu_depth(), kLivePassMs);
+  std::optional<CoalescingPeriod> coalesce;  // the wait between passes (coalescing_period.hpp)
+  if (background) coalesce.emplace(node->live_imu_depth(), kLivePassMs);
   while (!shutdown_requested()) {
     const auto pass_start = std::chrono::steady_clock::now();
     input.wait_and_take(100);
