@@ -569,9 +569,13 @@ bool ParameterFitter::residual_too_large(const AxisFit& af) const {
   return af.rms > p_.max_rel_cost_j * af.rms_gyro;
 }
 
-// The axis fit of each mode: the first fit is a multi-start over the sphere; the others start
-// from the axes in use, a regular window also from their covariance and offsets (axial rows). A
-// slip refit that lands in a minimum too poor for a hinge starts again from the multi-start.
+// The axis fit of each mode: the first fit is a multi-start over the sphere; a regular window
+// starts from the axes in use, their covariance and offsets (axial rows). A slip refit runs both
+// the fit from the axes in use and the multi-start, and keeps the lower e_j: after a large slip
+// the pre-slip axes lie in another basin of e_j. Measured on slow, nearly planar exoskeleton
+// gait (seed 41, thigh -50 deg, 0.75 s of post-slip data): the fit from the pre-slip axes stopped
+// 6 deg from the new axis at RMS e_j 0.0073 rad/s, the multi-start 0.7 deg from it at 0.0031; the
+// later refits, which start from the axes in use, stayed in that basin for 15 s (zero +1.19 deg).
 AxisFit ParameterFitter::fit_axes_for(FitMode mode, const SampleSpan& w) const {
   const EkfConfig c = ekf_config(p_);
   if (mode == FitMode::First) return fit_axes_multistart(w, p_.multistart_grid, c);
@@ -579,8 +583,9 @@ AxisFit ParameterFitter::fit_axes_for(FitMode mode, const SampleSpan& w) const {
   const AxisFit af = fit_axes(w, state_.current.j_t, state_.current.j_s, c,
                               p_.carry_covariance && regular ? &state_.cov_j : nullptr,
                               regular ? &state_.current.o_t : nullptr, regular ? &state_.current.o_s : nullptr);
-  if (mode == FitMode::Slip && residual_too_large(af)) return fit_axes_multistart(w, p_.multistart_grid, c);
-  return af;
+  if (mode != FitMode::Slip) return af;
+  const AxisFit global = fit_axes_multistart(w, p_.multistart_grid, c);
+  return global.rms < af.rms ? global : af;
 }
 
 // A regular refit that lowers RMS e_j by less than min_rel_improvement: the parameters in use

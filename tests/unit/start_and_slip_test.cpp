@@ -99,29 +99,60 @@ TEST(FastStart, FirstAngleWithinTwoSecondsOfMotionAndNoTransient) {
 }
 
 // A 50 deg thigh slip and a -35 deg shank slip at 30 s, 100 Hz: the zero after the slip (mean
-// error 10 s after) against the zero before it, and the recovery time. Measured (seeds 5, 6):
-// shifts -0.17..+0.03 deg, recovery 1.92-2.36 s (before issue 13 on seeds 21-22: shifts up to
-// 0.56 deg, 2.94-2.96 s). Bounds: |shift| < 0.3 deg, recovery < 2.5 s.
-TEST(SlipZero, ZeroKeptAndRecoveredWithinTwoAndAHalfSeconds) {
-  struct Case { jf::sim::Sensor sensor; double deg; };
-  for (std::uint64_t seed : {5u, 6u}) {
-    for (const Case c : {Case{jf::sim::Sensor::T, 50.0}, Case{jf::sim::Sensor::T, -50.0},
-                         Case{jf::sim::Sensor::S, -35.0}}) {
-      jf::sim::SimParams sp;
-      sp.seed = seed;
-      sp.duration_s = 50.0;
-      sp.slips.push_back({30.0, c.sensor, c.deg, 0.2});
-      const SimRun r = simulate_and_run(sp);
-      const double pre = r.mean_err(20.0, 30.0);
-      const double post = r.mean_err(40.0, 50.0);
-      const double rec = recovery_s(r, 30.0, pre);
-      const std::string what = "seed " + std::to_string(seed) + " slip " + std::to_string(c.deg);
-      RecordProperty("shift_" + std::to_string(seed) + "_" + std::to_string(static_cast<int>(c.deg)), std::to_string(post - pre));
-      RecordProperty("recovery_" + std::to_string(seed) + "_" + std::to_string(static_cast<int>(c.deg)), std::to_string(rec));
-      EXPECT_LT(std::abs(post - pre), 0.3) << what;
-      EXPECT_LT(rec, 2.5) << what;
-    }
+// error 10 s after) against the zero before it, and the recovery time. Measured (seeds 5, 6) since
+// slip refits also run the multi-start: shifts -0.078 / -0.021 / -0.105 deg and recovery 1.93 /
+// 1.89 / 1.90 s for thigh +50 / thigh -50 / shank -35 (seed 5), -0.168 / +0.034 / -0.144 deg and
+// 1.93 / 1.89 / 1.90 s (seed 6). Before it the thigh -50 deg recoveries were 2.31-2.36 s (the
+// refit from the pre-slip axes stopped in another basin); before issue 13, on seeds 21-22,
+// shifts up to 0.56 deg and 2.94-2.96 s. Bounds: each value +-0.05 deg, +-0.05 s.
+TEST(SlipZero, ZeroKeptAndRecoveredWithinTwoSeconds) {
+  struct Case { std::uint64_t seed; jf::sim::Sensor sensor; double deg; double shift; double recovery; };
+  const jf::sim::Sensor T = jf::sim::Sensor::T, S = jf::sim::Sensor::S;
+  for (const Case c : {Case{5, T, 50.0, -0.078, 1.93}, Case{5, T, -50.0, -0.021, 1.89}, Case{5, S, -35.0, -0.105, 1.90},
+                       Case{6, T, 50.0, -0.168, 1.93}, Case{6, T, -50.0, 0.034, 1.89}, Case{6, S, -35.0, -0.144, 1.90}}) {
+    jf::sim::SimParams sp;
+    sp.seed = c.seed;
+    sp.duration_s = 50.0;
+    sp.slips.push_back({30.0, c.sensor, c.deg, 0.2});
+    const SimRun r = simulate_and_run(sp);
+    const double pre = r.mean_err(20.0, 30.0);
+    const double post = r.mean_err(40.0, 50.0);
+    const double rec = recovery_s(r, 30.0, pre);
+    const std::string what = "seed " + std::to_string(c.seed) + " slip " + std::to_string(c.deg);
+    const std::string tag = std::to_string(c.seed) + "_" + std::to_string(static_cast<int>(c.deg));
+    RecordProperty("shift_" + tag, std::to_string(post - pre));
+    RecordProperty("recovery_" + tag, std::to_string(rec));
+    EXPECT_NEAR(post - pre, c.shift, 0.05) << what;
+    EXPECT_NEAR(rec, c.recovery, 0.05) << what;
   }
+}
+
+// The slip refit's multi-start (ParameterFitter::fit_axes_for). Exo gait is slow and nearly
+// planar; after a thigh slip of -50 deg (seed 41, the case found with the benchmark) the fit from
+// the pre-slip axes stopped 9.5 deg from the new thigh axis (6 deg before the axial refinement),
+// and the refits that followed stayed in that basin for 15 s. Measured with the multi-start: the
+// first slip refit 0.75 s after the slip lands 0.19 deg from the true axis. Bound: 0.5 deg.
+TEST(SlipZero, SlipRefitLeavesThePreSlipBasin) {
+  jf::sim::SimParams sp = jf::sim::with_motion(jf::sim::SimParams{}, jf::sim::Motion::Exo);
+  sp.seed = 41;
+  sp.duration_s = 35.0;
+  sp.slips.push_back({30.0, jf::sim::Sensor::T, -50.0, 0.2});
+  const SimRun r = simulate_and_run(sp);
+  const jf::ParamsUpdate* refit = nullptr;
+  for (const jf::ParamsUpdate& u : r.run.updates)
+    if (u.status == jf::FitStatus::SlipRefit) {
+      refit = &u;
+      break;
+    }
+  ASSERT_NE(refit, nullptr) << "the slip was not detected";
+  const std::size_t k = static_cast<std::size_t>(refit->fit_last_sample);
+  ASSERT_LT(k, r.sim.truth.size());
+  const double off_deg =
+      std::acos(std::min(1.0, std::abs(refit->params.j_t.dot(r.sim.truth[k].j_t)))) * 180.0 / M_PI;
+  RecordProperty("first_slip_refit_axis_error_deg", std::to_string(off_deg));
+  EXPECT_LT(off_deg, 0.5);
+  EXPECT_GT(refit->t_end - 30.0, 0.7);  // the first refit, on ~0.75 s of post-slip data
+  EXPECT_LT(refit->t_end - 30.0, 1.3);
 }
 
 // A slip turns the sensor about an axis across the hinge: the turned basis must be the old one
@@ -144,14 +175,13 @@ TEST(SlipZero, PlaneBasisTurnsWithTheSensor) {
 // Issue 13's "exoskeleton motion" slip: the same +-50 deg thigh slips at 30 s, 100 Hz, in
 // jointflow-sim's exo gait preset (70 steps/min, 0.45 m/s, no turns; sim/motion_preset.hpp),
 // 55 s as in bench/accuracy_bench.py --motion exo. Measured (seeds 5, 6; jointflow-offline gives
-// the same): shift -0.126 / -0.084 / +0.002 / +0.029 deg and recovery 1.74 / 1.96 / 1.76 / 1.96 s
-// for +50 / -50 (seed 5), +50 / -50 (seed 6). Bounds: each value +-0.05 deg, +-0.05 s (the
-// recovery moves in steps of a check block, 0.25 s, when a refit lands elsewhere). Other seeds
-// are worse (docs/ACCURACY.md: seed 41 -50 deg +1.19 deg, the first refit's 9.5 deg axis error
-// kept); this test guards the figures, not the target.
+// the same): shift +0.004 / -0.084 / +0.002 / +0.029 deg and recovery 1.75 / 1.96 / 1.76 / 1.96 s
+// for +50 / -50 (seed 5), +50 / -50 (seed 6); before the slip refit's multi-start seed 5 +50 deg
+// was -0.126 deg, 1.74 s. Bounds: each value +-0.05 deg, +-0.05 s (the recovery moves in steps
+// of a check block, 0.25 s, when a refit lands elsewhere).
 TEST(SlipZero, ExoskeletonGaitFiguresStayWhereMeasured) {
   struct Case { std::uint64_t seed; double deg; double shift; double recovery; };
-  for (const Case c : {Case{5, 50.0, -0.126, 1.74}, Case{5, -50.0, -0.084, 1.96}, Case{6, 50.0, 0.002, 1.76},
+  for (const Case c : {Case{5, 50.0, 0.004, 1.75}, Case{5, -50.0, -0.084, 1.96}, Case{6, 50.0, 0.002, 1.76},
                        Case{6, -50.0, 0.029, 1.96}}) {
     jf::sim::SimParams sp = jf::sim::with_motion(jf::sim::SimParams{}, jf::sim::Motion::Exo);
     sp.seed = c.seed;
