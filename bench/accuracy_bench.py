@@ -11,7 +11,10 @@ runs jointflow-offline with its defaults (plus any --offline-args) and reports, 
   slip    zero shift after a slip (deg: mean error from 10 s after the slip to the end minus the
           mean error over the 10 s before it), the recovery time (s: from the slip until the
           trailing 1-s RMS error against the pre-slip offset stays below 2 deg), the RMSE from 10 s
-          after the slip and the RMSE before it (8 s to the slip), each with its own offset removed
+          after the slip and the RMSE before it (8 s to the slip), each with its own offset removed,
+          and the slip effect (deg: the zero shift of the difference between this run's error and
+          the error of the same simulation without the slip; under wobble the zero wanders by
+          itself, and this is what the slip did)
 
 --motion exo simulates every case with jointflow-sim's exoskeleton gait preset (70 steps/min,
 0.45 m/s, no turns: core/src/sim/motion_preset.cpp) instead of the default walk.
@@ -156,7 +159,8 @@ SLIPS = [
 
 def case_slip(args):
     print("slip at 30 s (%s): zero shift (deg) / recovery to < 2 deg 1-s RMS (s) / RMSE 10 s after (deg) "
-          "/ RMSE 8 s to the slip (deg)" % args.motion)
+          "/ RMSE 8 s to the slip (deg) / slip effect (deg: the zero shift against the same run without "
+          "the slip)" % args.motion)
     for name, rate, extra in SLIPS:
         cells = []
         for seed in args.seeds:
@@ -178,8 +182,18 @@ def case_slip(args):
                     win.pop(0)
                 if t[i] >= ts + 1.0 and math.sqrt(sum(w for _, w in win) / len(win)) >= 2.0:
                     last_bad = t[i]
-            cells.append("%+.2f/%.2fs/%.2f/%.2f" % (post - pre, last_bad - ts, rms([x - post for x in post_err]),
-                                                 rms([x - mean(before) for x in before])))
+            # The same run without the slip (same seed: identical data before it). Under wobble the
+            # zero wanders by itself (1-2 deg over tens of seconds); the difference of the two
+            # runs' errors is what the slip did.
+            base = [a for a in extra if a != "--slip" and a != extra[extra.index("--slip") + 1]]
+            t0, e0, g0, _ = estimate(args, ["--rate", str(rate), "--duration", "55", "--seed", str(seed),
+                                            "--gyr-noise", "0.01", "--acc-noise", "0.05"] + base,
+                                     "noslip%d_%d_%s" % (rate, seed, "_".join(base) or "rigid"))
+            diff = [e[i] - e0[i] for i in range(min(len(e), len(e0)))]
+            effect = (mean([diff[i] for i in range(len(diff)) if t[i] >= ts + 10.0 and math.isfinite(diff[i])])
+                      - mean([diff[i] for i in range(len(diff)) if ts - 10.0 <= t[i] < ts and math.isfinite(diff[i])]))
+            cells.append("%+.2f/%.2fs/%.2f/%.2f/%+.2f" % (post - pre, last_bad - ts, rms([x - post for x in post_err]),
+                                                       rms([x - mean(before) for x in before]), effect))
         print("  %-34s %s" % (name, "  ".join(cells)))
 
 

@@ -26,6 +26,7 @@ const std::vector<ParamRange>& fitter_param_ranges() {
       {"min_rel_improvement", 0, 1, ""},
       {"axial_weight", 0, 100, "rad/s per m/s^2"},
       {"axis_smoothing_s", 0, 5, "s"},
+      {"refit_smoothing_s", 0, 5, "s"},
       {"check_every", 1, 100000, "samples"},
       {"min_gyro_rms", 0, 35, "rad/s"},
       {"min_axis_info", 0, 1e6, "(rad/s)^2"},
@@ -71,6 +72,7 @@ Status validate(const FitterParams& p) {
                                 {"min_rel_improvement", p.min_rel_improvement},
                                 {"axial_weight", p.axial_weight},
                                 {"axis_smoothing_s", p.axis_smoothing_s},
+                                {"refit_smoothing_s", p.refit_smoothing_s},
                                 {"min_gyro_rms", p.min_gyro_rms},
                                 {"min_axis_info", p.min_axis_info},
                                 {"max_rel_cost_j", p.max_rel_cost_j},
@@ -521,7 +523,12 @@ bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode
   u.axis_info = af.min_info;
   if (!finite_axes(af)) return refuse(u, "axis fit diverged");
   if (residual_too_large(af)) return refuse(u, "axis fit rejected: residual too large for a hinge");
-  if (mode == FitMode::Regular && confirms_estimate_in_use(af, u)) return false;
+  // A refit the raw test confirms may still be taken for its axes alone (refit_smoothing_s).
+  bool axes_only = false;
+  if (mode == FitMode::Regular && confirms_estimate_in_use(af, u)) {
+    if (!smoothed_cost_improves(first, last, af)) return false;
+    axes_only = true;
+  }
 
   const Offsets o0 = offsets_in_use();
   JointParams np = mode == FitMode::Regular ? continued_axes(af) : axes_with_signs(w, mode, o0, af, u);
@@ -533,7 +540,7 @@ bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode
 
   const PositionFit pf = fit_positions_for(sw.raw, mode, o0, np);
   u.cost_o = pf.rms;
-  const bool o_fitted = usable_positions(pf);
+  const bool o_fitted = !axes_only && usable_positions(pf);
   if (o_fitted) {
     np.o_t = pf.o_t;
     np.o_s = pf.o_s;
@@ -541,7 +548,8 @@ bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode
     np.o_t = o0.o_t;
     np.o_s = o0.o_s;
     shift_along_axis(np.o_t, np.o_s, np.j_t, np.j_s);
-    u.note = "positions held (not observable in this window)";
+    u.note = axes_only ? "axes refitted on the smoothed e_j (raw e_j lower by under the improvement test); positions held"
+                       : "positions held (not observable in this window)";
   }
   if (!finite(np)) return refuse(u, "fit produced non-finite parameters");
   install(np, af, mode, o_fitted ? &pf.cov : nullptr, u);
@@ -596,6 +604,29 @@ bool ParameterFitter::confirms_estimate_in_use(const AxisFit& af, ParamsUpdate& 
   u.note = "confirmed: refit would lower RMS e_j by only " +
            std::to_string(static_cast<int>(100.0 * (1.0 - af.rms / std::max(u.cost_j, 1e-12)))) + "%";
   return true;
+}
+
+// The second reading of the improvement test: the refit's axes lower the RMS e_j of the span,
+// smoothed over refit_smoothing_s, by at least min_rel_improvement (FitterParams).
+bool ParameterFitter::smoothed_cost_improves(std::uint64_t first, std::uint64_t last, const AxisFit& af) const {
+  if (!(p_.refit_smoothing_s > 0.0 && p_.min_rel_improvement > 0.0)) return false;
+  const JointParams np = continued_axes(af);
+  const double in_use = smoothed_axis_rms(first, last, state_.current.j_t, state_.current.j_s);
+  return smoothed_axis_rms(first, last, np.j_t, np.j_s) < (1.0 - p_.min_rel_improvement) * in_use;
+}
+
+double ParameterFitter::smoothed_axis_rms(std::uint64_t first, std::uint64_t last, const Vec3& j_t,
+                                          const Vec3& j_s) const {
+  first = std::max(first, state_.window.first_available());
+  if (last < first) return 0.0;
+  std::vector<DerivedSample> copy;
+  copy.reserve(last - first + 1);
+  for (std::uint64_t k = first; k <= last; ++k) copy.push_back(state_.window.at(k));
+  smooth_samples(copy, p_.refit_smoothing_s);
+  SampleSpan w;
+  w.reserve(copy.size());
+  for (const DerivedSample& d : copy) w.push_back(&d);
+  return axis_rms(w, j_t, j_s);
 }
 
 ParameterFitter::Offsets ParameterFitter::offsets_in_use() const {

@@ -1,8 +1,8 @@
 // Accuracy on the bundled real recordings (issue target: RMSE <= 1.5 deg, r >= 0.998 after
 // removing one constant offset, either sign, excluding the first 8 s). Each recording is bound
-// 0.05 deg above its measured RMSE (docs/ACCURACY.md: 0.47 / 0.47 / 0.40 deg with the 5 s window
-// at the data's rate and the refits after the first fit) and r 0.0001 below the measured
-// 0.99993-0.99995.
+// 0.05 deg above its measured RMSE (docs/ACCURACY.md: 0.50 / 0.42 / 0.41 deg since the refits'
+// smoothed reading, FitterParams::refit_smoothing_s; 0.48 / 0.47 / 0.41 before it) and r 0.0001
+// below the measured 0.99993-0.99995.
 #include <gtest/gtest.h>
 
 #include <cctype>
@@ -44,9 +44,9 @@ TEST_P(RealRecording, MeetsAccuracyTarget) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Bundled, RealRecording,
-                         ::testing::Values(Recording{"openaxes_circle-100.csv", 0.52},
-                                           Recording{"openaxes_circle-150.csv", 0.52},
-                                           Recording{"ring_t2_rigid_34.csv", 0.45}),
+                         ::testing::Values(Recording{"openaxes_circle-100.csv", 0.55},
+                                           Recording{"openaxes_circle-150.csv", 0.47},
+                                           Recording{"ring_t2_rigid_34.csv", 0.46}),
                          [](const ::testing::TestParamInfo<Recording>& info) {
                            std::string n = info.param.file;
                            n = n.substr(0, n.find('.'));

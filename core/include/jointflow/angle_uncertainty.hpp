@@ -24,7 +24,7 @@
 //    joint angle into the shank's plane coordinates, their difference integrated (leaky, tau_hp)
 //    into a rotation angle and its running mean square taken (tau_var). The part about the axis,
 //    which is what enters the angle, cannot be seen; it is taken as a fraction of the across part
-//    (0.5 for the same wobble on every axis: two axes across the hinge, one about it; 0.2 as
+//    (0.5 for the same wobble on every axis: two axes across the hinge, one about it; 0.35 as
 //    calibrated, UncertaintyParams::about_axis_fraction).
 // 3. The gyro angle's error from rotation off the hinge axis (turns). The relative rate is the
 //    gyros projected on the fitted axes; a rotation both segments share (the walker turning: up
@@ -47,8 +47,11 @@ struct UncertaintyParams {
   double tau_var_s = 2.0;  // s, time constant of its running mean square
   // Variance about the axis / variance across it. Equal wobble on every axis gives 0.5; the
   // across-axis angle also holds gait-band mismatch from the axis error, which mostly does not
-  // reach the angle, and 0.2 is what the simulator calibrates to (docs/ACCURACY.md, seeds 1-4).
-  double about_axis_fraction = 0.2;
+  // reach the angle. 0.35 is what the simulator calibrates to (docs/ACCURACY.md, seeds 1-4:
+  // 1 deg wobble 68.4 % within 1 sigma). It was 0.2 while the refits under wobble kept axes
+  // 3-11 deg off (FitterParams::refit_smoothing_s); with the better axes there is less mismatch
+  // and 0.2 left 1 deg wobble at 62.4 / 92.1 % on the same seeds.
+  double about_axis_fraction = 0.35;
   // s, block of the Allan variance of the filter's measurement: about the filter's time constant
   // (2-3 s), the scale whose errors pass it. Calibrated with about_axis_fraction (1 s: rigid gait
   // 38-45 % within 1 sigma, its slow error missed; 4 s: 77-93 %).

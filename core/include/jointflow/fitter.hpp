@@ -53,6 +53,16 @@ struct FitterParams {
   // moving mostly about parallel axes) the minimiser otherwise wanders along the valley and moves
   // the angle's zero; where parameters really changed, the old ones fit much worse. 0 = always.
   double min_rel_improvement = 0.1;
+  // s, half-width of the centred moving mean of the improvement test's second reading. Soft-tissue
+  // wobble (3-15 Hz) sets a floor under RMS e_j that no axis removes (0.35-0.43 rad/s at 1 deg
+  // RMS), so a regular refit then lowers the raw RMS by a few percent even where its axes are
+  // better (1 deg wobble, 200 Hz: the thigh axis kept 6-11 deg off for 15 s after a slip, each
+  // refit "confirmed" at 0-4 %). The axis error is in the gait band: a refit that lowers the RMS
+  // e_j of the span smoothed over this half-width by min_rel_improvement is taken for its axes,
+  // and its positions are held (o moves the accelerometer angle's mean; a position refit taken
+  // this way moved the zero by 9 deg at 40 Hz). Measured in docs/ACCURACY.md ("Refits under
+  // wobble"). 0 = off (the raw test alone).
+  double refit_smoothing_s = 0.2;
   double axial_weight = 0.1;  // rad/s per m/s^2, see EkfConfig::axial_weight (0 = paper)
   // s, half-width of the centred moving mean applied to the signals of a fitted span (zero phase:
   // the fit runs at the window's end, the span is all in the past). Soft tissue puts most of its
@@ -206,6 +216,7 @@ class ParameterFitter {
   bool residual_too_large(const AxisFit& af) const;
   AxisFit fit_axes_for(FitMode mode, const SampleSpan& w) const;
   bool confirms_estimate_in_use(const AxisFit& af, ParamsUpdate& u) const;
+  bool smoothed_cost_improves(std::uint64_t first, std::uint64_t last, const AxisFit& af) const;
   Offsets offsets_in_use() const;  // zero before the first fit
   JointParams continued_axes(const AxisFit& af) const;
   JointParams axes_with_signs(const SampleSpan& w, FitMode mode, const Offsets& o0, AxisFit& af,
@@ -213,6 +224,8 @@ class ParameterFitter {
   int global_axis_sign(const SampleSpan& w, FitMode mode, const JointParams& np) const;
   PositionFit fit_positions_for(const SampleSpan& raw, FitMode mode, const Offsets& o0, const JointParams& np) const;
   bool usable_positions(const PositionFit& pf) const;
+  // RMS e_j of [first, last] for the axes j_t, j_s, on signals smoothed over refit_smoothing_s.
+  double smoothed_axis_rms(std::uint64_t first, std::uint64_t last, const Vec3& j_t, const Vec3& j_s) const;
   void install(const JointParams& np, const AxisFit& af, FitMode mode, const Eigen::Matrix<double, 6, 6>* fitted_cov_o,
                ParamsUpdate& u);
 
