@@ -548,7 +548,7 @@ bool ParameterFitter::fit_range(std::uint64_t first, std::uint64_t last, FitMode
     np.o_t = o0.o_t;
     np.o_s = o0.o_s;
     shift_along_axis(np.o_t, np.o_s, np.j_t, np.j_s);
-    u.note = axes_only ? "axes refitted on the smoothed e_j (raw e_j lower by under the improvement test); positions held"
+    u.note = axes_only ? "axes refitted on the smoothed e_j (the raw e_j improved by less than min_rel_improvement); positions held"
                        : "positions held (not observable in this window)";
   }
   if (!finite(np)) return refuse(u, "fit produced non-finite parameters");
@@ -610,15 +610,8 @@ bool ParameterFitter::confirms_estimate_in_use(const AxisFit& af, ParamsUpdate& 
 // smoothed over refit_smoothing_s, by at least min_rel_improvement (FitterParams).
 bool ParameterFitter::smoothed_cost_improves(std::uint64_t first, std::uint64_t last, const AxisFit& af) const {
   if (!(p_.refit_smoothing_s > 0.0 && p_.min_rel_improvement > 0.0)) return false;
-  const JointParams np = continued_axes(af);
-  const double in_use = smoothed_axis_rms(first, last, state_.current.j_t, state_.current.j_s);
-  return smoothed_axis_rms(first, last, np.j_t, np.j_s) < (1.0 - p_.min_rel_improvement) * in_use;
-}
-
-double ParameterFitter::smoothed_axis_rms(std::uint64_t first, std::uint64_t last, const Vec3& j_t,
-                                          const Vec3& j_s) const {
   first = std::max(first, state_.window.first_available());
-  if (last < first) return 0.0;
+  if (last < first) return false;
   std::vector<DerivedSample> copy;
   copy.reserve(last - first + 1);
   for (std::uint64_t k = first; k <= last; ++k) copy.push_back(state_.window.at(k));
@@ -626,7 +619,9 @@ double ParameterFitter::smoothed_axis_rms(std::uint64_t first, std::uint64_t las
   SampleSpan w;
   w.reserve(copy.size());
   for (const DerivedSample& d : copy) w.push_back(&d);
-  return axis_rms(w, j_t, j_s);
+  const JointParams np = continued_axes(af);
+  const double in_use = axis_rms(w, state_.current.j_t, state_.current.j_s);
+  return axis_rms(w, np.j_t, np.j_s) < (1.0 - p_.min_rel_improvement) * in_use;
 }
 
 ParameterFitter::Offsets ParameterFitter::offsets_in_use() const {

@@ -56,7 +56,7 @@ struct FitterParams {
   // s, half-width of the centred moving mean of the improvement test's second reading. Soft-tissue
   // wobble (3-15 Hz) sets a floor under RMS e_j that no axis removes (0.35-0.43 rad/s at 1 deg
   // RMS), so a regular refit then lowers the raw RMS by a few percent even where its axes are
-  // better (1 deg wobble, 200 Hz: the thigh axis kept 6-11 deg off for 15 s after a slip, each
+  // better (1 deg wobble, 200 Hz: the thigh axis kept 3.7-11 deg off for 15 s after a slip, each
   // refit "confirmed" at 0-4 %). The axis error is in the gait band: a refit that lowers the RMS
   // e_j of the span smoothed over this half-width by min_rel_improvement is taken for its axes,
   // and its positions are held (o moves the accelerometer angle's mean; a position refit taken
@@ -224,8 +224,6 @@ class ParameterFitter {
   int global_axis_sign(const SampleSpan& w, FitMode mode, const JointParams& np) const;
   PositionFit fit_positions_for(const SampleSpan& raw, FitMode mode, const Offsets& o0, const JointParams& np) const;
   bool usable_positions(const PositionFit& pf) const;
-  // RMS e_j of [first, last] for the axes j_t, j_s, on signals smoothed over refit_smoothing_s.
-  double smoothed_axis_rms(std::uint64_t first, std::uint64_t last, const Vec3& j_t, const Vec3& j_s) const;
   void install(const JointParams& np, const AxisFit& af, FitMode mode, const Eigen::Matrix<double, 6, 6>* fitted_cov_o,
                ParamsUpdate& u);
 
