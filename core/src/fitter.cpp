@@ -255,14 +255,15 @@ std::optional<ParamsUpdate> ParameterFitter::on_sample(const DerivedSample& d) {
   return process_boundary(d.index);
 }
 
-ParameterFitter::Span ParameterFitter::span(std::uint64_t first, std::uint64_t last, int stride) const {
+ParameterFitter::Span ParameterFitter::span(std::uint64_t first, std::uint64_t last, int stride,
+                                            double half_width_s) const {
   Span out;
   first = std::max(first, state_.window.first_available());
   if (last < first) return out;
   // Every sample is smoothed (the means need the neighbours); the rows are taken afterwards.
   out.smoothed_copy.reserve(last - first + 1);
   for (std::uint64_t k = first; k <= last; ++k) out.smoothed_copy.push_back(state_.window.at(k));
-  smooth_samples(out.smoothed_copy, p_.axis_smoothing_s);
+  smooth_samples(out.smoothed_copy, half_width_s < 0.0 ? p_.axis_smoothing_s : half_width_s);
   const std::size_t n = out.smoothed_copy.size(), step = static_cast<std::size_t>(std::max(1, stride));
   const std::size_t rows = (n + step - 1) / step, i0 = (n - 1) % step;  // the last sample is a row
   out.smoothed.reserve(rows);
@@ -610,15 +611,9 @@ bool ParameterFitter::confirms_estimate_in_use(const AxisFit& af, ParamsUpdate& 
 // smoothed over refit_smoothing_s, by at least min_rel_improvement (FitterParams).
 bool ParameterFitter::smoothed_cost_improves(std::uint64_t first, std::uint64_t last, const AxisFit& af) const {
   if (!(p_.refit_smoothing_s > 0.0 && p_.min_rel_improvement > 0.0)) return false;
-  first = std::max(first, state_.window.first_available());
-  if (last < first) return false;
-  std::vector<DerivedSample> copy;
-  copy.reserve(last - first + 1);
-  for (std::uint64_t k = first; k <= last; ++k) copy.push_back(state_.window.at(k));
-  smooth_samples(copy, p_.refit_smoothing_s);
-  SampleSpan w;
-  w.reserve(copy.size());
-  for (const DerivedSample& d : copy) w.push_back(&d);
+  const Span sw = span(first, last, 1, p_.refit_smoothing_s);
+  const SampleSpan& w = sw.smoothed;
+  if (w.empty()) return false;
   const JointParams np = continued_axes(af);
   const double in_use = axis_rms(w, state_.current.j_t, state_.current.j_s);
   return axis_rms(w, np.j_t, np.j_s) < (1.0 - p_.min_rel_improvement) * in_use;

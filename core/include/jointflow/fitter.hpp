@@ -235,7 +235,8 @@ class ParameterFitter {
     SampleSpan raw;       // the samples as received: position fit (o feeds the fusion's raw data)
   };
   // [first, last] smoothed; the pointer vectors hold every stride-th sample counted back from last.
-  Span span(std::uint64_t first, std::uint64_t last, int stride = 1) const;
+  // half_width_s: the moving mean's half-width, axis_smoothing_s when negative.
+  Span span(std::uint64_t first, std::uint64_t last, int stride = 1, double half_width_s = -1.0) const;
   void describe_span(const Span& sw, ParamsUpdate& u) const;  // its samples and cost_j, whatever the stride
   double zero_interval_mean(const JointParams& p) const;
 
