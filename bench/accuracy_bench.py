@@ -152,6 +152,8 @@ SLIPS = [
     ("thigh +50 (100 Hz)", 100, ["--slip", "T:30:50"]),
     ("thigh -50 (100 Hz)", 100, ["--slip", "T:30:-50"]),
     ("thigh 50, 1 deg wobble (200 Hz)", 200, ["--slip", "T:30:50", "--wobble", "1"]),
+    ("thigh -50, 1 deg wobble (200 Hz)", 200, ["--slip", "T:30:-50", "--wobble", "1"]),
+    ("shank -35, 1 deg wobble (200 Hz)", 200, ["--slip", "S:30:-35", "--wobble", "1"]),
     ("shank -35 (100 Hz)", 100, ["--slip", "S:30:-35"]),
     ("shank -35 plus 2 cm shift (100 Hz)", 100, ["--slip", "S:30:-35:0.2:0.02"]),
 ]

@@ -37,6 +37,7 @@ const std::vector<ParamRange>& fitter_param_ranges() {
       {"slip_ratio", 1, 1000, ""},
       {"slip_floor", 0, 35, "rad/s"},
       {"slip_blocks", 1, 1000, "blocks"},
+      {"slip_axis_jump_deg", 0, 180, "deg"},
       {"slip_min_refit", 0, 100000, "samples"},
       {"slip_settle_s", 0, 5, "s"},
       {"flexion_sign", -1, 1, ""},
@@ -82,6 +83,7 @@ Status validate(const FitterParams& p) {
                                 {"slip_ratio", p.slip_ratio},
                                 {"slip_floor", p.slip_floor},
                                 {"slip_blocks", p.slip_blocks},
+                                {"slip_axis_jump_deg", p.slip_axis_jump_deg},
                                 {"slip_min_refit", p.slip_min_refit},
                                 {"slip_settle_s", p.slip_settle_s},
                                 {"flexion_sign", p.flexion_sign},
@@ -212,7 +214,9 @@ ParameterFitter::ParameterFitter(const FitterParams& params, const JointZero& ze
 void ParameterFitter::install_grid(const BoundaryGrid& g) {
   p_ = resolved_for_rate(given_, g.rate_hz());
   grid_ = g;
-  state_.window = SampleWindow(static_cast<std::size_t>(g.window() + 4 * g.check_every() + 16));
+  // Two windows: a slip found by a window's refit is looked for in the window before it too
+  // (slip_in_window), where the window that held the slip motion may have been refused.
+  state_.window = SampleWindow(static_cast<std::size_t>(2 * g.window() + 4 * g.check_every() + 16));
   std::vector<DerivedSample> early;
   early.swap(state_.before_rate);
   for (const DerivedSample& d : early) on_sample(d);
@@ -334,7 +338,7 @@ std::optional<ParamsUpdate> ParameterFitter::refit_after_slip(std::uint64_t b, P
   const EstimateInUse before{state_.current, state_.version, state_.baseline_cost_j};
   ParamsUpdate trial = u;
   if (fit_range(first, b, FitMode::Slip, trial)) {
-    if (trial.cost_j < 0.5 * old_rms) {
+    if (trial.cost_j < 0.5 * old_rms || (state_.slip.found_by_refit && smoothed_halves(first, b, before.params))) {
       trial.status = FitStatus::SlipRefit;
       trial.slip_sample = slip_change_point(before.params, state_.current, b);
       state_.slip.change_point = trial.slip_sample;
@@ -358,6 +362,18 @@ std::optional<ParamsUpdate> ParameterFitter::refit_after_slip(std::uint64_t b, P
 void ParameterFitter::end_slip_detection() {
   state_.slip.start = -1;
   state_.slip.elevated_run = 0;
+  state_.slip.found_by_refit = false;
+}
+
+// The second reading of a slip refit found by a window's refit: under wobble the raw e_j of the
+// post-slip data has a floor the refit cannot go below, so a refit that halves the e_j smoothed
+// over refit_smoothing_s (the axis error is in the gait band) also shows the slip.
+bool ParameterFitter::smoothed_halves(std::uint64_t first, std::uint64_t last, const JointParams& old_p) const {
+  if (!(p_.refit_smoothing_s > 0.0)) return false;
+  const Span sw = span(first, last, 1, p_.refit_smoothing_s);
+  const SampleSpan& w = sw.smoothed;
+  if (w.empty()) return false;
+  return axis_rms(w, state_.current.j_t, state_.current.j_s) < 0.5 * axis_rms(w, old_p.j_t, old_p.j_s);
 }
 
 // Step 2. After a slip refit, regular refits on the growing post-slip data, each on at least
@@ -396,10 +412,126 @@ ParamsUpdate ParameterFitter::scheduled_window(std::uint64_t b, ParamsUpdate u) 
     return u;
   }
   const FitMode mode = state_.has_params ? FitMode::Regular : FitMode::First;
+  const EstimateSnapshot before = snapshot();
   const bool fitted = fit_range(first, b, mode, u);
   state_.last_status = u.status;
   if (mode == FitMode::First && fitted) state_.settle_until = static_cast<std::int64_t>(b + window);
+  if (mode == FitMode::Regular && fitted)
+    if (auto slip = slip_in_window(b, first, before, u)) return *slip;
   return u;
+}
+
+ParameterFitter::EstimateSnapshot ParameterFitter::snapshot() const {
+  return {{state_.current, state_.version, state_.baseline_cost_j}, state_.cov_j, state_.cov_o};
+}
+
+void ParameterFitter::restore(const EstimateSnapshot& s) {
+  state_.current = s.in_use.params;
+  state_.version = s.in_use.version;
+  state_.baseline_cost_j = s.in_use.baseline_cost_j;
+  state_.cov_j = s.cov_j;
+  state_.cov_o = s.cov_o;
+}
+
+namespace {
+double axis_turn_deg(const Vec3& a, const Vec3& b) {
+  return std::acos(std::clamp(std::abs(a.normalized().dot(b.normalized())), 0.0, 1.0)) * 180.0 / M_PI;
+}
+}  // namespace
+
+// Step 4b. A scheduled refit that turned an axis by more than slip_axis_jump_deg: a slip the block
+// check missed (soft-tissue wobble). The refit is set aside, and the slip is armed at the slip
+// motion in the window (slip_motion): the slip refit (step 1) then fits the data after it and the
+// fusion re-anchors from the output before it, as for a slip the block check found. Without a
+// slip motion, or when the slip refit does not explain the post-slip data better, the window's
+// refit stands as it was. `regular`: the window's update with the refit. Measured in
+// docs/ACCURACY.md ("Slips under wobble found by the window's refit").
+std::optional<ParamsUpdate> ParameterFitter::slip_in_window(std::uint64_t b, std::uint64_t first,
+                                                            const EstimateSnapshot& before,
+                                                            const ParamsUpdate& regular) {
+  if (!p_.slip_detection || !(p_.slip_axis_jump_deg > 0.0) || state_.slip.start >= 0) return std::nullopt;
+  const JointParams& old_p = before.in_use.params;
+  const double turn = std::max(axis_turn_deg(old_p.j_t, state_.current.j_t), axis_turn_deg(old_p.j_s, state_.current.j_s));
+  if (!(turn > p_.slip_axis_jump_deg)) return std::nullopt;
+  const EstimateSnapshot refit = snapshot();
+  // The slip may lie in the window before (its refit refused: "residual too large for a hinge"
+  // when it held both the pre-slip data and the slip motion, exo gait seed 22), so look back one
+  // more window, no further than the last slip.
+  const std::uint64_t back = static_cast<std::uint64_t>(p_.window);
+  std::uint64_t lo = std::max<std::uint64_t>(state_.window.first_available(), first >= back ? first - back : 0);
+  if (state_.slip.post_slip_first >= 0) lo = std::max(lo, static_cast<std::uint64_t>(state_.slip.post_slip_first));
+  restore(before);
+  const SlipMotion m = slip_motion(lo, b, refit.in_use.params);
+  if (!m.found) {
+    restore(refit);  // no slip motion in the window: a large regular refit, not a slip
+    return std::nullopt;
+  }
+  arm_slip(static_cast<std::int64_t>(m.first), b);
+  state_.slip.fit_first = std::max<std::int64_t>(state_.slip.fit_first, static_cast<std::int64_t>(m.last) + 1);
+  state_.slip.found_by_refit = true;
+  ParamsUpdate u = regular;
+  show_estimate_in_use(u);
+  u.status = FitStatus::Held;
+  if (auto slip = refit_after_slip(b, u)) return slip;
+  if (state_.slip.start >= 0 && b + 1 < static_cast<std::uint64_t>(state_.slip.fit_first) + state_.slip.min_refit) {
+    // Too little data after the slip yet: the slip refit is retried at the next boundaries.
+    u.status = FitStatus::Held;
+    u.note = "slip found by the window's refit (an axis turned by " + std::to_string(static_cast<int>(turn)) +
+             " deg): waiting for post-slip data";
+    state_.last_status = u.status;
+    return u;
+  }
+  end_slip_detection();
+  restore(refit);  // no slip refit explained the data better: the window's refit stands
+  return std::nullopt;
+}
+
+// The slip motion in [lo, b]: the peak of e(k) = min(|e_j| with the axes in use, |e_j| with the
+// window's refit), e_j of the signals smoothed over refit_smoothing_s, and the samples around it
+// above half the peak. The sensor turning on the limb is hinge motion for no axes, while the data
+// before it fit the old axes and the data after it the refit's (the minimum keeps the post-slip
+// data low: with the old axes alone they were 2.8-8x the fit's e_j and hid the peak). found: the
+// peak is at least slip_ratio x the median of e (1 deg wobble, 200 Hz, seeds 21/22/31/44: peaks
+// 0.96-1.94 rad/s, 4.2-23x the median; a slow slip has no such peak and is left to the refits).
+ParameterFitter::SlipMotion ParameterFitter::slip_motion(std::uint64_t lo, std::uint64_t b, const JointParams& refit) const {
+  SlipMotion m;
+  if (!(p_.refit_smoothing_s > 0.0)) return m;
+  const Span sw = span(lo, b, 1, p_.refit_smoothing_s);
+  const SampleSpan& w = sw.smoothed;
+  if (w.size() < 3) return m;
+  std::vector<double> e(w.size());
+  for (std::size_t i = 0; i < w.size(); ++i)
+    e[i] = std::min(std::abs(axis_residual(w[i]->sgyr_t, w[i]->sgyr_s, state_.current.j_t, state_.current.j_s)),
+                    std::abs(axis_residual(w[i]->sgyr_t, w[i]->sgyr_s, refit.j_t, refit.j_s)));
+  const std::size_t peak = static_cast<std::size_t>(std::max_element(e.begin(), e.end()) - e.begin());
+  std::vector<double> sorted = e;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  if (!(e[peak] >= p_.slip_ratio * sorted[sorted.size() / 2])) return m;
+  std::size_t i0 = peak, i1 = peak;
+  while (i0 > 0 && e[i0 - 1] > 0.5 * e[peak]) --i0;
+  while (i1 + 1 < e.size() && e[i1 + 1] > 0.5 * e[peak]) ++i1;
+  m.found = true;
+  m.first = w[i0]->index;
+  m.last = w[i1]->index;
+  return m;
+}
+
+// Marks a slip from sample `start`: the refit skips the slip motion (slip_settle_s, at least one
+// check block) and waits for slip_min_refit(_s) of post-slip data. Both in seconds measured on
+// the samples from `start` to b.
+void ParameterFitter::arm_slip(std::int64_t start, std::uint64_t b) {
+  const std::uint64_t ce = static_cast<std::uint64_t>(p_.check_every);
+  state_.slip.start = start;
+  const std::uint64_t e0 = static_cast<std::uint64_t>(start);
+  const double dt =
+      b > e0 ? (state_.window.at(b).pair.t - state_.window.at(e0).pair.t) / static_cast<double>(b - e0) : 0.0;
+  std::int64_t skip = static_cast<std::int64_t>(ce);
+  if (dt > 0.0) skip = std::max(skip, static_cast<std::int64_t>(std::lround(p_.slip_settle_s / dt)));
+  state_.slip.fit_first = start + skip;
+  state_.slip.min_refit = static_cast<std::uint64_t>(p_.slip_min_refit);
+  if (p_.slip_min_refit == 0)
+    state_.slip.min_refit = dt > 0.0 ? static_cast<std::uint64_t>(std::max(1L, std::lround(p_.slip_min_refit_s / dt)))
+                                 : static_cast<std::uint64_t>(p_.window / 3);
 }
 
 // Step 3 of a boundary. Before the first parameters: a first fit on the last (at most
@@ -446,9 +578,16 @@ std::int64_t ParameterFitter::slip_change_point(const JointParams& old_p, const 
   const std::uint64_t lo0 =
       static_cast<std::uint64_t>(std::max<std::int64_t>(0, state_.slip.start - static_cast<std::int64_t>(2 * ce)));
   const std::uint64_t hi = std::min<std::uint64_t>(b, static_cast<std::uint64_t>(state_.slip.fit_first) + 2 * ce);
-  const Span sw = span(lo0, hi);
+  const std::int64_t cp = change_point_in(old_p, new_p, lo0, hi);
+  return cp >= 0 ? cp : state_.slip.start;
+}
+
+// The change point of [lo, hi] (slip_change_point), -1 for fewer than two samples.
+std::int64_t ParameterFitter::change_point_in(const JointParams& old_p, const JointParams& new_p, std::uint64_t lo,
+                                              std::uint64_t hi) const {
+  const Span sw = span(lo, hi);
   const SampleSpan& w = sw.smoothed;
-  if (w.size() < 2) return state_.slip.start;
+  if (w.size() < 2) return -1;
   std::vector<double> old_c(w.size() + 1, 0.0), new_c(w.size() + 1, 0.0);
   for (std::size_t i = 0; i < w.size(); ++i) {
     const double eo = axis_residual(w[i]->sgyr_t, w[i]->sgyr_s, old_p.j_t, old_p.j_s);
@@ -482,21 +621,7 @@ void ParameterFitter::monitor_slip(std::uint64_t b) {
   }
   if (state_.slip.elevated_run == 0) state_.slip.elevated_first = static_cast<std::int64_t>(first);
   ++state_.slip.elevated_run;
-  if (state_.slip.elevated_run >= p_.slip_blocks && state_.slip.start < 0) {
-    state_.slip.start = state_.slip.elevated_first;
-    // Skip the slip motion itself: slip_settle_s, and at least the first elevated block.
-    const std::uint64_t e0 = static_cast<std::uint64_t>(state_.slip.elevated_first);
-    const double dt =
-        b > e0 ? (state_.window.at(b).pair.t - state_.window.at(e0).pair.t) / static_cast<double>(b - e0) : 0.0;
-    std::int64_t skip = static_cast<std::int64_t>(ce);
-    if (dt > 0.0) skip = std::max(skip, static_cast<std::int64_t>(std::lround(p_.slip_settle_s / dt)));
-    state_.slip.fit_first = state_.slip.elevated_first + skip;
-    // In seconds like the settle time (measured on the same samples).
-    state_.slip.min_refit = static_cast<std::uint64_t>(p_.slip_min_refit);
-    if (p_.slip_min_refit == 0)
-      state_.slip.min_refit = dt > 0.0 ? static_cast<std::uint64_t>(std::max(1L, std::lround(p_.slip_min_refit_s / dt)))
-                                   : static_cast<std::uint64_t>(p_.window / 3);
-  }
+  if (state_.slip.elevated_run >= p_.slip_blocks && state_.slip.start < 0) arm_slip(state_.slip.elevated_first, b);
 }
 
 namespace {

@@ -70,6 +70,8 @@ std::vector<Case> cases() {
       {"fitter { slip_floor: 36 }", "slip_floor:", "fitter.slip_floor must be in [0, 35] rad/s (got 36)"},
       {"fitter { refit_smoothing_s: 6 }", "refit_smoothing_s:", "fitter.refit_smoothing_s must be in [0, 5] s (got 6)"},
       {"fitter { slip_blocks: 0 }", "slip_blocks:", "fitter.slip_blocks must be in [1, 1000] blocks (got 0)"},
+      {"fitter { slip_axis_jump_deg: 181 }", "slip_axis_jump_deg:",
+       "fitter.slip_axis_jump_deg must be in [0, 180] deg (got 181)"},
       {"fitter { slip_min_refit: -1 }", "slip_min_refit:", "fitter.slip_min_refit must be in [0, 100000] samples (got -1)"},
       {"fitter { flexion_sign: 2 }", "flexion_sign:", "fitter.flexion_sign must be in [-1, 1] (got 2)"},
       {"joint { id: \"k2\" proximal: \"a\" distal: \"b\" fitter { order: 101 } }", "order:",

@@ -99,6 +99,17 @@ struct FitterParams {
   double slip_ratio = 4.0;
   double slip_floor = 0.15;      // rad/s
   int slip_blocks = 3;
+  // deg. A scheduled window whose refit turns an axis by more than this is a slip the block check
+  // missed: under soft-tissue wobble the blocks after a 50 deg slip are only 0.9-3.5x the fit's
+  // e_j (the wobble's floor), so no run of slip_blocks passes slip_ratio, and the regular refit
+  // 5 s later then took the new axes without re-anchoring (the zero moved by 2-10 deg). Such a
+  // refit, when its window also holds a slip motion (a peak of e_j that no axes explain), is
+  // handled as a slip detected there (a slip refit on the data after it; the fusion turns its
+  // pre-slip basis and re-anchors). Measured
+  // largest regular refit turns without a slip: rigid gait 0.2 deg (40 Hz-1 kHz), real
+  // recordings 4.8 deg, 1 deg wobble 18.1 deg (exo gait, 200 Hz); docs/ACCURACY.md ("Slips under
+  // wobble found by the window's refit"). 0 = off.
+  double slip_axis_jump_deg = 25.0;
   // Samples of post-slip data (after slip_settle_s) before the first slip refit; 0 =
   // slip_min_refit_s at the data's rate. Formerly window/3 (1.7 s), which put the recovery at
   // 2.9 s after the slip; the refit is retried each check block until it is accepted.
@@ -196,11 +207,31 @@ class ParameterFitter {
     std::uint64_t version = 0;
     double baseline_cost_j = 0.0;  // rad/s
   };
+  // The whole estimate, for putting back a refit that was set aside (slip_in_window).
+  struct EstimateSnapshot {
+    EstimateInUse in_use;
+    Eigen::Matrix4d cov_j;
+    Eigen::Matrix<double, 6, 6> cov_o;
+  };
+  EstimateSnapshot snapshot() const;
+  void restore(const EstimateSnapshot& s);
+  struct SlipMotion {
+    bool found = false;
+    std::uint64_t first = 0, last = 0;  // samples
+  };
+  SlipMotion slip_motion(std::uint64_t lo, std::uint64_t b, const JointParams& refit) const;
+  std::optional<ParamsUpdate> slip_in_window(std::uint64_t b, std::uint64_t first, const EstimateSnapshot& before,
+                                             const ParamsUpdate& regular);
+  // Marks a slip starting at sample `start` (the block check or slip_in_window): the refit skips
+  // slip_settle_s from it and waits for slip_min_refit_s of data after that.
+  void arm_slip(std::int64_t start, std::uint64_t b);
   void end_slip_detection();
 
   void monitor_slip(std::uint64_t b);
   std::int64_t slip_change_point(const JointParams& old_p, const JointParams& new_p,
                                  std::uint64_t b) const;
+  std::int64_t change_point_in(const JointParams& old_p, const JointParams& new_p, std::uint64_t lo,
+                               std::uint64_t hi) const;
 
   // One fit (fit_range) and its steps.
   enum class FitMode { First, Regular, Slip };
@@ -217,6 +248,7 @@ class ParameterFitter {
   AxisFit fit_axes_for(FitMode mode, const SampleSpan& w) const;
   bool confirms_estimate_in_use(const AxisFit& af, ParamsUpdate& u) const;
   bool smoothed_cost_improves(std::uint64_t first, std::uint64_t last, const AxisFit& af) const;
+  bool smoothed_halves(std::uint64_t first, std::uint64_t last, const JointParams& old_p) const;
   Offsets offsets_in_use() const;  // zero before the first fit
   JointParams continued_axes(const AxisFit& af) const;
   JointParams axes_with_signs(const SampleSpan& w, FitMode mode, const Offsets& o0, AxisFit& af,

@@ -25,6 +25,7 @@ struct SlipState {
   std::uint64_t last_refit_len = 0;   // samples in the last post-slip refit (doubling schedule)
   std::uint64_t min_refit = 0;        // samples of post-slip data the first refit needs
   std::int64_t change_point = -1;     // sample: where the last slip refit's parameters took over
+  bool found_by_refit = false;        // the pending slip came from a window's refit (slip_in_window)
 };
 
 struct FitterState {

@@ -134,6 +134,7 @@ void apply(const config::FitterConfig& c, FitterParams& f) {
   if (c.has_fit_stride()) f.fit_stride = c.fit_stride();
   if (c.has_max_fit_rate_hz()) f.max_fit_rate_hz = c.max_fit_rate_hz();
   if (c.has_refit_smoothing_s()) f.refit_smoothing_s = c.refit_smoothing_s();
+  if (c.has_slip_axis_jump_deg()) f.slip_axis_jump_deg = c.slip_axis_jump_deg();
 }
 
 void apply(const config::FusionConfig& c, FusionParams& f) {
