@@ -2,7 +2,9 @@
 """Lockstep replay of a recording through gateway -> fitter -> fusion equals jointflow-offline bit for
 bit, in every IMU layout. One test per ctest entry: test_lockstep.py <test>.
 lockstep_recording: the bundled 125 Hz recording (check grid 31 samples).
-lockstep_simulated: a 60 s jointflow-sim file at 100 Hz.
+lockstep_simulated: a 60 s jointflow-sim file at 100 Hz, 1 deg soft-tissue wobble and a 50 deg thigh slip at
+  30 s, which the block check misses and the window's refit finds (ParameterFitter::slip_in_window: the slip
+  refit's update then re-anchors 5 s back in the fusion's history, live as offline).
 lockstep_batch_ticks: ImuFrames of 7 ticks each (gateway.batch_ticks): batching changes no bit.
 lockstep_per_reading: the older layout, one ImuSample per reading (gateway.imu_layout PER_READING).
 Each checks the angle CSV against jointflow-offline and the counts of the [end-of-stream] lines
@@ -29,8 +31,18 @@ def t_lockstep_recording(run):
 def t_lockstep_simulated(run):
     sim_csv = run.path("sim.csv")
     r = subprocess.run([os.path.join(BIN, "jointflow-sim"), "--out", sim_csv, "--duration", "60", "--rate", "100",
-                        "--seed", "3"], capture_output=True, text=True, timeout=120)
+                        "--seed", "3", "--wobble", "1", "--slip", "T:30:50"], capture_output=True, text=True,
+                       timeout=120)
     check(r.returncode == 0, f"jointflow-sim failed: {r.stderr}")
+    # The case this covers: one slip refit, from the window's refit (jointflow-offline --params-out).
+    params = run.path("params.csv")
+    r = subprocess.run([os.path.join(BIN, "jointflow-offline"), sim_csv, "-o", run.path("offline-params-run.csv"),
+                        "-q", "--params-out", params], capture_output=True, text=True, timeout=300)
+    check(r.returncode == 0, f"jointflow-offline failed: {r.stderr}")
+    slips = [ln.split(",") for ln in open(params).read().splitlines() if ",slip_refit," in ln]
+    # columns: index, kind, window_index, boundary_sample, t_begin, t_end, ...
+    check(len(slips) == 1 and slips[0][1] == "window" and float(slips[0][5]) > 34.9,
+          f"expected one slip refit, at the scheduled window of 35 s (the window's refit found it): {slips}")
     _, fitter, fusion = lockstep_pipeline(run, [(sim_csv, "thigh", "shank")], [("knee", "thigh", "shank")],
                                           ("thigh", "shank"))
     check_lockstep_joint(run, fitter, fusion, "knee", sim_csv)
