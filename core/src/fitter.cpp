@@ -338,7 +338,7 @@ std::optional<ParamsUpdate> ParameterFitter::refit_after_slip(std::uint64_t b, P
   const EstimateInUse before{state_.current, state_.version, state_.baseline_cost_j};
   ParamsUpdate trial = u;
   if (fit_range(first, b, FitMode::Slip, trial)) {
-    if (trial.cost_j < 0.5 * old_rms || (state_.slip.found_by_refit && smoothed_halves(first, b, before.params))) {
+    if (trial.cost_j < 0.5 * old_rms || (state_.slip.found_by_refit && smoothed_rms_below(first, b, state_.current, before.params, 0.5))) {
       trial.status = FitStatus::SlipRefit;
       trial.slip_sample = slip_change_point(before.params, state_.current, b);
       state_.slip.change_point = trial.slip_sample;
@@ -365,15 +365,16 @@ void ParameterFitter::end_slip_detection() {
   state_.slip.found_by_refit = false;
 }
 
-// The second reading of a slip refit found by a window's refit: under wobble the raw e_j of the
-// post-slip data has a floor the refit cannot go below, so a refit that halves the e_j smoothed
-// over refit_smoothing_s (the axis error is in the gait band) also shows the slip.
-bool ParameterFitter::smoothed_halves(std::uint64_t first, std::uint64_t last, const JointParams& old_p) const {
+// RMS e_j of [first, last], on signals smoothed over refit_smoothing_s, is below `fraction` x that
+// of `than`'s axes for `axes`' axes. Both readings under wobble use it: the raw e_j has a floor
+// there that no axis removes, while the axis error is in the gait band. False when off (0).
+bool ParameterFitter::smoothed_rms_below(std::uint64_t first, std::uint64_t last, const JointParams& axes,
+                                         const JointParams& than, double fraction) const {
   if (!(p_.refit_smoothing_s > 0.0)) return false;
   const Span sw = span(first, last, 1, p_.refit_smoothing_s);
   const SampleSpan& w = sw.smoothed;
   if (w.empty()) return false;
-  return axis_rms(w, state_.current.j_t, state_.current.j_s) < 0.5 * axis_rms(w, old_p.j_t, old_p.j_s);
+  return axis_rms(w, axes.j_t, axes.j_s) < fraction * axis_rms(w, than.j_t, than.j_s);
 }
 
 // Step 2. After a slip refit, regular refits on the growing post-slip data, each on at least
@@ -460,18 +461,14 @@ std::optional<ParamsUpdate> ParameterFitter::slip_in_window(std::uint64_t b, std
   const std::uint64_t back = static_cast<std::uint64_t>(p_.window);
   std::uint64_t lo = std::max<std::uint64_t>(state_.window.first_available(), first >= back ? first - back : 0);
   if (state_.slip.post_slip_first >= 0) lo = std::max(lo, static_cast<std::uint64_t>(state_.slip.post_slip_first));
+  const SlipMotion m = slip_motion(lo, b, old_p, refit.in_use.params);
+  if (!m.found) return std::nullopt;  // no slip motion in the window: a large regular refit, not a slip
   restore(before);
-  const SlipMotion m = slip_motion(lo, b, refit.in_use.params);
-  if (!m.found) {
-    restore(refit);  // no slip motion in the window: a large regular refit, not a slip
-    return std::nullopt;
-  }
   arm_slip(static_cast<std::int64_t>(m.first), b);
   state_.slip.fit_first = std::max<std::int64_t>(state_.slip.fit_first, static_cast<std::int64_t>(m.last) + 1);
   state_.slip.found_by_refit = true;
   ParamsUpdate u = regular;
   show_estimate_in_use(u);
-  u.status = FitStatus::Held;
   if (auto slip = refit_after_slip(b, u)) return slip;
   if (state_.slip.start >= 0 && b + 1 < static_cast<std::uint64_t>(state_.slip.fit_first) + state_.slip.min_refit) {
     // Too little data after the slip yet: the slip refit is retried at the next boundaries.
@@ -486,14 +483,15 @@ std::optional<ParamsUpdate> ParameterFitter::slip_in_window(std::uint64_t b, std
   return std::nullopt;
 }
 
-// The slip motion in [lo, b]: the peak of e(k) = min(|e_j| with the axes in use, |e_j| with the
+// The slip motion in [lo, b]: the peak of e(k) = min(|e_j| with the old axes, |e_j| with the
 // window's refit), e_j of the signals smoothed over refit_smoothing_s, and the samples around it
 // above half the peak. The sensor turning on the limb is hinge motion for no axes, while the data
 // before it fit the old axes and the data after it the refit's (the minimum keeps the post-slip
 // data low: with the old axes alone they were 2.8-8x the fit's e_j and hid the peak). found: the
 // peak is at least slip_ratio x the median of e (1 deg wobble, 200 Hz, seeds 21/22/31/44: peaks
 // 0.96-1.94 rad/s, 4.2-23x the median; a slow slip has no such peak and is left to the refits).
-ParameterFitter::SlipMotion ParameterFitter::slip_motion(std::uint64_t lo, std::uint64_t b, const JointParams& refit) const {
+ParameterFitter::SlipMotion ParameterFitter::slip_motion(std::uint64_t lo, std::uint64_t b, const JointParams& old_p,
+                                                         const JointParams& refit) const {
   SlipMotion m;
   if (!(p_.refit_smoothing_s > 0.0)) return m;
   const Span sw = span(lo, b, 1, p_.refit_smoothing_s);
@@ -501,7 +499,7 @@ ParameterFitter::SlipMotion ParameterFitter::slip_motion(std::uint64_t lo, std::
   if (w.size() < 3) return m;
   std::vector<double> e(w.size());
   for (std::size_t i = 0; i < w.size(); ++i)
-    e[i] = std::min(std::abs(axis_residual(w[i]->sgyr_t, w[i]->sgyr_s, state_.current.j_t, state_.current.j_s)),
+    e[i] = std::min(std::abs(axis_residual(w[i]->sgyr_t, w[i]->sgyr_s, old_p.j_t, old_p.j_s)),
                     std::abs(axis_residual(w[i]->sgyr_t, w[i]->sgyr_s, refit.j_t, refit.j_s)));
   const std::size_t peak = static_cast<std::size_t>(std::max_element(e.begin(), e.end()) - e.begin());
   std::vector<double> sorted = e;
@@ -578,16 +576,9 @@ std::int64_t ParameterFitter::slip_change_point(const JointParams& old_p, const 
   const std::uint64_t lo0 =
       static_cast<std::uint64_t>(std::max<std::int64_t>(0, state_.slip.start - static_cast<std::int64_t>(2 * ce)));
   const std::uint64_t hi = std::min<std::uint64_t>(b, static_cast<std::uint64_t>(state_.slip.fit_first) + 2 * ce);
-  const std::int64_t cp = change_point_in(old_p, new_p, lo0, hi);
-  return cp >= 0 ? cp : state_.slip.start;
-}
-
-// The change point of [lo, hi] (slip_change_point), -1 for fewer than two samples.
-std::int64_t ParameterFitter::change_point_in(const JointParams& old_p, const JointParams& new_p, std::uint64_t lo,
-                                              std::uint64_t hi) const {
-  const Span sw = span(lo, hi);
+  const Span sw = span(lo0, hi);
   const SampleSpan& w = sw.smoothed;
-  if (w.size() < 2) return -1;
+  if (w.size() < 2) return state_.slip.start;
   std::vector<double> old_c(w.size() + 1, 0.0), new_c(w.size() + 1, 0.0);
   for (std::size_t i = 0; i < w.size(); ++i) {
     const double eo = axis_residual(w[i]->sgyr_t, w[i]->sgyr_s, old_p.j_t, old_p.j_s);
@@ -735,13 +726,8 @@ bool ParameterFitter::confirms_estimate_in_use(const AxisFit& af, ParamsUpdate& 
 // The second reading of the improvement test: the refit's axes lower the RMS e_j of the span,
 // smoothed over refit_smoothing_s, by at least min_rel_improvement (FitterParams).
 bool ParameterFitter::smoothed_cost_improves(std::uint64_t first, std::uint64_t last, const AxisFit& af) const {
-  if (!(p_.refit_smoothing_s > 0.0 && p_.min_rel_improvement > 0.0)) return false;
-  const Span sw = span(first, last, 1, p_.refit_smoothing_s);
-  const SampleSpan& w = sw.smoothed;
-  if (w.empty()) return false;
-  const JointParams np = continued_axes(af);
-  const double in_use = axis_rms(w, state_.current.j_t, state_.current.j_s);
-  return axis_rms(w, np.j_t, np.j_s) < (1.0 - p_.min_rel_improvement) * in_use;
+  if (!(p_.min_rel_improvement > 0.0)) return false;
+  return smoothed_rms_below(first, last, continued_axes(af), state_.current, 1.0 - p_.min_rel_improvement);
 }
 
 ParameterFitter::Offsets ParameterFitter::offsets_in_use() const {

@@ -14,6 +14,7 @@
 
 #include "jointflow/pipeline.hpp"
 #include "jointflow/sim/simulate.hpp"
+#include "sim_run.hpp"
 
 namespace jf = jointflow;
 
@@ -32,9 +33,7 @@ WobbleSlipRun run(std::uint64_t seed, bool slip, double jump_deg) {
   sp.gyr_noise = 0.01;
   sp.acc_noise = 0.05;
   if (slip) sp.slips.push_back({30.0, jf::sim::Sensor::T, 50.0, 0.2});
-  auto r = jf::sim::simulate(sp);
-  EXPECT_TRUE(r.is_ok()) << r.status().message();
-  const jf::sim::SimResult& sim = r.value();
+  const jf::sim::SimResult sim = jf::test::run_sim(sp);
   jf::PipelineParams p;
   p.fitter.slip_axis_jump_deg = jump_deg;
   const jf::PipelineRun pr = jf::run_pipeline(p, sim.samples);

@@ -219,7 +219,7 @@ class ParameterFitter {
     bool found = false;
     std::uint64_t first = 0, last = 0;  // samples
   };
-  SlipMotion slip_motion(std::uint64_t lo, std::uint64_t b, const JointParams& refit) const;
+  SlipMotion slip_motion(std::uint64_t lo, std::uint64_t b, const JointParams& old_p, const JointParams& refit) const;
   std::optional<ParamsUpdate> slip_in_window(std::uint64_t b, std::uint64_t first, const EstimateSnapshot& before,
                                              const ParamsUpdate& regular);
   // Marks a slip starting at sample `start` (the block check or slip_in_window): the refit skips
@@ -230,8 +230,6 @@ class ParameterFitter {
   void monitor_slip(std::uint64_t b);
   std::int64_t slip_change_point(const JointParams& old_p, const JointParams& new_p,
                                  std::uint64_t b) const;
-  std::int64_t change_point_in(const JointParams& old_p, const JointParams& new_p, std::uint64_t lo,
-                               std::uint64_t hi) const;
 
   // One fit (fit_range) and its steps.
   enum class FitMode { First, Regular, Slip };
@@ -248,7 +246,8 @@ class ParameterFitter {
   AxisFit fit_axes_for(FitMode mode, const SampleSpan& w) const;
   bool confirms_estimate_in_use(const AxisFit& af, ParamsUpdate& u) const;
   bool smoothed_cost_improves(std::uint64_t first, std::uint64_t last, const AxisFit& af) const;
-  bool smoothed_halves(std::uint64_t first, std::uint64_t last, const JointParams& old_p) const;
+  bool smoothed_rms_below(std::uint64_t first, std::uint64_t last, const JointParams& axes, const JointParams& than,
+                          double fraction) const;
   Offsets offsets_in_use() const;  // zero before the first fit
   JointParams continued_axes(const AxisFit& af) const;
   JointParams axes_with_signs(const SampleSpan& w, FitMode mode, const Offsets& o0, AxisFit& af,
